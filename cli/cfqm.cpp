@@ -1,0 +1,514 @@
+// cfqm: the command-line front end of Cross_field_quad_meshing.
+//
+//   cfqm triangulate INPUT -o OUTPUT [options]   planar input -> triangle mesh
+//   cfqm field       INPUT -o OUTPUT [options]   + cross field and singularities
+//   cfqm blocks      INPUT -o OUTPUT [options]   + separatrices and blocks     (stage not built yet)
+//   cfqm mesh        INPUT -o OUTPUT [options]   + all-quad mesh               (stage not built yet)
+//
+// The interface and the JSON report follow the team's report contract (README.md, "Command line").
+// Every output is written to a temporary file and renamed; on any error, outputs already renamed in
+// this run are removed again, so a failed run leaves no output behind.
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <CGAL/Cross_field_quad_meshing/parameters.h>
+#include <CGAL/Cross_field_quad_meshing/errors.h>
+#include <CGAL/Cross_field_quad_meshing/IO/poly.h>
+#include <CGAL/Cross_field_quad_meshing/IO/mesh_io.h>
+#include <CGAL/Cross_field_quad_meshing/IO/atomic_file.h>
+#include <CGAL/Cross_field_quad_meshing/IO/svg.h>
+#include <CGAL/Cross_field_quad_meshing/triangulate_domain.h>
+#include <CGAL/Cross_field_quad_meshing/domain_analysis.h>
+#include <CGAL/Cross_field_quad_meshing/cross_field.h>
+#include <CGAL/Cross_field_quad_meshing/singularities.h>
+
+#include <boost/program_options.hpp>
+#include <nlohmann/json.hpp>
+
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+typedef CGAL::Exact_predicates_inexact_constructions_kernel K;
+typedef K::Point_2 Point_2;
+typedef K::Point_3 Point_3;
+typedef K::Vector_3 Vector_3;
+typedef CGAL::Surface_mesh<Point_3> Mesh;
+typedef Mesh::Vertex_index Vertex;
+typedef Mesh::Face_index Face;
+typedef Mesh::Edge_index Edge;
+
+namespace CFQM = CGAL::Cross_field_quad_meshing;
+namespace QMP = CGAL::Cross_field_quad_meshing::parameters;
+namespace po = boost::program_options;
+using json = nlohmann::ordered_json;
+
+enum class Stage { TRIANGULATE = 0, FIELD = 1, BLOCKS = 2, MESH = 3 };
+
+// A user error: the message is printed as is, the exit status is 1.
+struct Usage_error : std::runtime_error
+{
+  explicit Usage_error(const std::string& m) : std::runtime_error(m) {}
+};
+
+struct Options
+{
+  Stage stage = Stage::TRIANGULATE;
+  std::string command, input, output, report, svg;
+  std::optional<double> size, epsilon;
+  std::string boundary = "strong";
+  double feature_angle = 30.0;
+  double sharp_edge_angle = 60.0;
+  double minimum_angle = 20.7;
+  int max_newton_iterations = 50;
+  double newton_tolerance = 1e-8;
+  double boundary_penalty = 0.0; // 0: the library's default
+  bool quiet = false;
+};
+
+const char* const usage_head =
+  "usage: cfqm COMMAND INPUT -o OUTPUT [options]\n"
+  "\n"
+  "commands:\n"
+  "  triangulate   planar input -> triangle mesh (CGAL Mesh_2)\n"
+  "  field         + Ginzburg-Landau cross field and its singularities\n"
+  "  blocks        + separatrices and multi-block decomposition (not available yet)\n"
+  "  mesh          + conforming all-quad mesh (not available yet)\n"
+  "\n"
+  "INPUT: .poly (Triangle), .msh (Gmsh 2.2/4.1 ASCII), .off, .obj, .ply, .stl\n"
+  "OUTPUT: .msh (Gmsh 4.1 ASCII), .vtk (legacy VTK), .off, .obj\n";
+
+po::options_description make_option_descriptions(Options& o)
+{
+  po::options_description d("options");
+  d.add_options()
+    ("help,h", "print this help")
+    ("output,o", po::value<std::string>(&o.output), "output mesh file (extension picks the format)")
+    ("size", po::value<double>(), "target edge length (input units); default: mean edge length of a "
+                                  "triangle mesh, 1/50 of the bounding-box diagonal of a polygon")
+    ("report", po::value<std::string>(&o.report), "write the JSON report to this file")
+    ("svg", po::value<std::string>(&o.svg), "write an SVG picture of the result (planar inputs)")
+    ("quiet", po::bool_switch(&o.quiet), "no progress on stderr")
+    ("feature-angle", po::value<double>(&o.feature_angle)->default_value(30.0),
+     "a boundary vertex turning by more than this (degrees) is a corner")
+    ("min-angle", po::value<double>(&o.minimum_angle)->default_value(20.7),
+     "smallest triangle angle asked of the triangulation (degrees, at most 20.7)")
+    ("epsilon", po::value<double>(), "Ginzburg-Landau coherence length; default: mean edge length")
+    ("boundary", po::value<std::string>(&o.boundary)->default_value("strong"),
+     "boundary alignment of the cross field: strong (Dirichlet) or weak (penalty)")
+    ("boundary-penalty", po::value<double>(&o.boundary_penalty)->default_value(0.0),
+     "weight of the weak boundary penalty; 0 picks the library's default")
+    ("sharp-edge-angle", po::value<double>(&o.sharp_edge_angle)->default_value(60.0),
+     "on surfaces, edges whose dihedral angle exceeds this (degrees) are aligned like boundaries")
+    ("max-newton-iterations", po::value<int>(&o.max_newton_iterations)->default_value(50),
+     "Newton iterations of the cross-field solve")
+    ("newton-tolerance", po::value<double>(&o.newton_tolerance)->default_value(1e-8),
+     "relative residual at which the Newton iterations stop");
+  return d;
+}
+
+Stage stage_of(const std::string& command)
+{
+  if(command == "triangulate") return Stage::TRIANGULATE;
+  if(command == "field") return Stage::FIELD;
+  if(command == "blocks") return Stage::BLOCKS;
+  if(command == "mesh") return Stage::MESH;
+  throw Usage_error("unknown command '" + command + "' (expected triangulate, field, blocks or mesh)");
+}
+
+bool finite_positive(double x) { return std::isfinite(x) && x > 0; }
+
+// Returns false when the program should stop with status 0 (help printed).
+bool parse_command_line(int argc, char** argv, Options& o)
+{
+  po::options_description visible = make_option_descriptions(o);
+  po::options_description hidden;
+  hidden.add_options()("command", po::value<std::string>(&o.command))("input", po::value<std::string>(&o.input));
+  po::options_description all;
+  all.add(visible).add(hidden);
+  po::positional_options_description pos;
+  pos.add("command", 1).add("input", 1);
+
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(argc, argv).options(all).positional(pos).run(), vm);
+    po::notify(vm);
+  } catch(const po::error& e) {
+    throw Usage_error(e.what());
+  }
+  if(vm.count("help") || argc < 2) {
+    std::cout << usage_head << "\n" << visible << std::endl;
+    return false;
+  }
+  o.stage = stage_of(o.command);
+  if(o.input.empty()) throw Usage_error("no INPUT file given");
+  if(o.output.empty()) throw Usage_error("no OUTPUT file given (-o FILE)");
+  if(vm.count("size")) {
+    o.size = vm["size"].as<double>();
+    if(!finite_positive(*o.size)) throw Usage_error("--size must be a positive number, got " + std::to_string(*o.size));
+  }
+  if(vm.count("epsilon")) {
+    o.epsilon = vm["epsilon"].as<double>();
+    if(!finite_positive(*o.epsilon)) throw Usage_error("--epsilon must be a positive number");
+  }
+  if(o.boundary != "strong" && o.boundary != "weak")
+    throw Usage_error("--boundary must be 'strong' or 'weak', got '" + o.boundary + "'");
+  if(!(o.feature_angle >= 0 && o.feature_angle < 180)) throw Usage_error("--feature-angle must be in [0, 180)");
+  if(!(o.minimum_angle > 0 && o.minimum_angle <= 20.7)) throw Usage_error("--min-angle must be in (0, 20.7]");
+  if(o.max_newton_iterations < 0) throw Usage_error("--max-newton-iterations must be >= 0");
+  if(!finite_positive(o.newton_tolerance)) throw Usage_error("--newton-tolerance must be a positive number");
+  if(!(o.boundary_penalty >= 0) || !std::isfinite(o.boundary_penalty))
+    throw Usage_error("--boundary-penalty must be a non-negative number");
+  return true;
+}
+
+class Stopwatch
+{
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+public:
+  double seconds() const
+  {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+};
+
+class Progress
+{
+  bool quiet_;
+public:
+  explicit Progress(bool quiet) : quiet_(quiet) {}
+  void operator()(const std::string& what, double seconds) const
+  {
+    if(!quiet_) std::fprintf(stderr, "cfqm: %-28s %8.3f s\n", what.c_str(), seconds);
+  }
+  void note(const std::string& what) const
+  {
+    if(!quiet_) std::cerr << "cfqm: " << what << "\n";
+  }
+};
+
+std::string lowercase_extension(const std::string& f)
+{
+  const std::size_t dot = f.find_last_of('.');
+  const std::size_t slash = f.find_last_of('/');
+  if(dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  std::string e = f.substr(dot + 1);
+  for(char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+
+json point_json(const Point_3& p) { return json::array({p.x(), p.y(), p.z()}); }
+
+double mean_edge_length(const Mesh& m)
+{
+  double sum = 0;
+  std::size_t n = 0;
+  for(Edge e : m.edges()) {
+    sum += std::sqrt(CGAL::squared_distance(m.point(m.vertex(e, 0)), m.point(m.vertex(e, 1))));
+    ++n;
+  }
+  return n ? sum / double(n) : 0.;
+}
+
+// The input, as every later stage sees it: a triangle mesh, and for planar inputs the plane in whose
+// 2D coordinates (z = 0) it is processed.
+struct Domain
+{
+  Mesh mesh;
+  bool planar = false;
+  bool from_polygon = false;
+  std::optional<CFQM::Plane_frame<K> > frame; // set when a planar mesh was moved into z = 0
+  double size = 0; // the target edge length in force
+};
+
+std::vector<std::vector<Point_2> > boundary_polylines_2(const Mesh& m)
+{
+  std::vector<std::vector<Point_2> > loops;
+  std::vector<bool> seen(m.num_halfedges(), false);
+  for(auto h : m.halfedges()) {
+    if(!m.is_border(h) || seen[h.idx()]) continue;
+    std::vector<Point_2> loop;
+    for(auto g = h; !seen[g.idx()]; g = m.next(g)) {
+      seen[g.idx()] = true;
+      const Point_3& p = m.point(m.source(g));
+      loop.emplace_back(p.x(), p.y());
+    }
+    loops.push_back(loop);
+  }
+  return loops;
+}
+
+Domain load_domain(const Options& o, json& report, const Progress& progress, json& timings)
+{
+  Domain d;
+  Stopwatch read_clock;
+  const std::string ext = lowercase_extension(o.input);
+  if(ext == "poly") {
+    const CFQM::Planar_domain<K> pslg = CFQM::IO::read_poly<K>(o.input);
+    timings["read"] = read_clock.seconds();
+    progress("read " + o.input, read_clock.seconds());
+    Stopwatch tri_clock;
+    const double bbox_diag = [&] {
+      CGAL::Bbox_2 b;
+      for(const Point_2& p : pslg.points) b += p.bbox();
+      return std::hypot(b.xmax() - b.xmin(), b.ymax() - b.ymin());
+    }();
+    d.size = o.size ? *o.size : bbox_diag / 50.0;
+    CFQM::triangulate_planar_domain(pslg, d.mesh,
+                                    QMP::target_edge_length(d.size).minimum_angle(o.minimum_angle));
+    d.planar = true;
+    d.from_polygon = true;
+    timings["triangulate"] = tri_clock.seconds();
+    progress("triangulate (" + std::to_string(d.mesh.number_of_faces()) + " triangles)", tri_clock.seconds());
+  } else {
+    const std::vector<std::string> warnings = CFQM::IO::read_triangle_mesh(o.input, d.mesh);
+    for(const std::string& w : warnings) std::cerr << "cfqm: warning: " << w << "\n";
+    timings["read"] = read_clock.seconds();
+    progress("read " + o.input, read_clock.seconds());
+    d.frame = CFQM::detect_plane<K>(d.mesh, d.mesh.points());
+    d.planar = bool(d.frame);
+    if(d.planar) CFQM::transform_to_plane(d.mesh, *d.frame);
+    d.size = o.size ? *o.size : mean_edge_length(d.mesh);
+    if(o.stage == Stage::TRIANGULATE) {
+      if(!d.planar)
+        throw CFQM::Invalid_input(o.input + ": the mesh is not planar; 'triangulate' needs a planar domain");
+      if(o.size) {
+        // Re-triangulate the domain bounded by the input's boundary loops at the requested size.
+        Stopwatch tri_clock;
+        const auto loops = boundary_polylines_2(d.mesh);
+        Mesh remeshed;
+        CFQM::triangulate_planar_domain(loops, remeshed,
+                                        QMP::target_edge_length(d.size).minimum_angle(o.minimum_angle));
+        d.mesh = std::move(remeshed);
+        timings["triangulate"] = tri_clock.seconds();
+        progress("triangulate (" + std::to_string(d.mesh.number_of_faces()) + " triangles)", tri_clock.seconds());
+      }
+    }
+  }
+  report["parameters"]["size"] = d.size;
+  return d;
+}
+
+json analysis_json(const Options& o, const Domain& d, const CFQM::Domain_analysis<Mesh>& a)
+{
+  json in;
+  in["file"] = o.input;
+  in["kind"] = d.planar ? "planar" : "surface";
+  in["vertices"] = a.vertices;
+  in["triangles"] = a.faces;
+  in["boundary_loops"] = a.boundary_loops;
+  in["euler_characteristic"] = a.euler_characteristic;
+  in["area"] = a.area;
+  in["boundary_length"] = a.boundary_length;
+  json corners = json::array();
+  for(const auto& c : a.corners) {
+    Point_3 p = d.mesh.point(c.vertex);
+    if(d.frame) p = d.frame->from_plane(p);
+    corners.push_back({{"position", point_json(p)},
+                       {"angle_degrees", c.angle_degrees},
+                       {"ideal_valence", c.ideal_valence}});
+  }
+  in["corners"] = corners;
+  return in;
+}
+
+// Output bookkeeping: files renamed into place during this run, removed again if the run fails later.
+struct Written_outputs
+{
+  std::vector<std::string> files;
+  void remove_all()
+  {
+    for(const std::string& f : files) std::remove(f.c_str());
+    files.clear();
+  }
+};
+
+struct Field_data
+{
+  std::vector<CFQM::Singularity<Mesh> > singularities;
+  Mesh::Property_map<Edge, std::complex<double> > cross;
+};
+
+// Writes OUTPUT (and the SVG) for the stage that ran. Planar results are moved back into their plane.
+void write_outputs(const Options& o, Domain& d, const CFQM::Domain_analysis<Mesh>& analysis,
+                   const Field_data* field, Written_outputs& written)
+{
+  CFQM::IO::Mesh_attachments att;
+  if(field) {
+    std::vector<double> theta, magnitude;
+    std::vector<std::array<double, 3> > branch;
+    for(Face f : d.mesh.faces()) {
+      const std::array<double, 3> centre = {1. / 3, 1. / 3, 1. / 3};
+      const std::array<Vector_3, 4> dirs = CFQM::cross_directions(d.mesh, field->cross, f, centre);
+      Vector_3 b = dirs[0];
+      if(d.frame) b = d.frame->u * b.x() + d.frame->v * b.y() + d.frame->normal * b.z();
+      branch.push_back({b.x(), b.y(), b.z()});
+      theta.push_back(CFQM::cross_angle_in_face(d.mesh, field->cross, f, centre));
+      magnitude.push_back(CFQM::field_magnitude(d.mesh, field->cross, f, centre));
+    }
+    att.face_vectors.push_back({"cross_direction", branch});
+    att.face_scalars.push_back({"cross_angle_in_face_frame", theta});
+    att.face_scalars.push_back({"field_magnitude", magnitude});
+    for(const auto& s : field->singularities) {
+      Point_3 p = d.frame ? d.frame->from_plane(s.position) : s.position;
+      att.points.push_back({p.x(), p.y(), p.z()});
+      att.point_values.push_back(s.index());
+    }
+  }
+
+  // SVG first (it reads 2D coordinates), then the mesh in its original plane.
+  if(!o.svg.empty()) {
+    if(!d.planar) {
+      std::cerr << "cfqm: warning: --svg draws planar inputs only; no picture written for this surface\n";
+    } else {
+      CFQM::IO::Svg_picture svg;
+      svg.add_triangulation(d.mesh);
+      svg.add_boundary(d.mesh);
+      svg.add_corners(d.mesh, analysis.corners);
+      if(field) {
+        const double glyph = 0.35 * d.size;
+        for(Face f : d.mesh.faces()) {
+          const std::array<double, 3> centre = {1. / 3, 1. / 3, 1. / 3};
+          const std::array<Vector_3, 4> dirs = CFQM::cross_directions(d.mesh, field->cross, f, centre);
+          const Point_3 c = CGAL::centroid(d.mesh.point(d.mesh.source(d.mesh.halfedge(f))),
+                                           d.mesh.point(d.mesh.target(d.mesh.halfedge(f))),
+                                           d.mesh.point(d.mesh.target(d.mesh.next(d.mesh.halfedge(f)))));
+          svg.add_cross(c.x(), c.y(), std::atan2(dirs[0].y(), dirs[0].x()), glyph);
+        }
+        for(const auto& s : field->singularities)
+          svg.add_singularity(s.position.x(), s.position.y(), s.index_quarters);
+      }
+      svg.save(o.svg);
+      written.files.push_back(o.svg);
+    }
+  }
+  if(d.frame) CFQM::transform_from_plane(d.mesh, *d.frame);
+  CFQM::IO::write_mesh(o.output, d.mesh, att);
+  written.files.push_back(o.output);
+}
+
+int run(const Options& o, json& report, Written_outputs& written)
+{
+  const Progress progress(o.quiet);
+  Stopwatch total;
+  json timings = json::object();
+
+  const std::string out_ext = lowercase_extension(o.output);
+  if(out_ext != "msh" && out_ext != "vtk" && out_ext != "off" && out_ext != "obj")
+    throw Usage_error(o.output + ": unknown output extension '." + out_ext + "' (expected .msh, .vtk, .off or .obj)");
+  if(o.stage == Stage::BLOCKS || o.stage == Stage::MESH)
+    throw Usage_error("'" + o.command + "' is not available yet: the separatrix/block and quad-meshing stages "
+                      "are not built; the deepest stage today is 'field'");
+
+  report["parameters"]["feature_angle_degrees"] = o.feature_angle;
+  Domain d = load_domain(o, report, progress, timings);
+
+  const CFQM::Domain_analysis<Mesh> analysis =
+    CFQM::analyze_domain(d.mesh, QMP::feature_angle(o.feature_angle));
+  report["input"] = analysis_json(o, d, analysis);
+  if(analysis.connected_components != 1)
+    throw CFQM::Invalid_input(o.input + ": the mesh has " + std::to_string(analysis.connected_components) +
+                              " connected components; give one component at a time");
+
+  std::optional<Field_data> field;
+  if(o.stage >= Stage::FIELD) {
+    field.emplace();
+    field->cross = d.mesh.add_property_map<Edge, std::complex<double> >("e:cross_field").first;
+    const double eps = o.epsilon ? *o.epsilon : mean_edge_length(d.mesh);
+    const CFQM::Boundary_condition bc =
+      o.boundary == "weak" ? CFQM::Boundary_condition::WEAK : CFQM::Boundary_condition::STRONG;
+    report["parameters"]["epsilon"] = eps;
+    report["parameters"]["boundary_condition"] = o.boundary;
+    report["parameters"]["sharp_edge_angle_degrees"] = o.sharp_edge_angle;
+
+    Stopwatch field_clock;
+    auto np = QMP::coherence_length(eps)
+                .boundary_condition(bc)
+                .max_newton_iterations(o.max_newton_iterations)
+                .newton_tolerance(o.newton_tolerance)
+                .sharp_edge_angle(o.sharp_edge_angle);
+    const CFQM::Cross_field_result r = o.boundary_penalty > 0
+      ? CFQM::compute_cross_field(d.mesh, field->cross, np.boundary_penalty(o.boundary_penalty))
+      : CFQM::compute_cross_field(d.mesh, field->cross, np);
+    if(o.boundary_penalty > 0) report["parameters"]["boundary_penalty"] = o.boundary_penalty;
+    timings["cross_field"] = field_clock.seconds();
+    report["cross_field"] = {{"newton_iterations", r.newton_iterations},
+                             {"energy", r.energy},
+                             {"residual", r.residual},
+                             {"converged", r.converged}};
+    progress("cross field (" + std::to_string(r.newton_iterations) + " Newton steps)", field_clock.seconds());
+    if(!r.converged)
+      std::cerr << "cfqm: warning: the Newton iterations stopped at residual " << r.residual
+                << " before reaching the tolerance " << o.newton_tolerance << "\n";
+
+    Stopwatch sing_clock;
+    field->singularities = CFQM::detect_singularities(d.mesh, field->cross, QMP::feature_angle(o.feature_angle));
+    timings["singularities"] = sing_clock.seconds();
+    json sings = json::array();
+    for(const auto& s : field->singularities) {
+      const Point_3 p = d.frame ? d.frame->from_plane(s.position) : s.position;
+      sings.push_back({{"position", point_json(p)}, {"index", s.index()}, {"on_boundary", s.on_boundary}});
+    }
+    report["singularities"] = sings;
+    const CFQM::Poincare_hopf_check ph = CFQM::check_poincare_hopf(
+      field->singularities, analysis.euler_characteristic, analysis.corner_index_quarters());
+    report["poincare_hopf"] = {{"sum_of_indices", ph.sum_of_indices}, {"expected", ph.expected}, {"holds", ph.holds}};
+    progress("singularities (" + std::to_string(field->singularities.size()) + ")", sing_clock.seconds());
+    if(!ph.holds) // never hidden, even with --quiet
+      std::cerr << "cfqm: WARNING: Poincare-Hopf does not hold on " << o.input << ": the indices sum to "
+                << ph.sum_of_indices << ", expected " << ph.expected << "\n";
+  }
+
+  Stopwatch write_clock;
+  write_outputs(o, d, analysis, field ? &*field : nullptr, written);
+  timings["write"] = write_clock.seconds();
+  progress("write " + o.output, write_clock.seconds());
+
+  timings["total"] = total.seconds();
+  report["timings_seconds"] = timings;
+  struct rusage usage;
+  getrusage(RUSAGE_SELF, &usage);
+  report["peak_memory_bytes"] = static_cast<long long>(usage.ru_maxrss) * 1024;
+  return 0;
+}
+
+void write_report(const std::string& file, const json& report)
+{
+  CFQM::IO::write_file_atomically(file, [&](std::ostream& os) { os << report.dump(2) << "\n"; });
+}
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+  Options o;
+  json report = json::object();
+  Written_outputs written;
+  try {
+    if(!parse_command_line(argc, argv, o)) return 0;
+    run(o, report, written);
+    if(!o.report.empty()) write_report(o.report, report);
+    return 0;
+  } catch(const std::exception& e) {
+    written.remove_all();
+    std::cerr << "cfqm: error: " << e.what() << std::endl;
+    if(!o.report.empty()) {
+      try {
+        write_report(o.report, json{{"error", {{"message", e.what()}}}});
+      } catch(const std::exception&) {
+      }
+    }
+    return 1;
+  }
+}

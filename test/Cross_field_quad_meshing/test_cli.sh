@@ -1,0 +1,170 @@
+#!/usr/bin/env bash
+# End-to-end checks of the cfqm program: the commands that exist, the report, the exit status and
+# messages on bad input, that a failed run leaves no output behind, and determinism.
+#   usage: test_cli.sh PATH/TO/cfqm TEST_DATA_DIR [SHARED_DIR]
+set -u
+cfqm=$1
+data=$2
+shared=${3:-}
+examples=$(cd "$data/../../../examples/Cross_field_quad_meshing/data" && pwd)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+passed=0
+failed=0
+
+ok()   { passed=$((passed + 1)); echo "ok   - $1"; }
+fail() { failed=$((failed + 1)); echo "FAIL - $1"; }
+
+# json_get FILE PYTHON_EXPRESSION_ON_r  -> prints the value
+json_get() { python3 -c "import json,sys; r=json.load(open(sys.argv[1])); print($2)" "$1"; }
+
+# expect_success NAME ARGS... : exit status 0
+expect_success() {
+  local name=$1; shift
+  if "$cfqm" "$@" >"$work/out.txt" 2>"$work/err.txt"; then ok "$name"; else fail "$name (exit $?): $(head -3 "$work/err.txt")"; fi
+}
+
+# expect_error NAME PATTERN OUTPUT ARGS... : non-zero exit, stderr matches PATTERN (grep -E), one line,
+# and OUTPUT (plus any temporary file next to it) does not exist afterwards
+expect_error() {
+  local name=$1 pattern=$2 output=$3; shift 3
+  rm -f "$output"
+  "$cfqm" "$@" >"$work/out.txt" 2>"$work/err.txt"
+  local status=$?
+  local leftovers
+  leftovers=$(ls "$(dirname "$output")" | grep -F "$(basename "$output")" || true)
+  if [ $status -eq 0 ]; then fail "$name: exit status 0"; return; fi
+  if ! grep -Eq "$pattern" "$work/err.txt"; then fail "$name: message '$(cat "$work/err.txt")' lacks /$pattern/"; return; fi
+  if [ "$(grep -c 'error' "$work/err.txt")" -ne 1 ]; then fail "$name: not exactly one error line: $(cat "$work/err.txt")"; return; fi
+  if [ -n "$leftovers" ]; then fail "$name: left $leftovers behind"; return; fi
+  ok "$name"
+}
+
+mkdir -p "$work/bad"
+# --- help and usage errors ----------------------------------------------------------------------
+if "$cfqm" --help | grep -q "triangulate"; then ok "--help lists the commands"; else fail "--help"; fi
+if "$cfqm" mesh --help >/dev/null; then ok "cfqm mesh --help exits 0"; else fail "cfqm mesh --help"; fi
+expect_error "unknown command" "unknown command 'frobnicate'" "$work/x.msh" frobnicate "$examples/disk.poly" -o "$work/x.msh"
+expect_error "no output" "no OUTPUT" "$work/x.msh" triangulate "$examples/disk.poly"
+expect_error "missing input file" "nonexistent\.poly" "$work/x.msh" triangulate "$work/nonexistent.poly" -o "$work/x.msh"
+expect_error "unknown input extension" "\.xyz" "$work/x.msh" triangulate "$work/input.xyz" -o "$work/x.msh"
+expect_error "unknown output extension" "\.png" "$work/x.png" triangulate "$examples/disk.poly" -o "$work/x.png"
+expect_error "size zero" "size" "$work/x.msh" triangulate "$examples/disk.poly" -o "$work/x.msh" --size 0
+expect_error "negative size" "size" "$work/x.msh" triangulate "$examples/disk.poly" -o "$work/x.msh" --size -1
+expect_error "NaN size" "size" "$work/x.msh" triangulate "$examples/disk.poly" -o "$work/x.msh" --size nan
+expect_error "size larger than the domain" "larger" "$work/x.msh" triangulate "$examples/disk.poly" -o "$work/x.msh" --size 100
+expect_error "bad --boundary" "boundary" "$work/x.msh" field "$examples/disk.poly" -o "$work/x.msh" --boundary sideways
+expect_error "blocks not available yet" "not available yet" "$work/x.msh" blocks "$examples/disk.poly" -o "$work/x.msh"
+expect_error "mesh not available yet" "not available yet" "$work/x.msh" mesh "$examples/disk.poly" -o "$work/x.msh"
+
+# --- bad input files ----------------------------------------------------------------------------
+printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n' >"$work/bad/truncated.off"
+printf 'OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n' >"$work/bad/nan.off"
+printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n' >"$work/bad/range.off"
+: >"$work/bad/empty.off"
+# two triangles far apart: two components
+printf 'OFF\n6 2 0\n0 0 0\n1 0 0\n0 1 0\n5 5 0\n6 5 0\n5 6 0\n3 0 1 2\n3 3 4 5\n' >"$work/bad/two.off"
+# three triangles on one edge: non-manifold
+printf 'OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n' >"$work/bad/nonmanifold.off"
+printf '# crossing segments\n4 2 0 0\n1 0 0\n2 1 1\n3 1 0\n4 0 1\n4 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n0\n' >"$work/bad/bowtie.poly"
+printf '# truncated\n4 2 0 0\n1 0 0\n2 1 0\n' >"$work/bad/truncated.poly"
+for f in truncated.off nan.off range.off empty.off two.off nonmanifold.off bowtie.poly truncated.poly; do
+  expect_error "bad input $f" "$f" "$work/x.msh" field "$work/bad/$f" -o "$work/x.msh"
+done
+expect_error "non-planar mesh to triangulate" "not planar" "$work/x.msh" triangulate "$data/bench/surfaces/sphere/small.off" -o "$work/x.msh"
+
+# --- report on error -----------------------------------------------------------------------------
+"$cfqm" field "$work/bad/nan.off" -o "$work/x.msh" --report "$work/err.json" 2>/dev/null
+if [ -f "$work/err.json" ] && json_get "$work/err.json" "r['error']['message']" | grep -q "nan.off"; then
+  ok "error report names the file"; else fail "error report"; fi
+
+# --- triangulate ----------------------------------------------------------------------------------
+expect_success "triangulate plate4holes" triangulate "$examples/plate4holes.poly" -o "$work/plate.msh" --report "$work/plate.json" --svg "$work/plate.svg" --quiet
+if [ "$(json_get "$work/plate.json" "r['input']['euler_characteristic']")" = "-3" ] &&
+   [ "$(json_get "$work/plate.json" "r['input']['boundary_loops']")" = "5" ] &&
+   [ "$(json_get "$work/plate.json" "len(r['input']['corners'])")" = "4" ]; then
+  ok "plate4holes report: chi -3, 5 loops, 4 corners"; else fail "plate4holes report: $(cat "$work/plate.json" | head -c 600)"; fi
+if [ -s "$work/plate.svg" ] && head -c 400 "$work/plate.svg" | grep -q "<svg"; then ok "svg written"; else fail "svg"; fi
+if [ ! -s "$work/err.txt" ]; then ok "--quiet prints nothing"; else fail "--quiet printed: $(cat "$work/err.txt")"; fi
+expect_success "triangulate lshape to vtk" triangulate "$examples/lshape.poly" -o "$work/lshape.vtk" --report "$work/lshape.json" --size 0.1
+if [ "$(json_get "$work/lshape.json" "sorted(round(c['angle_degrees']) for c in r['input']['corners'])")" = "[90, 90, 90, 90, 90, 270]" ]; then
+  ok "lshape corners: five of 90, one of 270"; else fail "lshape corners: $(json_get "$work/lshape.json" "r['input']['corners']")"; fi
+if grep -q "DATASET UNSTRUCTURED_GRID" "$work/lshape.vtk"; then ok "vtk output"; else fail "vtk output"; fi
+
+# --- field: disk (4 x +1/4), plate with 4 holes (16 x -1/4), sphere (8 x +1/4) --------------------
+expect_success "field disk" field "$examples/disk.poly" -o "$work/disk.vtk" --report "$work/disk.json" --svg "$work/disk.svg" --size 0.05
+if [ "$(json_get "$work/disk.json" "sorted(s['index'] for s in r['singularities'])")" = "[0.25, 0.25, 0.25, 0.25]" ] &&
+   [ "$(json_get "$work/disk.json" "r['poincare_hopf']['holds']")" = "True" ]; then
+  ok "disk: four singularities of +1/4, Poincare-Hopf holds"; else fail "disk singularities: $(json_get "$work/disk.json" "r.get('singularities')")"; fi
+for key in cross_field singularities poincare_hopf timings_seconds peak_memory_bytes parameters input; do
+  if json_get "$work/disk.json" "r['$key']" >/dev/null 2>&1; then ok "report has $key"; else fail "report lacks $key"; fi
+done
+expect_success "field plate4holes" field "$examples/plate4holes.poly" -o "$work/plate4.msh" --report "$work/plate4.json" --quiet
+if [ "$(json_get "$work/plate4.json" "sum(1 for s in r['singularities'] if s['index'] == -0.25)")" = "16" ] &&
+   [ "$(json_get "$work/plate4.json" "r['poincare_hopf']['expected']")" = "-4.0" ]; then
+  ok "plate4holes: sixteen of -1/4"; else fail "plate4holes: $(json_get "$work/plate4.json" "[s['index'] for s in r['singularities']]")"; fi
+expect_success "field sphere (surface)" field "$data/bench/surfaces/sphere/small.off" -o "$work/sphere.vtk" --report "$work/sphere.json" --quiet
+if [ "$(json_get "$work/sphere.json" "r['input']['kind']")" = "surface" ] &&
+   [ "$(json_get "$work/sphere.json" "sorted(s['index'] for s in r['singularities'])")" = "[0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25]" ]; then
+  ok "sphere: surface with eight of +1/4"; else fail "sphere: $(json_get "$work/sphere.json" "r.get('singularities')")"; fi
+
+# --- a planar mesh in an oblique plane is processed as planar and written back in its plane ---------
+python3 - "$data/bench/planar/disk/small.msh" "$work/oblique.off" <<'EOF'
+import math, sys
+# read the Gmsh 4.1 disk (nodes and triangles), rotate it about the x axis by 40 degrees, shift it
+lines = open(sys.argv[1]).read().split("\n")
+i = lines.index("$Nodes"); nb, nn = map(int, lines[i + 1].split()[:2]); i += 2
+nodes = {}
+for _ in range(nb):
+    dim, tag, param, n = map(int, lines[i].split()); i += 1
+    tags = [int(lines[i + k]) for k in range(n)]; i += n
+    for k in range(n):
+        nodes[tags[k]] = tuple(map(float, lines[i + k].split())); 
+    i += n
+i = lines.index("$Elements"); nb = int(lines[i + 1].split()[0]); i += 2
+tris = []
+for _ in range(nb):
+    dim, tag, typ, n = map(int, lines[i].split()); i += 1
+    for k in range(n):
+        if typ == 2: tris.append(list(map(int, lines[i + k].split()))[1:])
+    i += n
+ids = sorted(nodes); index = {t: j for j, t in enumerate(ids)}
+c, s = math.cos(0.7), math.sin(0.7)
+with open(sys.argv[2], "w") as f:
+    f.write("OFF\n%d %d 0\n" % (len(ids), len(tris)))
+    for t in ids:
+        x, y, z = nodes[t]
+        f.write("%.17g %.17g %.17g\n" % (x + 3, c * y - s * z + 1, s * y + c * z - 2))
+    for a, b, d in tris:
+        f.write("3 %d %d %d\n" % (index[a], index[b], index[d]))
+EOF
+expect_success "field on an oblique planar mesh" field "$work/oblique.off" -o "$work/oblique_out.off" --report "$work/oblique.json" --quiet
+if [ "$(json_get "$work/oblique.json" "r['input']['kind']")" = "planar" ] &&
+   [ "$(json_get "$work/oblique.json" "len(r['singularities'])")" = "4" ] &&
+   python3 - "$work/oblique.off" "$work/oblique_out.off" <<'EOF'
+import sys
+def pts(f):
+    t = open(f).read().split(); nv = int(t[1]); return [tuple(map(float, t[4 + 3 * k: 7 + 3 * k])) for k in range(nv)]
+a, b = pts(sys.argv[1]), pts(sys.argv[2])
+assert len(a) == len(b)
+assert max(max(abs(p - q) for p, q in zip(u, v)) for u, v in zip(a, b)) < 1e-9
+EOF
+then ok "oblique plane: planar, 4 singularities, written back in its plane"; else fail "oblique plane: $(head -c 300 "$work/oblique.json")"; fi
+
+# --- determinism -------------------------------------------------------------------------------------
+"$cfqm" field "$examples/plate4holes.poly" -o "$work/plate4_again.msh" --quiet
+if cmp -s "$work/plate4.msh" "$work/plate4_again.msh"; then ok "same input, same output bit for bit"; else fail "output differs between two runs"; fi
+
+# --- independent checker (team data folder only) ------------------------------------------------------
+if [ -n "$shared" ] && [ -f "$shared/tools/quadcheck.py" ]; then
+  python3 "$shared/tools/quadcheck.py" "$work/plate.msh" --json "$work/qc.json" >/dev/null 2>&1
+  if [ -f "$work/qc.json" ] &&
+     [ "$(json_get "$work/qc.json" "(r['topology']['euler_characteristic'], r['topology']['boundary_loops'], r['topology']['components'], r['topology']['orientation_consistent'], r['topology']['nonmanifold_edges'], r['validity']['inverted_faces'], r['counts']['degenerate_faces'], r['counts']['unused_vertices'])")" = "(-3, 5, 1, True, 0, 0, 0, 0)" ]; then
+    ok "quadcheck.py: triangulation of plate4holes is valid (chi -3, 5 loops, consistent, no inverted face)"
+  else fail "quadcheck.py on plate4holes: $(head -c 400 "$work/qc.json")"; fi
+else
+  echo "skip - quadcheck.py (no team data folder)"
+fi
+
+echo "$passed passed, $failed failed"
+[ $failed -eq 0 ]
