@@ -28,6 +28,7 @@
   X(max_newton_iterations_t, max_newton_iterations, max_newton_iterations)   \
   X(newton_tolerance_t,      newton_tolerance,      newton_tolerance)        \
   X(feature_angle_t,         feature_angle,         feature_angle)           \
+  X(sharp_edge_angle_t,      sharp_edge_angle,      sharp_edge_angle)        \
   X(target_edge_length_t,    target_edge_length,    target_edge_length)      \
   X(minimum_angle_t,         minimum_angle,         minimum_angle)           \
   X(cross_field_map_t,       cross_field_map,       cross_field_map)         \
