@@ -29,7 +29,7 @@ namespace IO {
 
 /*!
  * \ingroup PkgCrossFieldQuadMeshingIO
- * \brief data written next to a polygon mesh by `write_mesh()`, `write_msh()` and `write_VTK()`.
+ * \brief data written next to a polygon mesh by `write_mesh()`, `write_msh()` and `write_vtk()`.
  *
  * Per-face arrays are in `faces(mesh)` order, per-vertex arrays in `vertices(mesh)` order. Every member
  * may be empty. A `NaN` in a scalar array means "no value": `.msh` output leaves such entries out of the
@@ -54,6 +54,7 @@ struct Mesh_attachments
   std::vector<Vector_array> face_vectors;    ///< per-face vectors (e.g. a representative cross-field direction)
   std::vector<Scalar_array> vertex_scalars;  ///< per-vertex scalars
   std::vector<int> face_entity;              ///< per-face integer tag (e.g. block id), empty or one per face
+  std::string face_entity_name = "block";    ///< name of `face_entity` in VTK output (`.msh` uses entities)
 
   std::vector<std::vector<std::array<double, 3> > > polylines;  ///< open polylines (e.g. separatrices), VTK only
   std::string polyline_value_name = "polyline_value";           ///< name of `polyline_values` in the output
