@@ -352,48 +352,75 @@ inline Topology_check check_topology(std::size_t nv, const std::vector<std::arra
                                      const std::vector<std::size_t>& origin, const Labels& labels)
 {
   Topology_check result;
-  // edge -> triangles using it, with the direction of use
-  std::map<std::pair<std::size_t, std::size_t>, std::vector<std::pair<std::size_t, bool> > > edges;
-  for(std::size_t t = 0; t < tris.size(); ++t)
+  const std::size_t nt = tris.size();
+
+  // every triangle side as (smaller end, larger end, triangle, forward?), sorted so that the uses of
+  // one edge are adjacent
+  struct Side { std::size_t a, b, t; bool forward; };
+  std::vector<Side> sides;
+  sides.reserve(3 * nt);
+  for(std::size_t t = 0; t < nt; ++t)
     for(int k = 0; k < 3; ++k)
     {
       const std::size_t a = tris[t][k], b = tris[t][(k + 1) % 3];
-      edges[std::make_pair(std::min(a, b), std::max(a, b))].push_back(std::make_pair(t, a < b));
+      sides.push_back(Side{std::min(a, b), std::max(a, b), t, a < b});
     }
-  for(const auto& e : edges)
-    if(e.second.size() > 2)
+  std::sort(sides.begin(), sides.end(), [](const Side& x, const Side& y) {
+    return x.a != y.a ? x.a < y.a : (x.b != y.b ? x.b < y.b : x.t < y.t);
+  });
+  Union_find components(nt);
+  for(std::size_t i = 0; i < sides.size();)
+  {
+    std::size_t j = i + 1;
+    while(j < sides.size() && sides[j].a == sides[i].a && sides[j].b == sides[i].b) ++j;
+    if(j - i > 2)
     {
-      result.error = "non-manifold edge between " + labels.vertex(e.first.first) + " and " + labels.vertex(e.first.second)
-                     + ": shared by " + std::to_string(e.second.size()) + " faces";
+      result.error = "non-manifold edge between " + labels.vertex(sides[i].a) + " and " + labels.vertex(sides[i].b)
+                     + ": shared by " + std::to_string(j - i) + " faces";
       return result;
     }
-  // two triangles that share an edge must use it in opposite directions
-  for(const auto& e : edges)
-    if(e.second.size() == 2 && e.second[0].second == e.second[1].second)
-      result.consistent_orientation = false;
+    if(j - i == 2)
+    {
+      // two triangles that share an edge must use it in opposite directions
+      if(sides[i].forward == sides[i + 1].forward) result.consistent_orientation = false;
+      components.unite(sides[i].t, sides[i + 1].t);
+    }
+    i = j;
+  }
 
-  // non-manifold vertices: the triangles around a vertex must form a single fan
-  std::vector<std::vector<std::size_t> > around(nv);
-  for(std::size_t t = 0; t < tris.size(); ++t)
-    for(int k = 0; k < 3; ++k) around[tris[t][k]].push_back(t);
+  // triangles around each vertex (compressed adjacency)
+  std::vector<std::size_t> first(nv + 1, 0), around(3 * nt);
+  for(const auto& t : tris) for(std::size_t v : t) ++first[v + 1];
+  for(std::size_t v = 0; v < nv; ++v) first[v + 1] += first[v];
+  {
+    std::vector<std::size_t> fill(first.begin(), first.end() - 1);
+    for(std::size_t t = 0; t < nt; ++t) for(std::size_t v : tris[t]) around[fill[v]++] = t;
+  }
+  // non-manifold vertices: the triangles around a vertex must form a single fan, i.e. be connected
+  // through the edges at the vertex
+  std::vector<std::size_t> local_parent;
+  std::vector<std::pair<std::size_t, std::size_t> > other_end;  // (vertex at the other end, local triangle)
   for(std::size_t v = 0; v < nv; ++v)
   {
-    const std::vector<std::size_t>& fan = around[v];
-    if(fan.size() < 2) continue;
-    Union_find uf(fan.size());
-    std::map<std::size_t, std::size_t> first_use;  // other end of an edge at v -> local triangle
-    for(std::size_t i = 0; i < fan.size(); ++i)
-      for(int k = 0; k < 3; ++k)
-      {
-        const std::size_t w = tris[fan[i]][k];
-        if(w == v) continue;
-        const auto it = first_use.find(w);
-        if(it == first_use.end()) first_use.emplace(w, i);
-        else uf.unite(it->second, i);
-      }
+    const std::size_t n = first[v + 1] - first[v];
+    if(n < 2) continue;
+    local_parent.resize(n);
+    std::iota(local_parent.begin(), local_parent.end(), std::size_t(0));
+    auto find = [&](std::size_t x) {
+      while(local_parent[x] != x) x = local_parent[x] = local_parent[local_parent[x]];
+      return x;
+    };
+    other_end.clear();
+    for(std::size_t i = 0; i < n; ++i)
+      for(std::size_t w : tris[around[first[v] + i]])
+        if(w != v) other_end.push_back(std::make_pair(w, i));
+    std::sort(other_end.begin(), other_end.end());
+    for(std::size_t i = 1; i < other_end.size(); ++i)
+      if(other_end[i].first == other_end[i - 1].first)
+        local_parent[find(other_end[i].second)] = find(other_end[i - 1].second);
     std::size_t fans = 0;
-    for(std::size_t i = 0; i < fan.size(); ++i)
-      if(uf.find(i) == i) ++fans;
+    for(std::size_t i = 0; i < n; ++i)
+      if(find(i) == i) ++fans;
     if(fans > 1)
     {
       result.error = "non-manifold " + labels.vertex(v) + ": " + std::to_string(fans)
@@ -402,22 +429,26 @@ inline Topology_check check_topology(std::size_t nv, const std::vector<std::arra
     }
   }
 
-  // connected components (through shared vertices, which is through edges once vertices are manifold)
-  Union_find uf(tris.size());
-  for(std::size_t v = 0; v < nv; ++v)
-    for(std::size_t i = 1; i < around[v].size(); ++i) uf.unite(around[v][0], around[v][i]);
-  std::map<std::size_t, std::size_t> size_of;
-  for(std::size_t t = 0; t < tris.size(); ++t) ++size_of[uf.find(t)];
-  if(size_of.size() > 1)
+  // connected components (through edges; with manifold vertices that is the same as through vertices)
+  std::vector<std::size_t> root(nt);
+  std::size_t ncomponents = 0;
+  for(std::size_t t = 0; t < nt; ++t)
+  {
+    root[t] = components.find(t);
+    if(root[t] == t) ++ncomponents;
+  }
+  if(ncomponents > 1)
   {
     // sizes in input faces (a triangulated polygon counts once)
-    std::map<std::size_t, std::vector<std::size_t> > faces_of;
-    for(std::size_t t = 0; t < tris.size(); ++t) faces_of[uf.find(t)].push_back(origin[t]);
+    std::vector<std::pair<std::size_t, std::size_t> > face_of_component;  // (root, input face)
+    for(std::size_t t = 0; t < nt; ++t) face_of_component.push_back(std::make_pair(root[t], origin[t]));
+    std::sort(face_of_component.begin(), face_of_component.end());
+    face_of_component.erase(std::unique(face_of_component.begin(), face_of_component.end()), face_of_component.end());
     std::vector<std::size_t> sizes;
-    for(auto& c : faces_of)
+    for(std::size_t i = 0; i < face_of_component.size(); ++i)
     {
-      std::sort(c.second.begin(), c.second.end());
-      sizes.push_back(static_cast<std::size_t>(std::unique(c.second.begin(), c.second.end()) - c.second.begin()));
+      if(i == 0 || face_of_component[i].first != face_of_component[i - 1].first) sizes.push_back(0);
+      ++sizes.back();
     }
     std::sort(sizes.rbegin(), sizes.rend());
     std::string list;
@@ -479,14 +510,18 @@ void build_mesh_from_soup(const std::string& file, const Labels& labels, const s
   std::vector<std::size_t> representative(nv);
   std::size_t merged = 0;
   {
-    std::map<P3, std::size_t> first;
     std::vector<bool> used(nv, false);
     for(const auto& face : in_faces) for(std::size_t v : face) used[v] = true;
-    for(std::size_t v = 0; v < nv; ++v)
+    std::vector<std::size_t> order(nv);
+    std::iota(order.begin(), order.end(), std::size_t(0));
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return pts[a] != pts[b] ? pts[a] < pts[b] : a < b;
+    });
+    for(std::size_t i = 0; i < nv; ++i)
     {
-      const auto it = first.emplace(pts[v], v).first;
-      representative[v] = it->second;
-      if(it->second != v && used[v]) ++merged;
+      const std::size_t v = order[i];
+      representative[v] = (i > 0 && pts[order[i - 1]] == pts[v]) ? representative[order[i - 1]] : v;
+      if(representative[v] != v && used[v]) ++merged;
     }
   }
 
@@ -586,14 +621,19 @@ void build_mesh_from_soup(const std::string& file, const Labels& labels, const s
     if(!Polygon_mesh_processing::orient_polygon_soup(points, polys) || points.size() != n_before)
       fail(file, "the surface is not orientable (e.g. a Moebius strip)");
     std::size_t flipped = 0;
+    std::vector<std::array<std::size_t, 3> > oriented;
     for(std::size_t t = 0; t < polys.size(); ++t)
+    {
       if(polys[t] != before[t]) ++flipped;
+      oriented.push_back({{polys[t][0], polys[t][1], polys[t][2]}});
+    }
+    if(!check_topology(points.size(), oriented, origin, labels).consistent_orientation)
+      fail(file, "the face orientation is inconsistent and could not be fixed");
     warnings.push_back(file + ": the face orientation was inconsistent; reversed " + std::to_string(flipped)
                        + " of " + std::to_string(polys.size()) + " triangles");
   }
 
-  if(!Polygon_mesh_processing::is_polygon_soup_a_polygon_mesh(polys))
-    fail(file, "the faces do not form a valid surface mesh");
+  // (the checks above are those of PMP::is_polygon_soup_a_polygon_mesh(), done once with messages)
   CGAL::clear(out);
   Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, polys, out);
 }
