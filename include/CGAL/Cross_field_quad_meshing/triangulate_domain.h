@@ -186,6 +186,22 @@ typename K::Point_2 point_strictly_inside(const CGAL::Polygon_2<K>& polygon)
   return best;
 }
 
+// CGAL's Polygon_2::is_simple(); g++ 12 at -O2/-O3 reports a spurious -Wmaybe-uninitialized inside
+// CGAL's sweep (Polygon_2_algorithms_impl.h), silenced here at the call.
+template <class K, class Container>
+bool is_simple_polygon(const CGAL::Polygon_2<K, Container>& polygon)
+{
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+  const bool simple = polygon.is_simple();
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+  return simple;
+}
+
 template <class Point_2>
 bool is_finite_point(const Point_2& p)
 {
@@ -542,7 +558,7 @@ void triangulate_planar_domain(const CGAL::Polygon_with_holes_2<K, Container>& p
     for(auto v = p.vertices_begin(); v != p.vertices_end(); ++v)
       if(!internal::is_finite_point(*v))
         fail(loop_name(l) + " has a NaN or infinite coordinate");
-    if(!p.is_simple())
+    if(!internal::is_simple_polygon(p))
       fail(loop_name(l) + " is not a simple polygon (it repeats a vertex or intersects itself)");
     const std::size_t first = domain.points.size();
     domain.points.insert(domain.points.end(), p.vertices_begin(), p.vertices_end());
@@ -631,7 +647,7 @@ void triangulate_planar_domain(const std::vector<std::vector<Point_2> >& polylin
     for(const Point_2& p : loop)
       if(!internal::is_finite_point(p))
         fail(name + " has a NaN or infinite coordinate");
-    if(!CGAL::Polygon_2<K>(loop.begin(), loop.end()).is_simple())
+    if(!internal::is_simple_polygon(CGAL::Polygon_2<K>(loop.begin(), loop.end())))
       fail(name + " is not a simple closed polyline (it repeats a point or intersects itself)");
     const std::size_t first = domain.points.size();
     domain.points.insert(domain.points.end(), loop.begin(), loop.end());

@@ -90,7 +90,7 @@ public:
     }
   }
 
-  /// draws corners as markers coloured by ideal valence and labelled with their angle.
+  /// draws corners as square markers coloured by ideal valence and labelled with their angle.
   /// `CornerRange` holds objects with `position` (with `x()`, `y()`), `angle_degrees` and `ideal_valence`,
   /// such as `Domain_corner`.
   template <class CornerRange>
@@ -102,7 +102,7 @@ public:
       const std::string name = n >= 4 ? std::string("corner, valence 4+")
                                       : "corner, valence " + std::to_string(n) + " (" + std::to_string(90 * n) + "\xC2\xB0)";
       static const char* colours[] = {"#4daf4a", "#4daf4a", "#ff7f00", "#984ea3", "#a65628"};
-      const std::size_t l = layer(name, colours[std::max(0, std::min(n, 4))], Kind::DOTS, 6.0, RANK_POINTS);
+      const std::size_t l = layer(name, colours[std::max(0, std::min(n, 4))], Kind::SQUARES, 5.0, RANK_POINTS);
       char label[32];
       std::snprintf(label, sizeof(label), "%.0f\xC2\xB0", c.angle_degrees);
       add_dot(l, to_double(c.position.x()), to_double(c.position.y()), label);
@@ -123,14 +123,16 @@ public:
     add_path(l, {x + s, y - c, x - s, y + c}, false);
   }
 
-  /// draws a singularity of index `index_quarters / 4`: red for +1/4, blue for -1/4, purple otherwise
+  /// draws a singularity of index `index_quarters / 4` as a dot: red for +1/4, blue for -1/4, magenta (labelled
+  /// with the index) otherwise
   void add_singularity(double x, double y, int index_quarters)
   {
     std::size_t l;
     if(index_quarters == 1)       l = layer("singularity +1/4", "#e41a1c", Kind::DOTS, 5.0, RANK_POINTS);
     else if(index_quarters == -1) l = layer("singularity -1/4", "#377eb8", Kind::DOTS, 5.0, RANK_POINTS);
-    else                          l = layer("singularity, other index", "#984ea3", Kind::DOTS, 5.0, RANK_POINTS);
-    add_dot(l, x, y, (index_quarters == 1 || index_quarters == -1) ? std::string() : std::to_string(index_quarters) + "/4");
+    else                          l = layer("singularity, other index", "#e7298a", Kind::DOTS, 5.0, RANK_POINTS);
+    add_dot(l, x, y, (index_quarters == 1 || index_quarters == -1) ? std::string()
+                     : (index_quarters > 0 ? "+" : "") + std::to_string(index_quarters) + "/4");
   }
 
   /// draws an open polyline (e.g. a separatrix); `PointRange` holds points with `x()` and `y()`
@@ -205,7 +207,7 @@ public:
     {
       const Layer& L = layers_[l];
       os << "<g id=\"layer-" << l << "\" class=\"" << xml(L.name) << "\"";
-      if(L.kind == Kind::DOTS)
+      if(L.kind == Kind::DOTS || L.kind == Kind::SQUARES)
         os << " fill=\"" << L.colour << "\" stroke=\"#000000\" stroke-width=\"0.5\">\n";
       else if(L.kind == Kind::FILLS)
         os << " stroke=\"#606060\" stroke-width=\"" << num(L.width) << "\" fill-opacity=\"0.75\">\n";
@@ -217,9 +219,13 @@ public:
       for(const Shape& s : shapes_)
       {
         if(s.layer != l) continue;
-        if(L.kind == Kind::DOTS)
+        if(L.kind == Kind::DOTS || L.kind == Kind::SQUARES)
         {
-          os << "<circle cx=\"" << num(X(s.xy[0])) << "\" cy=\"" << num(Y(s.xy[1])) << "\" r=\"" << num(L.width) << "\"/>\n";
+          if(L.kind == Kind::DOTS)
+            os << "<circle cx=\"" << num(X(s.xy[0])) << "\" cy=\"" << num(Y(s.xy[1])) << "\" r=\"" << num(L.width) << "\"/>\n";
+          else
+            os << "<rect x=\"" << num(X(s.xy[0]) - L.width) << "\" y=\"" << num(Y(s.xy[1]) - L.width) << "\" width=\""
+               << num(2 * L.width) << "\" height=\"" << num(2 * L.width) << "\"/>\n";
           if(!s.text.empty())
             os << "<text x=\"" << num(X(s.xy[0]) + L.width + 2) << "\" y=\"" << num(Y(s.xy[1]) - L.width - 2)
                << "\" font-family=\"sans-serif\" font-size=\"11\" fill=\"#000000\" stroke=\"none\">" << xml(s.text) << "</text>\n";
@@ -255,6 +261,9 @@ public:
       if(L.kind == Kind::DOTS)
         os << "<circle cx=\"" << num(x + 10) << "\" cy=\"" << num(y - 4) << "\" r=\"5\" fill=\"" << L.colour
            << "\" stroke=\"#000000\" stroke-width=\"0.5\"/>\n";
+      else if(L.kind == Kind::SQUARES)
+        os << "<rect x=\"" << num(x + 5) << "\" y=\"" << num(y - 9) << "\" width=\"10\" height=\"10\" fill=\"" << L.colour
+           << "\" stroke=\"#000000\" stroke-width=\"0.5\"/>\n";
       else if(L.kind == Kind::FILLS)
         os << "<rect x=\"" << num(x + 2) << "\" y=\"" << num(y - 11) << "\" width=\"16\" height=\"12\" fill=\"" << L.colour
            << "\" stroke=\"#606060\" stroke-width=\"0.5\"/>\n";
@@ -287,7 +296,7 @@ public:
   }
 
 private:
-  enum class Kind { LINES, CROSSES, DOTS, FILLS };
+  enum class Kind { LINES, CROSSES, DOTS, SQUARES, FILLS };
   enum Rank { RANK_FILLS = 0, RANK_EDGES = 1, RANK_CROSSES = 2, RANK_POLYLINES = 3, RANK_BOUNDARY = 4, RANK_POINTS = 5 };
   static constexpr double drawing_size = 1000.;   // pixels for the longer side of the drawing
   static constexpr double margin = 20.;
