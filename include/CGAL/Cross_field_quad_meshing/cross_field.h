@@ -1,0 +1,406 @@
+// Copyright (c) 2026  Cross_field_quad_meshing authors.
+// All rights reserved.
+//
+// This file is part of the Cross_field_quad_meshing package, an extension of CGAL (www.cgal.org).
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// Author(s)     : Cross_field_quad_meshing team
+
+#ifndef CGAL_CROSS_FIELD_QUAD_MESHING_CROSS_FIELD_H
+#define CGAL_CROSS_FIELD_QUAD_MESHING_CROSS_FIELD_H
+
+#include <CGAL/Cross_field_quad_meshing/parameters.h>
+#include <CGAL/Cross_field_quad_meshing/errors.h>
+#include <CGAL/Cross_field_quad_meshing/internal/edge_frames.h>
+#include <CGAL/Cross_field_quad_meshing/internal/ginzburg_landau.h>
+
+#include <CGAL/boost/graph/helpers.h>
+#include <CGAL/boost/graph/iterator.h>
+#include <CGAL/boost/graph/named_params_helper.h>
+#include <CGAL/boost/graph/properties.h>
+#include <CGAL/Kernel_traits.h>
+#include <CGAL/property_map.h>
+
+#include <array>
+#include <cmath>
+#include <complex>
+#include <cstddef>
+#include <iostream>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace CGAL {
+namespace Cross_field_quad_meshing {
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingCrossField
+ * \brief reports on the Ginzburg–Landau solve of `compute_cross_field()`.
+ */
+struct Cross_field_result
+{
+  bool converged = false;           ///< the relative gradient norm reached `newton_tolerance`
+  int newton_iterations = 0;        ///< number of accepted Newton steps
+  double energy = 0.;               ///< final Ginzburg–Landau energy
+  double residual = 0.;             ///< final gradient norm relative to the gradient of the start field
+  double coherence_length = 0.;     ///< the \f$ \varepsilon \f$ that was used
+  std::vector<double> energy_history; ///< energy of the start field, then after each Newton step (non-increasing)
+};
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingCrossField
+ * \brief an orthonormal frame of a face: `x_axis` along `halfedge(f)`, `normal` the unit normal,
+ * `y_axis` = `normal` \f$ \times \f$ `x_axis`.
+ */
+template <class Vector_3>
+struct Face_frame
+{
+  Vector_3 x_axis, y_axis, normal;
+};
+
+namespace internal {
+
+template <class TM, class NP>
+struct Cfqm_geometry
+{
+  typedef typename GetVertexPointMap<TM, NP>::const_type VPM;
+  typedef typename boost::property_traits<VPM>::value_type Point_3;
+  typedef typename Kernel_traits<Point_3>::Kernel K;
+  typedef typename K::Vector_3 Vector_3;
+};
+
+template <class TM, class NP>
+typename Cfqm_geometry<TM, NP>::VPM cfqm_vertex_point_map(const TM& tm, const NP& np)
+{
+  return parameters::choose_parameter(parameters::get_parameter(np, internal_np::vertex_point),
+                                      get_const_property_map(vertex_point, tm));
+}
+
+// The three edge values of f expressed in the frame of f (local order e0, e1, e2):
+// U_e^f = u_e exp(4 i phi_e^f), phi_e^f the angle of halfedge(e) in the frame of f.
+template <class TM, class FieldMap, class VPM>
+std::array<std::complex<double>, 3>
+field_in_face_frame(const TM& tm, const FieldMap& field, typename boost::graph_traits<TM>::face_descriptor f,
+                    const VPM& vpm)
+{
+  const Frame3 fr = face_frame_3(tm, f, vpm);
+  std::array<std::complex<double>, 3> U;
+  auto h = halfedge(f, tm);
+  for(int k = 0; k < 3; ++k, h = next(h, tm))
+  {
+    const auto e = edge(h, tm);
+    const auto he = halfedge(e, tm);
+    const Vec3 d = to_vec3(get(vpm, target(he, tm))) - to_vec3(get(vpm, source(he, tm)));
+    U[k] = std::complex<double>(get(field, e)) * std::polar(1., 4. * fr.angle(d));
+  }
+  return U;
+}
+
+// CR interpolation: U(w) = sum_k U_k (1 - 2 w_opp(k)); e0 is opposite v2, e1 opposite v0, e2 opposite v1.
+inline std::complex<double> cr_interpolate(const std::array<std::complex<double>, 3>& U, const std::array<double, 3>& w)
+{
+  return U[0] * (1. - 2. * w[2]) + U[1] * (1. - 2. * w[0]) + U[2] * (1. - 2. * w[1]);
+}
+
+} // namespace internal
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingCrossField
+ * \brief returns the frame of `f` in which the functions below express angles:
+ * `x_axis` is the direction of `halfedge(f, tm)`, `normal` the unit normal of the (oriented) face.
+ */
+template <class TriangleMesh, class NamedParameters = parameters::Default_named_parameters>
+Face_frame<typename internal::Cfqm_geometry<TriangleMesh, NamedParameters>::Vector_3>
+face_frame(const TriangleMesh& tm, typename boost::graph_traits<TriangleMesh>::face_descriptor f,
+           const NamedParameters& np = parameters::default_values())
+{
+  typedef typename internal::Cfqm_geometry<TriangleMesh, NamedParameters>::Vector_3 Vector_3;
+  const internal::Frame3 fr = internal::face_frame_3(tm, f, internal::cfqm_vertex_point_map(tm, np));
+  Face_frame<Vector_3> out;
+  out.x_axis = Vector_3(fr.x.x(), fr.x.y(), fr.x.z());
+  out.y_axis = Vector_3(fr.y.x(), fr.y.y(), fr.y.z());
+  out.normal = Vector_3(fr.n.x(), fr.n.y(), fr.n.z());
+  return out;
+}
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingCrossField
+ * \brief returns the interpolated field \f$ U = e^{4i\theta} \f$ (not normalised) at a point of `f`,
+ * expressed in `face_frame(tm, f)`.
+ *
+ * `bary` are barycentric coordinates ordered like `PMP::locate()`: `source(halfedge(f))`,
+ * `target(halfedge(f))`, `target(next(halfedge(f)))`. The interpolation is the linear
+ * Crouzeix–Raviart one of the edge unknowns.
+ */
+template <class TriangleMesh, class EdgeCrossMap, class NamedParameters = parameters::Default_named_parameters>
+std::complex<double>
+interpolated_field(const TriangleMesh& tm, const EdgeCrossMap& cross_field,
+                   typename boost::graph_traits<TriangleMesh>::face_descriptor f,
+                   const std::array<double, 3>& bary, const NamedParameters& np = parameters::default_values())
+{
+  return internal::cr_interpolate(internal::field_in_face_frame(tm, cross_field, f, internal::cfqm_vertex_point_map(tm, np)), bary);
+}
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingCrossField
+ * \brief returns the angle \f$ \theta \in (-\pi/4, \pi/4] \f$ of a cross branch at a point of `f`,
+ * measured in `face_frame(tm, f)` (the other branches are \f$ \theta + k\pi/2 \f$).
+ * \sa `interpolated_field()` for the meaning of `bary`.
+ */
+template <class TriangleMesh, class EdgeCrossMap, class NamedParameters = parameters::Default_named_parameters>
+double cross_angle_in_face(const TriangleMesh& tm, const EdgeCrossMap& cross_field,
+                           typename boost::graph_traits<TriangleMesh>::face_descriptor f,
+                           const std::array<double, 3>& bary, const NamedParameters& np = parameters::default_values())
+{
+  return std::arg(interpolated_field(tm, cross_field, f, bary, np)) / 4.;
+}
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingCrossField
+ * \brief returns the magnitude \f$ |U| \f$ of the interpolated field at a point of `f`
+ * (close to 1 away from singularities, close to 0 at their cores).
+ */
+template <class TriangleMesh, class EdgeCrossMap, class NamedParameters = parameters::Default_named_parameters>
+double field_magnitude(const TriangleMesh& tm, const EdgeCrossMap& cross_field,
+                       typename boost::graph_traits<TriangleMesh>::face_descriptor f,
+                       const std::array<double, 3>& bary, const NamedParameters& np = parameters::default_values())
+{
+  return std::abs(interpolated_field(tm, cross_field, f, bary, np));
+}
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingCrossField
+ * \brief returns the four unit branch directions of the cross at a point of `f`, in 3D, in the
+ * plane of `f`, counterclockwise around its normal, the first one at `cross_angle_in_face()`.
+ */
+template <class TriangleMesh, class EdgeCrossMap, class NamedParameters = parameters::Default_named_parameters>
+std::array<typename internal::Cfqm_geometry<TriangleMesh, NamedParameters>::Vector_3, 4>
+cross_directions(const TriangleMesh& tm, const EdgeCrossMap& cross_field,
+                 typename boost::graph_traits<TriangleMesh>::face_descriptor f,
+                 const std::array<double, 3>& bary, const NamedParameters& np = parameters::default_values())
+{
+  typedef typename internal::Cfqm_geometry<TriangleMesh, NamedParameters>::Vector_3 Vector_3;
+  const internal::Frame3 fr = internal::face_frame_3(tm, f, internal::cfqm_vertex_point_map(tm, np));
+  const double theta = cross_angle_in_face(tm, cross_field, f, bary, np);
+  std::array<Vector_3, 4> out;
+  for(int k = 0; k < 4; ++k)
+  {
+    const double a = theta + k * CGAL_PI / 2.;
+    const internal::Vec3 d = std::cos(a) * fr.x + std::sin(a) * fr.y;
+    out[k] = Vector_3(d.x(), d.y(), d.z());
+  }
+  return out;
+}
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingCrossField
+ * \brief writes, for every face, the first cross branch at its centroid (a unit `Vector_3` in the
+ * plane of the face), e.g. for output and visualisation.
+ * \tparam FaceVectorMap a model of `WritablePropertyMap` with `face_descriptor` as key type and `Vector_3` as value type
+ */
+template <class TriangleMesh, class EdgeCrossMap, class FaceVectorMap,
+          class NamedParameters = parameters::Default_named_parameters>
+void compute_face_cross_directions(const TriangleMesh& tm, const EdgeCrossMap& cross_field, FaceVectorMap face_directions,
+                                   const NamedParameters& np = parameters::default_values())
+{
+  const std::array<double, 3> c = { 1. / 3., 1. / 3., 1. / 3. };
+  for(auto f : faces(tm))
+    put(face_directions, f, cross_directions(tm, cross_field, f, c, np)[0]);
+}
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingCrossField
+ *
+ * \brief computes a boundary-aligned cross field on `tm` by minimising a Ginzburg–Landau energy.
+ *
+ * The field is discretised with Crouzeix–Raviart elements: one complex unknown
+ * \f$ u_e = e^{4i\theta} \f$ per edge, \f$ \theta \f$ being the angle of a cross branch measured from the
+ * direction of `halfedge(e, tm)`. The energy is
+ * \f[ E(u) = \frac12 \int |\nabla u|^2 + \frac{1}{4\varepsilon^2}\int (|u|^2-1)^2 , \f]
+ * where the gradient uses the discrete Levi-Civita connection between face frames (on a planar mesh
+ * the connection is trivial and the operator is the real CR Laplacian on both components), and the
+ * potential uses the midpoint rule (edge masses \f$ m_e = \sum_{f \ni e} |f|/3 \f$).
+ *
+ * <b>Alignment.</b> Border edges, sharp edges (dihedral angle above `sharp_edge_angle`) and the edges
+ * marked by `edge_is_constrained_map` get \f$ u_e = 1 \f$ (one branch along the edge, one along its
+ * normal). With `Boundary_condition::STRONG` these unknowns are fixed (Dirichlet). With
+ * `Boundary_condition::WEAK` they are free and the energy gets the penalty
+ * \f$ \frac{\beta}{2}\sum_e \ell_e |u_e - 1|^2 \f$: the field may then rotate slightly along the boundary,
+ * and singularities can get closer to it (the paper's Figures 21–22: strong alignment creates a
+ * boundary layer of blocks that weak alignment avoids, or the reverse, depending on the domain).
+ *
+ * <b>Coherence length.</b> \f$ \varepsilon \f$ is the size of a singularity's core. A small
+ * \f$ \varepsilon \f$ (about the mesh size) gives the Ginzburg–Landau limit: point-like singularities
+ * placed by the renormalised energy (on the unit disk, four +1/4 singularities at radius \f$ \approx 0.84 \f$).
+ * A large \f$ \varepsilon \f$ lets \f$ |u| \f$ drop over wide regions and pulls singularities towards the centre
+ * of the domain (the paper's Figure 23). It should not be smaller than the mesh size, or the cores are not resolved.
+ *
+ * <b>Solver.</b> The start is the "naive" field (the minimiser of the Dirichlet energy under the
+ * alignment constraints, or the smallest eigenvector of the connection Laplacian when nothing is
+ * constrained), normalised. It is followed by Newton–Raphson iterations: the exact Hessian when it is
+ * positive definite, otherwise the Hessian with \f$ (|u|^2-1) \f$ clamped at 0 (positive semi-definite);
+ * an Armijo backtracking line search on \f$ E \f$ keeps the energy monotonically non-increasing.
+ * The iterations stop when the Euclidean norm of the gradient drops below `newton_tolerance` times its
+ * value at the start field. Each step factorises one sparse matrix of fixed pattern (symbolic
+ * analysis done once) with CHOLMOD when `CGAL_CFQM_USE_CHOLMOD` is defined, Eigen's `SimplicialLDLT` otherwise.
+ *
+ * \tparam TriangleMesh a model of `FaceListGraph`, `EdgeListGraph` and `HalfedgeListGraph`
+ * \tparam EdgeCrossMap a model of `ReadWritePropertyMap` with `boost::graph_traits<TriangleMesh>::%edge_descriptor`
+ *         as key type and `std::complex<double>` as value type
+ * \tparam NamedParameters a sequence of \ref bgl_namedparameters "Named Parameters"
+ *
+ * \param tm the input triangle mesh (a planar domain has all its points in one plane, e.g. z = 0)
+ * \param cross_field the property map that receives \f$ u_e \f$ in the frame of each edge
+ * \param np an optional sequence of \ref bgl_namedparameters "Named Parameters" among the ones listed below
+ *
+ * \cgalNamedParamsBegin
+ *   \cgalParamNBegin{coherence_length}
+ *     \cgalParamDescription{the Ginzburg–Landau length \f$ \varepsilon \f$ (core size of singularities)}
+ *     \cgalParamType{double}
+ *     \cgalParamDefault{the mean edge length of `tm`}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{boundary_condition}
+ *     \cgalParamDescription{how the field is aligned with the border and the sharp edges}
+ *     \cgalParamType{`Boundary_condition`}
+ *     \cgalParamDefault{`Boundary_condition::STRONG`}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{boundary_penalty}
+ *     \cgalParamDescription{the weight \f$ \beta \f$ (inverse of a length) of the weak alignment penalty}
+ *     \cgalParamType{double}
+ *     \cgalParamDefault{\f$ 1/\varepsilon \f$}
+ *     \cgalParamExtra{only used with `Boundary_condition::WEAK`}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{sharp_edge_angle}
+ *     \cgalParamDescription{edges whose dihedral angle (between the face normals) exceeds this angle, in degrees, are aligned}
+ *     \cgalParamType{double}
+ *     \cgalParamDefault{60}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{edge_is_constrained_map}
+ *     \cgalParamDescription{a property map marking additional edges the field must be aligned with}
+ *     \cgalParamType{a class model of `ReadablePropertyMap` with `edge_descriptor` as key type and `bool` as value type}
+ *     \cgalParamDefault{no additional edge}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{max_newton_iterations}
+ *     \cgalParamDescription{maximal number of Newton steps (0 returns the normalised start field)}
+ *     \cgalParamType{int}
+ *     \cgalParamDefault{50}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{newton_tolerance}
+ *     \cgalParamDescription{stop when the gradient norm is below this fraction of its initial value}
+ *     \cgalParamType{double}
+ *     \cgalParamDefault{1e-8}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{vertex_point_map}
+ *     \cgalParamDescription{a property map associating points to the vertices of `tm`}
+ *     \cgalParamType{a class model of `ReadablePropertyMap` with `boost::graph_traits<TriangleMesh>::%vertex_descriptor`
+ *                    as key type and `%Point_3` as value type}
+ *     \cgalParamDefault{`boost::get(CGAL::vertex_point, tm)`}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{verbose}
+ *     \cgalParamDescription{print the Newton iterations to `std::cerr`}
+ *     \cgalParamType{bool}
+ *     \cgalParamDefault{false}
+ *   \cgalParamNEnd
+ * \cgalNamedParamsEnd
+ *
+ * \pre `tm` is a non-empty triangle mesh.
+ * \return the report of the solve (`Cross_field_result`)
+ * \throws Invalid_input if `tm` is empty or not a triangle mesh, or if \f$ \varepsilon \f$ is not a positive number
+ * \sa `detect_singularities()`, `cross_angle_in_face()`, `cross_directions()`
+ */
+template <class TriangleMesh, class EdgeCrossMap, class NamedParameters = parameters::Default_named_parameters>
+Cross_field_result compute_cross_field(const TriangleMesh& tm, EdgeCrossMap cross_field,
+                                       const NamedParameters& np = parameters::default_values())
+{
+  using parameters::choose_parameter;
+  using parameters::get_parameter;
+  typedef boost::graph_traits<TriangleMesh> GT;
+  typedef typename GT::edge_descriptor edge_descriptor;
+  typedef typename GT::face_descriptor face_descriptor;
+
+  if(faces(tm).begin() == faces(tm).end())
+    throw Invalid_input("compute_cross_field: the mesh has no face");
+  if(!CGAL::is_triangle_mesh(tm))
+    throw Invalid_input("compute_cross_field: the mesh is not a triangle mesh");
+
+  const auto vpm = internal::cfqm_vertex_point_map(tm, np);
+  const bool verbose = choose_parameter(get_parameter(np, internal_np::verbose), false);
+  const int max_iterations = choose_parameter(get_parameter(np, internal_np::max_newton_iterations), 50);
+  const double tolerance = choose_parameter(get_parameter(np, internal_np::newton_tolerance), 1e-8);
+  const Boundary_condition bc = choose_parameter(get_parameter(np, internal_np::boundary_condition), Boundary_condition::STRONG);
+  const double sharp_angle = choose_parameter(get_parameter(np, internal_np::sharp_edge_angle), 60.);
+  const auto ecm = choose_parameter(get_parameter(np, internal_np::edge_is_constrained),
+                                    Static_boolean_property_map<edge_descriptor, false>());
+
+  // dense indices (Surface_mesh indices may have holes)
+  std::vector<edge_descriptor> edges_v(edges(tm).begin(), edges(tm).end());
+  std::vector<face_descriptor> faces_v(faces(tm).begin(), faces(tm).end());
+  auto eidx = get(CGAL::dynamic_edge_property_t<std::size_t>(), tm);
+  auto fidx = get(CGAL::dynamic_face_property_t<std::size_t>(), tm);
+  for(std::size_t i = 0; i < edges_v.size(); ++i) put(eidx, edges_v[i], i);
+  for(std::size_t i = 0; i < faces_v.size(); ++i) put(fidx, faces_v[i], i);
+
+  const internal::Cr_mesh_data d = internal::build_cr_mesh_data(tm, vpm, edges_v, faces_v, eidx, fidx);
+
+  const double eps = choose_parameter(get_parameter(np, internal_np::coherence_length), d.mean_edge_length);
+  if(!(eps > 0.) || !std::isfinite(eps))
+    throw Invalid_input("compute_cross_field: the coherence length must be a positive number, got " + std::to_string(eps));
+  const double beta = choose_parameter(get_parameter(np, internal_np::boundary_penalty), 1. / eps);
+  if(bc == Boundary_condition::WEAK && (!(beta > 0.) || !std::isfinite(beta)))
+    throw Invalid_input("compute_cross_field: the boundary penalty must be a positive number");
+
+  // aligned edges: border, sharp, user-marked
+  const double cos_sharp = std::cos(sharp_angle * CGAL_PI / 180.);
+  std::vector<char> aligned(d.n_edges, 0);
+  for(std::size_t i = 0; i < d.n_edges; ++i)
+  {
+    if(d.edge_on_border[i] || get(ecm, edges_v[i])) { aligned[i] = 1; continue; }
+    if(d.planar) continue;
+    const auto h = halfedge(edges_v[i], tm);
+    const internal::Vec3& n1 = d.face_normal[get(fidx, face(h, tm))];
+    const internal::Vec3& n2 = d.face_normal[get(fidx, face(opposite(h, tm), tm))];
+    if(n1.dot(n2) < cos_sharp) aligned[i] = 1;
+  }
+
+  std::vector<char> fixed(d.n_edges, 0);
+  std::vector<double> penalty(d.n_edges, 0.);
+  std::vector<std::complex<double> > target(d.n_edges, 0.);
+  for(std::size_t i = 0; i < d.n_edges; ++i)
+  {
+    if(!aligned[i]) continue;
+    target[i] = std::polar(1., 4. * d.edge_gauge_angle[i]); // u_e = 1 in the edge frame
+    if(bc == Boundary_condition::STRONG) fixed[i] = 1;
+    else penalty[i] = beta * d.edge_length[i];
+  }
+
+  const internal::Sp_matrix A = internal::real_connection_laplacian(d);
+  internal::Ginzburg_landau_solver solver(A, d.edge_mass, fixed, penalty, target, eps);
+  Eigen::VectorXd x = solver.initial_guess(verbose);
+  const internal::Gl_report rep = solver.newton(x, max_iterations, tolerance, verbose);
+  if(verbose)
+    std::cerr << "[cross field] " << d.n_edges << " edges, eps = " << eps << (d.planar ? ", planar" : ", surface")
+              << ", " << internal::Sparse_spd_solver::backend_name() << ": " << rep.iterations
+              << " Newton steps (" << rep.modified_hessian_steps << " modified), residual " << rep.residual << "\n";
+
+  // back from the gauge frame to the edge frames
+  for(std::size_t i = 0; i < d.n_edges; ++i)
+  {
+    const std::complex<double> w(x[2 * i], x[2 * i + 1]);
+    put(cross_field, edges_v[i], w * std::polar(1., -4. * d.edge_gauge_angle[i]));
+  }
+
+  Cross_field_result res;
+  res.converged = rep.converged;
+  res.newton_iterations = rep.iterations;
+  res.energy = rep.energy;
+  res.residual = rep.residual;
+  res.coherence_length = eps;
+  res.energy_history = rep.history;
+  return res;
+}
+
+} // namespace Cross_field_quad_meshing
+} // namespace CGAL
+
+#endif // CGAL_CROSS_FIELD_QUAD_MESHING_CROSS_FIELD_H

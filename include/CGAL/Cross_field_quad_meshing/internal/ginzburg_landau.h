@@ -1,0 +1,503 @@
+// Copyright (c) 2026  Cross_field_quad_meshing authors.
+// All rights reserved.
+//
+// This file is part of the Cross_field_quad_meshing package, an extension of CGAL (www.cgal.org).
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// Author(s)     : Cross_field_quad_meshing team
+
+#ifndef CGAL_CROSS_FIELD_QUAD_MESHING_INTERNAL_GINZBURG_LANDAU_H
+#define CGAL_CROSS_FIELD_QUAD_MESHING_INTERNAL_GINZBURG_LANDAU_H
+
+// The discrete Ginzburg-Landau energy of a cross field and its safeguarded Newton minimisation
+// (Beaufort et al. 2017; eq. 6 of the multiblock paper), independent of the mesh data structure.
+//
+// Unknowns: one complex w_e per edge (CR element), in real form x = (Re w_0, Im w_0, Re w_1, ...).
+//   E(w) = 1/2 w^H A w + sum_e m_e (|w_e|^2 - 1)^2 / (4 eps^2) + sum_e p_e/2 |w_e - t_e|^2
+// A is Hermitian, A_ab = sum_f conj(R_a^f) K^f_ab R_b^f (K^f the CR stiffness of f, R the
+// connection). Its real form is the 2x2-block matrix [[Re A, -Im A], [Im A, Re A]].
+// The potential's Hessian per edge is (m/eps^2) [(|w|^2 - 1) I + 2 w w^T]: indefinite where
+// |w| < 1. The last term (weak boundary alignment) is only present when p_e > 0.
+// Strongly aligned edges (STRONG) are eliminated: w_e = t_e.
+
+#include <CGAL/Cross_field_quad_meshing/internal/edge_frames.h>
+#include <CGAL/Cross_field_quad_meshing/internal/sparse_solver.h>
+
+#include <CGAL/assertions.h>
+
+#include <Eigen/Core>
+#include <Eigen/Sparse>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <complex>
+#include <cstddef>
+#include <iostream>
+#include <limits>
+#include <vector>
+
+namespace CGAL {
+namespace Cross_field_quad_meshing {
+namespace internal {
+
+typedef Eigen::SparseMatrix<double> Sp_matrix;
+typedef Eigen::Triplet<double> Sp_triplet;
+
+// The real CR Laplacian K (n_edges x n_edges): the operator of each component on planar meshes,
+// and the "one factorisation" reference of the benchmark.
+inline Sp_matrix cr_laplacian(const Cr_mesh_data& d)
+{
+  std::vector<Sp_triplet> t;
+  t.reserve(9 * d.n_faces);
+  for(std::size_t f = 0; f < d.n_faces; ++f)
+  {
+    const Eigen::Matrix3d K = cr_face_stiffness(d.face_cot[f]);
+    for(int a = 0; a < 3; ++a)
+      for(int b = 0; b < 3; ++b)
+        t.emplace_back(int(d.face_edges[f][a]), int(d.face_edges[f][b]), K(a, b));
+  }
+  Sp_matrix K(int(d.n_edges), int(d.n_edges));
+  K.setFromTriplets(t.begin(), t.end());
+  return K;
+}
+
+// Real form of the connection Laplacian A, interleaved (2e = Re, 2e+1 = Im).
+inline Sp_matrix real_connection_laplacian(const Cr_mesh_data& d)
+{
+  std::vector<Sp_triplet> t;
+  t.reserve((d.planar ? 18 : 36) * d.n_faces);
+  for(std::size_t f = 0; f < d.n_faces; ++f)
+  {
+    const Eigen::Matrix3d K = cr_face_stiffness(d.face_cot[f]);
+    for(int a = 0; a < 3; ++a)
+      for(int b = 0; b < 3; ++b)
+      {
+        const int i = int(d.face_edges[f][a]), j = int(d.face_edges[f][b]);
+        const std::complex<double> z = std::conj(d.face_connection[f][a]) * K(a, b) * d.face_connection[f][b];
+        t.emplace_back(2 * i, 2 * j, z.real());
+        t.emplace_back(2 * i + 1, 2 * j + 1, z.real());
+        if(!d.planar) // on planar meshes the connection is trivial: Im A = 0 exactly
+        {
+          t.emplace_back(2 * i, 2 * j + 1, -z.imag());
+          t.emplace_back(2 * i + 1, 2 * j, z.imag());
+        }
+      }
+  }
+  Sp_matrix A(int(2 * d.n_edges), int(2 * d.n_edges));
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+
+struct Gl_report
+{
+  bool converged = false;
+  int iterations = 0;
+  double energy = 0.;
+  double residual = 0.;
+  int modified_hessian_steps = 0;
+  int factorizations = 0;
+  std::vector<double> history;
+};
+
+class Ginzburg_landau_solver
+{
+public:
+  typedef Eigen::VectorXd Vector;
+
+  // A: real form of the connection Laplacian (2n x 2n); mass: m_e; fixed: eliminated edges
+  // (strong alignment); penalty: p_e (weak alignment, 0 = none); target: t_e.
+  Ginzburg_landau_solver(const Sp_matrix& A, const std::vector<double>& mass,
+                         const std::vector<char>& fixed, const std::vector<double>& penalty,
+                         const std::vector<std::complex<double> >& target, double epsilon)
+    : m_A(A), m_mass(mass), m_fixed(fixed), m_penalty(penalty), m_target(target),
+      m_inv_eps2(1. / (epsilon * epsilon)), m_n(mass.size())
+  {
+    m_free_of_edge.assign(m_n, -1);
+    for(std::size_t e = 0; e < m_n; ++e)
+      if(!m_fixed[e])
+      {
+        m_free_of_edge[e] = int(m_free_edges.size());
+        m_free_edges.push_back(e);
+      }
+  }
+
+  std::size_t number_of_free_edges() const { return m_free_edges.size(); }
+
+  // E(x)
+  double energy(const Vector& x) const
+  {
+    const Vector Ax = m_A * x;
+    double E = 0.5 * x.dot(Ax);
+    for(std::size_t e = 0; e < m_n; ++e)
+    {
+      const double a = x[2 * e], b = x[2 * e + 1];
+      const double s = a * a + b * b - 1.;
+      E += 0.25 * m_mass[e] * m_inv_eps2 * s * s;
+      if(m_penalty[e] > 0.)
+      {
+        const double da = a - m_target[e].real(), db = b - m_target[e].imag();
+        E += 0.5 * m_penalty[e] * (da * da + db * db);
+      }
+    }
+    return E;
+  }
+
+  // gradient with respect to the free variables (size 2 * number_of_free_edges())
+  Vector gradient(const Vector& x) const
+  {
+    const Vector Ax = m_A * x;
+    Vector g(2 * m_free_edges.size());
+    for(std::size_t k = 0; k < m_free_edges.size(); ++k)
+    {
+      const std::size_t e = m_free_edges[k];
+      const double a = x[2 * e], b = x[2 * e + 1];
+      const double c = m_mass[e] * m_inv_eps2 * (a * a + b * b - 1.);
+      g[2 * k] = Ax[2 * e] + c * a;
+      g[2 * k + 1] = Ax[2 * e + 1] + c * b;
+      if(m_penalty[e] > 0.)
+      {
+        g[2 * k] += m_penalty[e] * (a - m_target[e].real());
+        g[2 * k + 1] += m_penalty[e] * (b - m_target[e].imag());
+      }
+    }
+    return g;
+  }
+
+  // The "naive" start: minimiser of the quadratic part 1/2 w^H A w (+ weak penalty) under the
+  // alignment constraints, normalised to |w| = 1 where it does not vanish. Without any aligned
+  // edge (closed smooth surface), the quadratic part's minimiser under |w|_M = 1 is the smallest
+  // eigenvector of A w = lambda M w (inverse iteration).
+  Vector initial_guess(bool verbose) const
+  {
+    Vector x = Vector::Zero(2 * m_n);
+    bool any_constraint = false;
+    for(std::size_t e = 0; e < m_n; ++e)
+      if(m_fixed[e] || m_penalty[e] > 0.)
+      {
+        any_constraint = true;
+        if(m_fixed[e]) { x[2 * e] = m_target[e].real(); x[2 * e + 1] = m_target[e].imag(); }
+      }
+    if(m_free_edges.empty())
+      return x;
+
+    Sp_matrix Q = free_block_of_A();
+    Sparse_spd_solver solver;
+    if(any_constraint)
+    {
+      // Q x_f = -(A x_c)_f + P t
+      add_penalty_to_diagonal(Q, 1.);
+      const Vector Axc = m_A * x;
+      Vector rhs(2 * m_free_edges.size());
+      for(std::size_t k = 0; k < m_free_edges.size(); ++k)
+      {
+        const std::size_t e = m_free_edges[k];
+        rhs[2 * k] = -Axc[2 * e] + m_penalty[e] * m_target[e].real();
+        rhs[2 * k + 1] = -Axc[2 * e + 1] + m_penalty[e] * m_target[e].imag();
+      }
+      Vector xf;
+      if(solver.solve_once(Q, rhs, xf))
+        scatter(xf, x);
+      else if(verbose)
+        std::cerr << "[cross field] the constrained quadratic problem is singular\n";
+    }
+    else
+    {
+      // inverse iteration with a small shift (A may be singular, e.g. on a flat torus)
+      double trA = 0., trM = 0.;
+      for(int k = 0; k < Q.rows(); ++k) trA += Q.coeff(k, k);
+      for(std::size_t e : m_free_edges) trM += 2. * m_mass[e];
+      const double sigma = 1e-6 * trA / trM;
+      Sp_matrix S = Q;
+      std::vector<Sp_triplet> t;
+      for(std::size_t k = 0; k < m_free_edges.size(); ++k)
+      {
+        t.emplace_back(int(2 * k), int(2 * k), sigma * m_mass[m_free_edges[k]]);
+        t.emplace_back(int(2 * k + 1), int(2 * k + 1), sigma * m_mass[m_free_edges[k]]);
+      }
+      Sp_matrix Sh(S.rows(), S.cols());
+      Sh.setFromTriplets(t.begin(), t.end());
+      S += Sh;
+      solver.analyze(S);
+      if(solver.factorize(S))
+      {
+        // deterministic start: a smooth-ish non-zero vector
+        Vector y(S.rows());
+        for(int k = 0; k < y.size(); ++k) y[k] = (k % 2 == 0) ? 1. : 0.5;
+        for(int it = 0; it < 40; ++it)
+        {
+          Vector My(y.size());
+          for(std::size_t k = 0; k < m_free_edges.size(); ++k)
+          {
+            My[2 * k] = m_mass[m_free_edges[k]] * y[2 * k];
+            My[2 * k + 1] = m_mass[m_free_edges[k]] * y[2 * k + 1];
+          }
+          y = solver.solve(My);
+          y /= y.norm();
+        }
+        scatter(y, x);
+      }
+      else if(verbose)
+        std::cerr << "[cross field] the shifted eigenproblem could not be factorised\n";
+    }
+    normalize(x);
+    return x;
+  }
+
+  // Safeguarded Newton: the exact Hessian when it is positive definite, otherwise a shifted one
+  // (see below), so that the step is a descent direction; Armijo backtracking on E keeps the
+  // energy monotonically non-increasing. Stops when |g| <= tolerance * g_0 (Euclidean norms over
+  // the free variables; g_0 = max(|gradient at the start|, sqrt(sum_e (m_e/eps^2)^2))).
+  Gl_report newton(Vector& x, int max_iterations, double tolerance, bool verbose) const
+  {
+    Gl_report rep;
+    double E = energy(x);
+    rep.history.push_back(E);
+    Vector g = gradient(x);
+    // Reference gradient norm: that of the start field, but at least the norm of the potential's
+    // gradient for |w|^2 - 1 = 1 on every free edge, sqrt(sum (m_e/eps^2)^2): a start that is
+    // already the solution (e.g. a constant field on a square) has a gradient made of rounding
+    // errors, which no relative decrease can be asked of.
+    double g_scale = 0.;
+    for(std::size_t e : m_free_edges) g_scale += (m_mass[e] * m_inv_eps2) * (m_mass[e] * m_inv_eps2);
+    const double g0 = (std::max)(g.norm(), std::sqrt(g_scale));
+    rep.residual = g.norm() / g0;
+    if(g0 == 0. || m_free_edges.empty())
+    {
+      rep.converged = true;
+      rep.energy = E;
+      rep.residual = 0.;
+      return rep;
+    }
+
+    Sp_matrix H = free_block_of_A();
+    add_penalty_to_diagonal(H, 1.);
+    ensure_diagonal_blocks(H);
+    const std::vector<double> base(H.valuePtr(), H.valuePtr() + H.nonZeros());
+    const std::vector<std::array<int, 4> > slots = block_slots(H);
+    Sparse_spd_solver solver;
+    solver.analyze(H);
+
+    // Levenberg-style shift mu (dimensionless, relative to the potential's scale m_e/eps^2):
+    // H(mu) = H + mu (m_e/eps^2) I. The exact Hessian (mu = 0) keeps Newton's quadratic convergence
+    // near the minimiser; mu = 1 makes every potential block positive semi-definite, so the
+    // factorisation of H(1) cannot fail (A_ff is positive definite with at least one aligned edge
+    // per component, or thanks to the potential otherwise).
+    double mu = 0.;
+    for(int it = 0; it < max_iterations; ++it)
+    {
+      if(g.norm() <= tolerance * g0)
+        break;
+      Vector d;
+      double slope = 0.;
+      bool ok = false;
+      while(!ok)
+      {
+        set_hessian(H, base, slots, x, mu);
+        ok = solver.factorize(H);
+        ++rep.factorizations;
+        if(ok)
+        {
+          d = -solver.solve(g);
+          slope = g.dot(d);
+          ok = std::isfinite(slope) && slope < 0.;
+        }
+        if(!ok)
+        {
+          if(mu >= 1.) break;
+          mu = (std::min)(1., mu == 0. ? mu_first() : mu_up() * mu);
+        }
+      }
+      if(!ok)
+      {
+        if(verbose) std::cerr << "[cross field] no descent direction at iteration " << it << "\n";
+        break;
+      }
+      if(mu > 0.) ++rep.modified_hessian_steps;
+      // Armijo backtracking
+      double t = 1.;
+      Vector xt = x;
+      double Et = E;
+      bool accepted = false;
+      for(int ls = 0; ls < 40; ++ls)
+      {
+        xt = x;
+        add_free(xt, d, t);
+        Et = energy(xt);
+        if(Et <= E + 1e-4 * t * slope)
+        {
+          accepted = true;
+          break;
+        }
+        t *= 0.5;
+      }
+      if(!accepted || !(Et <= E))
+      {
+        if(verbose) std::cerr << "[cross field] line search failed at iteration " << it << "\n";
+        break;
+      }
+      const double used_mu = mu;
+      // trust the quadratic model more after a full step, less after a damped one
+      if(t == 1.) mu = (mu < 1e-6) ? 0. : mu / mu_down();
+      else mu = (std::min)(1., (std::max)(mu_first(), mu_up() * mu));
+      x.swap(xt);
+      E = Et;
+      g = gradient(x);
+      ++rep.iterations;
+      rep.history.push_back(E);
+      if(verbose)
+        std::cerr << "[cross field] Newton " << rep.iterations << ": E = " << E << ", |g|/|g0| = "
+                  << g.norm() / g0 << ", step " << t << ", shift " << used_mu << ", factorisations " << rep.factorizations << "\n";
+    }
+    rep.energy = E;
+    rep.residual = g.norm() / g0;
+    rep.converged = rep.residual <= tolerance;
+    return rep;
+  }
+
+private:
+  // shift schedule: first non-zero shift, growth on a failed factorisation (or a damped step),
+  // decrease after a full step
+  static double mu_first() { return 1e-3; }
+  static double mu_up() { return 10.; }
+  static double mu_down() { return 10.; }
+  // A restricted to the free variables
+  Sp_matrix free_block_of_A() const
+  {
+    std::vector<Sp_triplet> t;
+    t.reserve(m_A.nonZeros());
+    for(int c = 0; c < m_A.outerSize(); ++c)
+    {
+      const int fc = m_free_of_edge[c / 2];
+      if(fc < 0) continue;
+      for(Sp_matrix::InnerIterator itr(m_A, c); itr; ++itr)
+      {
+        const int fr = m_free_of_edge[itr.row() / 2];
+        if(fr < 0) continue;
+        t.emplace_back(2 * fr + itr.row() % 2, 2 * fc + c % 2, itr.value());
+      }
+    }
+    Sp_matrix Q(int(2 * m_free_edges.size()), int(2 * m_free_edges.size()));
+    Q.setFromTriplets(t.begin(), t.end());
+    return Q;
+  }
+
+  void add_penalty_to_diagonal(Sp_matrix& Q, double scale) const
+  {
+    for(std::size_t k = 0; k < m_free_edges.size(); ++k)
+    {
+      const double p = m_penalty[m_free_edges[k]];
+      if(p > 0.)
+      {
+        Q.coeffRef(int(2 * k), int(2 * k)) += scale * p;
+        Q.coeffRef(int(2 * k + 1), int(2 * k + 1)) += scale * p;
+      }
+    }
+  }
+
+  // make sure the 2x2 diagonal blocks exist in the pattern (the potential's Hessian lives there)
+  void ensure_diagonal_blocks(Sp_matrix& H) const
+  {
+    std::vector<Sp_triplet> t;
+    for(std::size_t k = 0; k < m_free_edges.size(); ++k)
+      for(int i = 0; i < 2; ++i)
+        for(int j = 0; j < 2; ++j)
+          t.emplace_back(int(2 * k + i), int(2 * k + j), 0.);
+    Sp_matrix Z(H.rows(), H.cols());
+    Z.setFromTriplets(t.begin(), t.end());
+    H += Z; // the sum keeps the union of both patterns, explicit zeros included
+    H.makeCompressed();
+  }
+
+  static int find_slot(const Sp_matrix& H, int r, int c)
+  {
+    const int* inner = H.innerIndexPtr();
+    const int b = H.outerIndexPtr()[c], e = H.outerIndexPtr()[c + 1];
+    const int* p = std::lower_bound(inner + b, inner + e, r);
+    CGAL_assertion(p != inner + e && *p == r);
+    return int(p - inner);
+  }
+
+  std::vector<std::array<int, 4> > block_slots(const Sp_matrix& H) const
+  {
+    std::vector<std::array<int, 4> > s(m_free_edges.size());
+    for(std::size_t k = 0; k < m_free_edges.size(); ++k)
+    {
+      const int i = int(2 * k);
+      s[k] = { find_slot(H, i, i), find_slot(H, i + 1, i), find_slot(H, i, i + 1), find_slot(H, i + 1, i + 1) };
+    }
+    return s;
+  }
+
+  // H = A_ff + P + (m/eps^2) [(|w|^2 - 1 + mu) I + 2 w w^T]; mu >= 1 makes the potential block
+  // positive semi-definite (|w|^2 - 1 >= -1).
+  void set_hessian(Sp_matrix& H, const std::vector<double>& base, const std::vector<std::array<int, 4> >& slots,
+                   const Vector& x, double mu) const
+  {
+    double* v = H.valuePtr();
+    std::copy(base.begin(), base.end(), v);
+    for(std::size_t k = 0; k < m_free_edges.size(); ++k)
+    {
+      const std::size_t e = m_free_edges[k];
+      const double a = x[2 * e], b = x[2 * e + 1];
+      const double c = m_mass[e] * m_inv_eps2;
+      const double s = a * a + b * b - 1. + mu;
+      v[slots[k][0]] += c * (s + 2. * a * a);
+      v[slots[k][1]] += c * (2. * a * b);
+      v[slots[k][2]] += c * (2. * a * b);
+      v[slots[k][3]] += c * (s + 2. * b * b);
+    }
+  }
+
+  void scatter(const Vector& xf, Vector& x) const
+  {
+    for(std::size_t k = 0; k < m_free_edges.size(); ++k)
+    {
+      x[2 * m_free_edges[k]] = xf[2 * k];
+      x[2 * m_free_edges[k] + 1] = xf[2 * k + 1];
+    }
+  }
+
+  void add_free(Vector& x, const Vector& d, double t) const
+  {
+    for(std::size_t k = 0; k < m_free_edges.size(); ++k)
+    {
+      x[2 * m_free_edges[k]] += t * d[2 * k];
+      x[2 * m_free_edges[k] + 1] += t * d[2 * k + 1];
+    }
+  }
+
+  void normalize(Vector& x) const
+  {
+    double mx = 0.;
+    for(std::size_t e = 0; e < m_n; ++e)
+      mx = (std::max)(mx, std::hypot(x[2 * e], x[2 * e + 1]));
+    for(std::size_t e = 0; e < m_n; ++e)
+    {
+      if(m_fixed[e]) continue;
+      const double r = std::hypot(x[2 * e], x[2 * e + 1]);
+      if(r > 1e-12 * mx)
+      {
+        x[2 * e] /= r;
+        x[2 * e + 1] /= r;
+      }
+    }
+  }
+
+  const Sp_matrix& m_A;
+  const std::vector<double>& m_mass;
+  const std::vector<char>& m_fixed;
+  const std::vector<double>& m_penalty;
+  const std::vector<std::complex<double> >& m_target;
+  double m_inv_eps2;
+  std::size_t m_n;
+  std::vector<int> m_free_of_edge;
+  std::vector<std::size_t> m_free_edges;
+};
+
+} // namespace internal
+} // namespace Cross_field_quad_meshing
+} // namespace CGAL
+
+#endif // CGAL_CROSS_FIELD_QUAD_MESHING_INTERNAL_GINZBURG_LANDAU_H

@@ -1,0 +1,107 @@
+// Copyright (c) 2026  Cross_field_quad_meshing authors.
+// All rights reserved.
+//
+// This file is part of the Cross_field_quad_meshing package, an extension of CGAL (www.cgal.org).
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// Author(s)     : Cross_field_quad_meshing team
+
+#ifndef CGAL_CROSS_FIELD_QUAD_MESHING_INTERNAL_SPARSE_SOLVER_H
+#define CGAL_CROSS_FIELD_QUAD_MESHING_INTERNAL_SPARSE_SOLVER_H
+
+// A sparse symmetric positive definite solver that keeps its symbolic analysis: the Newton
+// iterations of the Ginzburg-Landau solve factor matrices with one fixed sparsity pattern, so the
+// ordering and the elimination tree are computed once and only the numeric factorisation is redone.
+//
+// Backend: CHOLMOD's supernodal Cholesky when CGAL_CFQM_USE_CHOLMOD is defined (the CMake target
+// defines it when SuiteSparse is found), Eigen's SimplicialLDLT otherwise.
+
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+#ifdef CGAL_CFQM_USE_CHOLMOD
+#include <Eigen/CholmodSupport>
+#endif
+
+namespace CGAL {
+namespace Cross_field_quad_meshing {
+namespace internal {
+
+class Sparse_spd_solver
+{
+public:
+  typedef Eigen::SparseMatrix<double> Matrix;
+  typedef Eigen::VectorXd Vector;
+
+  Sparse_spd_solver()
+  {
+#ifdef CGAL_CFQM_USE_CHOLMOD
+    // A matrix that is not positive definite is an expected event (the Newton safeguard reacts to
+    // it): keep CHOLMOD quiet about it.
+    m_solver.cholmod().print = 0;
+#endif
+  }
+
+  static const char* backend_name()
+  {
+#ifdef CGAL_CFQM_USE_CHOLMOD
+    return "CHOLMOD supernodal LLT";
+#else
+    return "Eigen SimplicialLDLT";
+#endif
+  }
+
+  // The symbolic analysis only depends on the pattern (both triangles or the lower one are fine:
+  // both backends read the lower triangle).
+  void analyze(const Matrix& A)
+  {
+    m_solver.analyzePattern(A);
+    m_analyzed = true;
+  }
+
+  bool is_analyzed() const { return m_analyzed; }
+
+  // Numeric factorisation with the pattern of the last analyze(); returns false when the matrix is
+  // not (numerically) positive definite.
+  bool factorize(const Matrix& A)
+  {
+    if(!m_analyzed)
+      analyze(A);
+    m_solver.factorize(A);
+    if(m_solver.info() != Eigen::Success)
+      return false;
+#ifndef CGAL_CFQM_USE_CHOLMOD
+    // LDLT succeeds on indefinite matrices: positive definiteness is the sign of D.
+    const Vector& d = m_solver.vectorD();
+    if(d.size() > 0 && !(d.minCoeff() > 0.))
+      return false;
+#endif
+    return true;
+  }
+
+  Vector solve(const Vector& b) const { return m_solver.solve(b); }
+
+  // convenience: analyse + factorise + one solve
+  bool solve_once(const Matrix& A, const Vector& b, Vector& x)
+  {
+    analyze(A);
+    if(!factorize(A))
+      return false;
+    x = solve(b);
+    return true;
+  }
+
+private:
+#ifdef CGAL_CFQM_USE_CHOLMOD
+  Eigen::CholmodSupernodalLLT<Matrix, Eigen::Lower> m_solver;
+#else
+  Eigen::SimplicialLDLT<Matrix, Eigen::Lower> m_solver;
+#endif
+  bool m_analyzed = false;
+};
+
+} // namespace internal
+} // namespace Cross_field_quad_meshing
+} // namespace CGAL
+
+#endif // CGAL_CROSS_FIELD_QUAD_MESHING_INTERNAL_SPARSE_SOLVER_H
