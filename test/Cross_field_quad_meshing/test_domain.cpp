@@ -400,6 +400,18 @@ void test_pslg_features()
           "square with a dangling segment: area 1, chi 1, one loop");
   }
   {
+    // T-junction: a segment ends in the interior of a slanted boundary segment, whose rounded subdivision
+    // points do not lie on it exactly
+    CFQM::Planar_domain<K> d = pslg({Point_2(0, 0), Point_2(3, 1), Point_2(0, 2), Point_2(1.5, 0.5), Point_2(1.5, 1.0)},
+                                    {{{0, 1}}, {{1, 2}}, {{2, 0}}, {{3, 4}}});
+    Mesh m;
+    CFQM::triangulate_planar_domain(d, m, QMP::target_edge_length(0.07));
+    const auto a = CFQM::analyze_domain(m);
+    const std::set<std::pair<double, double> > vs = vertex_set(m);
+    check(m.is_valid(false) && close_rel(a.area, 3, 1e-12) && a.boundary_loops == 1 && a.euler_characteristic == 1 &&
+          vs.count({1.5, 0.5}) && vs.count({1.5, 1.0}), "T-junction on a slanted segment: the point stays on the boundary, area 3");
+  }
+  {
     // face.poly (Triangle's example): 3 holes with seeds, 2 dangling segments, 2 isolated points
     const std::string file = "data/public/face.poly";
     if(!std::ifstream(file))
@@ -530,6 +542,8 @@ void test_invalid_inputs()
   }, {"segment 3", "point 7", "out of range"});
   expect_invalid("hole seed outside", [&] { CFQM::triangulate_planar_domain(pslg(sq, sq_segments, {Point_2(5, 5)}), m); },
                  {"hole seed 0", "outside"});
+  expect_invalid("hole seed in the only region", [&] { CFQM::triangulate_planar_domain(pslg(sq, sq_segments, {Point_2(0.5, 0.5)}), m); },
+                 {"empty domain"});
   expect_invalid("message names the source file", [&] {
     CFQM::Planar_domain<K> d = pslg({Point_2(0, 0), Point_2(1, 1), Point_2(1, 0), Point_2(0, 1)}, sq_segments);
     d.source = "bad.poly";

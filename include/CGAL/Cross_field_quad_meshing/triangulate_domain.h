@@ -143,6 +143,46 @@ find_segment_conflict(const std::vector<typename K::Point_2>& points,
   return best;
 }
 
+// For each segment, the input points that lie in its interior (T-junctions), sorted from its first to its
+// second endpoint. The segments are split at these points before they are subdivided, so that the rounded
+// subdivision points never move a segment off a point that lies exactly on it.
+template <class K>
+std::vector<std::vector<std::size_t> >
+points_inside_segments(const std::vector<typename K::Point_2>& points,
+                       const std::vector<std::array<std::size_t, 2> >& segments)
+{
+  // one box type for both sets: info 2i is segment i, info 2j+1 is point j
+  typedef CGAL::Box_intersection_d::Box_with_info_d<double, 2, std::size_t> Box;
+  std::vector<Box> segment_boxes, point_boxes;
+  segment_boxes.reserve(segments.size());
+  point_boxes.reserve(points.size());
+  for(std::size_t i = 0; i < segments.size(); ++i)
+    segment_boxes.push_back(Box(points[segments[i][0]].bbox() + points[segments[i][1]].bbox(), 2 * i));
+  for(std::size_t j = 0; j < points.size(); ++j)
+    point_boxes.push_back(Box(points[j].bbox(), 2 * j + 1));
+
+  std::vector<std::vector<std::size_t> > inside(segments.size());
+  auto callback = [&](const Box& x, const Box& y)
+  {
+    const std::size_t si = (x.info() % 2 == 0 ? x.info() : y.info()) / 2;
+    const std::size_t pj = (x.info() % 2 == 1 ? x.info() : y.info()) / 2;
+    const typename K::Point_2 &a = points[segments[si][0]], &b = points[segments[si][1]], &p = points[pj];
+    if(CGAL::collinear(a, p, b) && CGAL::collinear_are_strictly_ordered_along_line(a, p, b))
+      inside[si].push_back(pj);
+  };
+  CGAL::box_intersection_d(segment_boxes.begin(), segment_boxes.end(), point_boxes.begin(), point_boxes.end(), callback);
+  for(std::size_t i = 0; i < segments.size(); ++i)
+  {
+    std::vector<std::size_t>& v = inside[i];
+    const typename K::Point_2& a = points[segments[i][0]];
+    std::sort(v.begin(), v.end(), [&](std::size_t p, std::size_t q)
+              { return CGAL::compare_distance_to_point(a, points[p], points[q]) == CGAL::SMALLER ||
+                       (points[p] == points[q] && p < q); });
+    v.erase(std::unique(v.begin(), v.end(), [&](std::size_t p, std::size_t q) { return points[p] == points[q]; }), v.end());
+  }
+  return inside;
+}
+
 // A point strictly inside a simple polygon: the centroid of the largest triangle of the polygon's own
 // constrained triangulation (a triangle inside the polygon has its centroid strictly inside it).
 template <class K>
@@ -265,7 +305,8 @@ bool is_finite_point(const Point_2& p)
  * - a segment uses a point index out of range, or has zero length;
  * - two segments cross at a point interior to both, or overlap along a piece (the message names both
  *   segments by index and the point);
- * - no bounded region remains (`"unclosed polygon: no bounded region"`);
+ * - the segments enclose no bounded region (`"unclosed polygon: no bounded region"`), or every bounded
+ *   region contains a hole seed (`"empty domain"`);
  * - a hole seed lies in the unbounded region or on a segment (a seed outside every region is an error, not a
  *   warning: it means that a hole was lost);
  * - `target_edge_length` is not positive, not finite, or larger than the diagonal of the bounding box
@@ -346,28 +387,36 @@ void triangulate_planar_domain(const Planar_domain<K>& domain,
   std::vector<Vertex_handle> vh(pts.size());
   for(std::size_t i = 0; i < pts.size(); ++i)
     vh[i] = (i == 0) ? cdt.insert(pts[i]) : cdt.insert(pts[i], vh[i - 1]->face());
-  for(const std::array<std::size_t, 2>& seg : domain.segments)
+  // Each segment, split at the input points that lie on it, becomes a chain of pieces of equal length
+  // (ceil(length / h) pieces per part; the small slack avoids an extra piece from rounding).
+  const std::vector<std::vector<std::size_t> > on_segment = internal::points_inside_segments<K>(pts, domain.segments);
+  for(std::size_t i = 0; i < domain.segments.size(); ++i)
   {
-    const Point_2& a = pts[seg[0]];
-    const Point_2& b = pts[seg[1]];
-    const double length = std::sqrt(CGAL::to_double(CGAL::squared_distance(a, b)));
-    // ceil(length / h) pieces of equal length; the small slack avoids a sliver piece from rounding
-    const std::size_t n = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(length / h - 1e-9)));
-    Vertex_handle prev = vh[seg[0]];
-    for(std::size_t k = 1; k <= n; ++k)
+    std::vector<std::size_t> chain(1, domain.segments[i][0]);
+    chain.insert(chain.end(), on_segment[i].begin(), on_segment[i].end());
+    chain.push_back(domain.segments[i][1]);
+    for(std::size_t c = 0; c + 1 < chain.size(); ++c)
     {
-      Vertex_handle next;
-      if(k == n)
-        next = vh[seg[1]];
-      else
+      const Point_2& a = pts[chain[c]];
+      const Point_2& b = pts[chain[c + 1]];
+      const double length = std::sqrt(CGAL::to_double(CGAL::squared_distance(a, b)));
+      const std::size_t n = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(length / h - 1e-9)));
+      Vertex_handle prev = vh[chain[c]];
+      for(std::size_t k = 1; k <= n; ++k)
       {
-        const double t = double(k) / double(n);
-        next = cdt.insert(Point_2((1 - t) * CGAL::to_double(a.x()) + t * CGAL::to_double(b.x()),
-                                  (1 - t) * CGAL::to_double(a.y()) + t * CGAL::to_double(b.y())), prev->face());
+        Vertex_handle next;
+        if(k == n)
+          next = vh[chain[c + 1]];
+        else
+        {
+          const double t = double(k) / double(n);
+          next = cdt.insert(Point_2((1 - t) * CGAL::to_double(a.x()) + t * CGAL::to_double(b.x()),
+                                    (1 - t) * CGAL::to_double(a.y()) + t * CGAL::to_double(b.y())), prev->face());
+        }
+        if(next != prev)
+          cdt.insert_constraint(prev, next);
+        prev = next;
       }
-      if(next != prev)
-        cdt.insert_constraint(prev, next);
-      prev = next;
     }
   }
   if(cdt.dimension() < 2)
@@ -456,7 +505,14 @@ void triangulate_planar_domain(const Planar_domain<K>& domain,
     any_in_domain = any_in_domain || in;
   }
   if(!any_in_domain)
+  {
+    bool bounded_region = false;
+    for(Face_handle f : cdt.finite_face_handles())
+      bounded_region = bounded_region || f->info() != outer_region;
+    if(bounded_region && !domain.hole_seeds.empty())
+      fail("empty domain: every bounded region contains a hole seed");
     fail("unclosed polygon: no bounded region");
+  }
 
   // ---- refinement (keeps the marks: new faces inherit the mark of the face they split) --------
   CGAL::refine_Delaunay_mesh_2(cdt, CGAL::Delaunay_mesh_size_criteria_2<CDT>(aspect_bound, h), true);
