@@ -272,6 +272,18 @@ static void test_surface_reader()
           && w[0].find("triangulated 2 non-triangular faces") != std::string::npos,
           "OBJ with a non-convex hexagon and a quad: triangulated into 6 triangles of total area 4, warning");
   }
+  for(const char* f : {"data/handmade/square.stl", "data/handmade/square.ply"})
+  {
+    Mesh m;
+    const auto w = CIO::read_triangle_mesh(f, m);
+    check(m.number_of_vertices() == 4 && m.number_of_faces() == 2 && w.empty(), std::string(f) + ": V=4, F=2, no warnings");
+  }
+  {
+    Mesh m;
+    CIO::read_triangle_mesh("data/handmade/square.ply", m);
+    CIO::read_triangle_mesh("data/bench/surfaces/torus/small.off", m);
+    check(m.number_of_faces() == 3482 && m.number_of_vertices() == 1741, "reading into a non-empty mesh replaces its content");
+  }
   const std::string beetle = shared_dir() + "/data/public/surfaces/libigl-tutorial-data/beetle.off";
   if(have_shared() && fs::exists(beetle))
   {
@@ -314,6 +326,7 @@ static void test_surface_reader()
   bad("data/bad/moebius.off", {"not orientable"});
   bad("data/bad/nonnumeric.obj", {"line 2", "non-numeric coordinate 'zero'"});
   bad("data/bad/truncated.ply", {"cannot parse PLY (malformed or truncated)"});
+  bad("data/bad/truncated.stl", {"no faces read", "STL"});
   bad("data/bad/unknown_extension.xyz", {"unknown extension '.xyz'"});
   bad("data/handmade/square_hole_0based.poly", {"planar domain", "read_poly"});
 }
@@ -509,25 +522,34 @@ static void test_writers(const fs::path& tmp)
     std::cout << "  skip  quadcheck.py (no python3 or no CFQM_SHARED_DIR)\n";
   if(have_python && run(python + " -c \"import gmsh\" > /dev/null 2>&1"))
   {
-    const std::string script = (tmp / "open_in_gmsh.py").string(), result = (tmp / "gmsh_result.txt").string();
+    const std::string script = (tmp / "open_in_gmsh.py").string();
     std::ofstream py(script);
     py << "import sys, gmsh\n"
           "gmsh.initialize(['gmsh', '-v', '0'])\n"
           "gmsh.open(sys.argv[1])\n"
-          "types, tags, nodes = gmsh.model.mesh.getElements(2)\n"
+          "types, tags, nodes = gmsh.model.mesh.getElements()\n"
           "n = {int(t): len(e) for t, e in zip(types, tags)}\n"
           "ntags, coords, _ = gmsh.model.mesh.getNodes()\n"
           "with open(sys.argv[2], 'w') as f:\n"
-          "    f.write('%d %d %d %d %d\\n' % (n.get(2, 0), n.get(3, 0), len(gmsh.model.getEntities(2)), len(ntags), len(gmsh.view.getTags())))\n"
+          "    f.write('%d %d %d %d %d %d %d\\n' % (n.get(2, 0), n.get(3, 0), n.get(1, 0), n.get(15, 0),\n"
+          "            len(gmsh.model.getEntities(2)), len(ntags), len(gmsh.view.getTags())))\n"
           "gmsh.finalize()\n";
     py.close();
-    const bool ok = run(python + " " + script + " " + qmsh + " " + result + " > /dev/null 2>&1");
-    std::istringstream rs(read_text(result));
-    std::size_t t = 9, quads = 0, ent = 0, nodes = 0, views = 0;
-    rs >> t >> quads >> ent >> nodes >> views;
-    check(ok && t == 0 && quads == nf && ent == 2 && nodes == nv && views == 3,
-          "Gmsh opens quads.msh: " + std::to_string(quads) + " quads, " + std::to_string(ent) + " surfaces, "
-          + std::to_string(nodes) + " nodes, " + std::to_string(views) + " views");
+    for(const std::string& f : {qmsh, qvtk})
+    {
+      const std::string result = f + ".gmsh.txt";
+      const bool ok = run(python + " " + script + " " + f + " " + result + " > /dev/null 2>&1");
+      std::istringstream rs(read_text(result));
+      std::size_t t = 9, quads = 0, lines = 0, points = 0, ent = 0, nodes = 0, views = 0;
+      rs >> t >> quads >> lines >> points >> ent >> nodes >> views;
+      const bool is_msh = (f == qmsh);
+      // Gmsh reads the mesh of a legacy VTK file but not its data arrays
+      check(ok && t == 0 && quads == nf && (is_msh ? (lines == 0 && points == 0 && ent == 2 && nodes == nv && views == 3)
+                                                   : (lines == 3 && points == 3)),
+            "Gmsh opens " + fs::path(f).filename().string() + ": " + std::to_string(quads) + " quads, " + std::to_string(lines)
+            + " lines, " + std::to_string(points) + " points, " + std::to_string(ent) + " surfaces, " + std::to_string(nodes)
+            + " nodes, " + std::to_string(views) + " views");
+    }
   }
   else
     std::cout << "  skip  Gmsh check (python3 module gmsh not found)\n";
@@ -600,7 +622,7 @@ int main()
     ++failures;
   }
   std::error_code ec;
-  fs::remove_all(tmp, ec);
+  if(!std::getenv("CFQM_KEEP_TEST_FILES")) fs::remove_all(tmp, ec); else std::cout << "kept " << tmp << "\n";
   std::cout << checks - failures << " of " << checks << " checks passed\n";
   return failures == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
 }
