@@ -90,6 +90,7 @@ struct Domain_analysis
 };
 
 namespace internal {
+namespace domain_analysis {
 
 inline std::array<double, 3> sub3(const std::array<double, 3>& a, const std::array<double, 3>& b)
 { return {{a[0] - b[0], a[1] - b[1], a[2] - b[2]}}; }
@@ -123,6 +124,8 @@ std::array<double, 3> face_vector_area(typename boost::graph_traits<TM>::face_de
   }
   return n;
 }
+
+} // namespace domain_analysis
 
 // the kernel of a Plane_frame: `K`, or the kernel of the points of `VPM` when `K` is `CGAL::Default`
 template <class K, class VPM>
@@ -181,7 +184,7 @@ Domain_analysis<TriangleMesh> analyze_domain(const TriangleMesh& tm,
   const double feature_angle = choose_parameter(get_parameter(np, internal_np::feature_angle), 30.);
 
   Domain_analysis<TriangleMesh> result;
-  auto point = [&](vertex_descriptor v) { return internal::to_array3(get(vpm, v)); };
+  auto point = [&](vertex_descriptor v) { return internal::domain_analysis::to_array3(get(vpm, v)); };
 
   // counts and a dense vertex index for the union-find
   auto vindex = get(CGAL::dynamic_vertex_property_t<std::size_t>(), tm);
@@ -202,13 +205,13 @@ Domain_analysis<TriangleMesh> analyze_domain(const TriangleMesh& tm,
     if(is_border(h, tm) || is_border(opposite(h, tm), tm))
     {
       ++result.boundary_edges;
-      result.boundary_length += internal::norm3(internal::sub3(point(target(h, tm)), point(source(h, tm))));
+      result.boundary_length += internal::domain_analysis::norm3(internal::domain_analysis::sub3(point(target(h, tm)), point(source(h, tm))));
     }
   }
   for(auto f : faces(tm))
   {
     ++result.faces;
-    result.area += internal::norm3(internal::face_vector_area(f, tm, vpm));
+    result.area += internal::domain_analysis::norm3(internal::domain_analysis::face_vector_area(f, tm, vpm));
   }
   for(std::size_t i = 0; i < parent.size(); ++i)
     if(find(i) == i) ++result.connected_components;
@@ -237,8 +240,8 @@ Domain_analysis<TriangleMesh> analyze_domain(const TriangleMesh& tm,
       {
         has_face = true;
         const halfedge_descriptor n = next(g, tm);   // s -> w
-        angle += internal::angle_between(internal::sub3(point(source(g, tm)), ps),
-                                         internal::sub3(point(target(n, tm)), ps));
+        angle += internal::domain_analysis::angle_between(internal::domain_analysis::sub3(point(source(g, tm)), ps),
+                                         internal::domain_analysis::sub3(point(target(n, tm)), ps));
         g = opposite(n, tm);
       }
       const double degrees = angle * 180. / CGAL_PI;
@@ -320,7 +323,7 @@ detect_plane(const TriangleMesh& tm, VertexPointMap vpm, double relative_toleran
   A centroid = {{0, 0, 0}}, lo = {{0, 0, 0}}, hi = {{0, 0, 0}};
   for(auto v : vertices(tm))
   {
-    const A p = internal::to_array3(get(vpm, v));
+    const A p = internal::domain_analysis::to_array3(get(vpm, v));
     for(int k = 0; k < 3; ++k)
     {
       centroid[k] += p[k];
@@ -336,8 +339,8 @@ detect_plane(const TriangleMesh& tm, VertexPointMap vpm, double relative_toleran
   double total = 0, largest_area = 0;
   for(auto f : faces(tm))
   {
-    const A n = internal::face_vector_area(f, tm, vpm);
-    const double a = internal::norm3(n);
+    const A n = internal::domain_analysis::face_vector_area(f, tm, vpm);
+    const double a = internal::domain_analysis::norm3(n);
     for(int k = 0; k < 3; ++k) sum[k] += n[k];
     total += a;
     if(a > largest_area) { largest_area = a; largest = n; }
@@ -345,22 +348,22 @@ detect_plane(const TriangleMesh& tm, VertexPointMap vpm, double relative_toleran
   if(!(largest_area > 0)) return std::nullopt;
   // a sum of normals much shorter than the total area means inconsistent orientations (or a closed surface)
   constexpr double cancellation_threshold = 1e-6;
-  A n = internal::norm3(sum) > cancellation_threshold * total ? sum : largest;
-  const double len = internal::norm3(n);
+  A n = internal::domain_analysis::norm3(sum) > cancellation_threshold * total ? sum : largest;
+  const double len = internal::domain_analysis::norm3(n);
   for(int k = 0; k < 3; ++k) n[k] /= len;
 
-  const double diagonal = internal::norm3(internal::sub3(hi, lo));
+  const double diagonal = internal::domain_analysis::norm3(internal::domain_analysis::sub3(hi, lo));
   const double tolerance = relative_tolerance * diagonal;
   for(auto v : vertices(tm))
-    if(std::abs(internal::dot3(internal::sub3(internal::to_array3(get(vpm, v)), centroid), n)) > tolerance)
+    if(std::abs(internal::domain_analysis::dot3(internal::domain_analysis::sub3(internal::domain_analysis::to_array3(get(vpm, v)), centroid), n)) > tolerance)
       return std::nullopt;
 
   const A axis = std::abs(n[0]) < 0.9 ? A{{1, 0, 0}} : A{{0, 1, 0}};
-  A u = internal::sub3(axis, A{{internal::dot3(axis, n) * n[0], internal::dot3(axis, n) * n[1], internal::dot3(axis, n) * n[2]}});
-  const double ul = internal::norm3(u);
+  A u = internal::domain_analysis::sub3(axis, A{{internal::domain_analysis::dot3(axis, n) * n[0], internal::domain_analysis::dot3(axis, n) * n[1], internal::domain_analysis::dot3(axis, n) * n[2]}});
+  const double ul = internal::domain_analysis::norm3(u);
   for(int k = 0; k < 3; ++k) u[k] /= ul;
-  const A w = internal::cross3(n, u);
-  const double offset = internal::dot3(centroid, n);
+  const A w = internal::domain_analysis::cross3(n, u);
+  const double offset = internal::domain_analysis::dot3(centroid, n);
 
   Plane_frame<K> frame;
   frame.origin = typename K::Point_3(offset * n[0], offset * n[1], offset * n[2]);
