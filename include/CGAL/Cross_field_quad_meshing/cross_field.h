@@ -238,7 +238,8 @@ void compute_face_cross_directions(const TriangleMesh& tm, const EdgeCrossMap& c
  *
  * <b>Solver.</b> The start is the "naive" field (the minimiser of the Dirichlet energy under the
  * alignment constraints, or the smallest eigenvector of the connection Laplacian when nothing is
- * constrained), normalised. It is followed by Newton–Raphson iterations: the exact Hessian when it is
+ * constrained), normalised, then smoothed by 20 steps of diffusion (time \f$ 10\varepsilon^2 \f$) and
+ * normalisation that share one factorisation. It is followed by Newton–Raphson iterations: the exact Hessian when it is
  * positive definite, otherwise the Hessian with \f$ (|u|^2-1) \f$ clamped at 0 (positive semi-definite);
  * an Armijo backtracking line search on \f$ E \f$ keeps the energy monotonically non-increasing.
  * The iterations stop when the Euclidean norm of the gradient drops below `newton_tolerance` times its
@@ -282,7 +283,9 @@ void compute_face_cross_directions(const TriangleMesh& tm, const EdgeCrossMap& c
  *     \cgalParamDefault{no additional edge}
  *   \cgalParamNEnd
  *   \cgalParamNBegin{max_newton_iterations}
- *     \cgalParamDescription{maximal number of Newton steps (0 returns the normalised start field)}
+ *     \cgalParamDescription{maximal number of Newton steps (0 returns the normalised naive start field,
+ *                           without smoothing). Moving the singularities of the start to their places
+ *                           takes about one step per core size \f$ \varepsilon \f$ travelled, so fine meshes may need more.}
  *     \cgalParamType{int}
  *     \cgalParamDefault{50}
  *   \cgalParamNEnd
@@ -377,6 +380,11 @@ Cross_field_result compute_cross_field(const TriangleMesh& tm, EdgeCrossMap cros
   const internal::Sp_matrix A = internal::real_connection_laplacian(d);
   internal::Ginzburg_landau_solver solver(A, d.edge_mass, fixed, penalty, target, eps);
   Eigen::VectorXd x = solver.initial_guess(verbose);
+  // 20 diffusion + normalisation steps over a time 10 eps^2 each (one factorisation): the naive
+  // start's singularities split and move towards their places at the cost of solves only
+  // (on the disk: 41 instead of 68 Newton steps, same minimiser).
+  if(max_iterations > 0)
+    solver.mbo_smoothing(x, 20, 10. * eps * eps);
   const internal::Gl_report rep = solver.newton(x, max_iterations, tolerance, verbose);
   if(verbose)
     std::cerr << "[cross field] " << d.n_edges << " edges, eps = " << eps << (d.planar ? ", planar" : ", surface")

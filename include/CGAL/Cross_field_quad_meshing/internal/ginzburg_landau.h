@@ -245,6 +245,52 @@ public:
     return x;
   }
 
+  // MBO-style smoothing of a start field (diffusion over a time tau, then normalisation), with
+  // one factorisation of M + tau A for all steps: it lets the singularities of the naive start
+  // split and travel cheaply before the Newton iterations. Strongly aligned values stay fixed.
+  void mbo_smoothing(Vector& x, int steps, double tau) const
+  {
+    if(steps <= 0 || m_free_edges.empty()) return;
+    Sp_matrix S = free_block_of_A();
+    S *= tau;
+    add_penalty_to_diagonal(S, tau);
+    std::vector<Sp_triplet> t;
+    for(std::size_t k = 0; k < m_free_edges.size(); ++k)
+    {
+      t.emplace_back(int(2 * k), int(2 * k), m_mass[m_free_edges[k]]);
+      t.emplace_back(int(2 * k + 1), int(2 * k + 1), m_mass[m_free_edges[k]]);
+    }
+    Sp_matrix Mf(S.rows(), S.cols());
+    Mf.setFromTriplets(t.begin(), t.end());
+    S += Mf;
+    Sparse_spd_solver solver;
+    solver.analyze(S);
+    if(!solver.factorize(S)) return;
+    // constant part of the right-hand side: -tau (A x_c)_f + tau P t
+    Vector xc = x;
+    for(std::size_t e : m_free_edges) { xc[2 * e] = 0.; xc[2 * e + 1] = 0.; }
+    const Vector Axc = m_A * xc;
+    Vector c(S.rows());
+    for(std::size_t k = 0; k < m_free_edges.size(); ++k)
+    {
+      const std::size_t e = m_free_edges[k];
+      c[2 * k] = tau * (-Axc[2 * e] + m_penalty[e] * m_target[e].real());
+      c[2 * k + 1] = tau * (-Axc[2 * e + 1] + m_penalty[e] * m_target[e].imag());
+    }
+    for(int it = 0; it < steps; ++it)
+    {
+      Vector rhs = c;
+      for(std::size_t k = 0; k < m_free_edges.size(); ++k)
+      {
+        const std::size_t e = m_free_edges[k];
+        rhs[2 * k] += m_mass[e] * x[2 * e];
+        rhs[2 * k + 1] += m_mass[e] * x[2 * e + 1];
+      }
+      scatter(solver.solve(rhs), x);
+      normalize(x);
+    }
+  }
+
   // Safeguarded Newton: the exact Hessian when it is positive definite, otherwise a shifted one
   // (see below), so that the step is a descent direction; Armijo backtracking on E keeps the
   // energy monotonically non-increasing. Stops when |g| <= tolerance * g_0 (Euclidean norms over

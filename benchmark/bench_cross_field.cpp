@@ -1,0 +1,177 @@
+// Benchmark of compute_cross_field() (not a test): for a disk and the 4-hole plate meshed with
+// CGAL Mesh_2 at several sizes, prints one line per mesh with the time and peak memory of the
+// Ginzburg-Landau field, and the time of ONE sparse Cholesky factorisation + solve of the same
+// mesh's real CR Laplacian (interior edges; the floor the field is compared with).
+//
+// usage: bench_cross_field [max_triangles]   (default 150000; meshes above it are skipped)
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Delaunay_mesh_face_base_2.h>
+#include <CGAL/Delaunay_mesh_vertex_base_2.h>
+#include <CGAL/Delaunay_mesher_2.h>
+#include <CGAL/Delaunay_mesh_size_criteria_2.h>
+
+#include <CGAL/Cross_field_quad_meshing/cross_field.h>
+#include <CGAL/Cross_field_quad_meshing/singularities.h>
+
+#include <chrono>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+typedef CGAL::Exact_predicates_inexact_constructions_kernel K;
+typedef K::Point_2 Point_2;
+typedef K::Point_3 Point_3;
+typedef CGAL::Surface_mesh<Point_3> Mesh;
+namespace CFQM = CGAL::Cross_field_quad_meshing;
+namespace CFQMP = CGAL::Cross_field_quad_meshing::parameters;
+static const double pi = 3.14159265358979323846;
+
+Mesh triangulate(const std::vector<std::vector<Point_2> >& loops, const std::vector<Point_2>& hole_seeds, double h)
+{
+  typedef CGAL::Triangulation_data_structure_2<CGAL::Delaunay_mesh_vertex_base_2<K>, CGAL::Delaunay_mesh_face_base_2<K> > Tds;
+  typedef CGAL::Constrained_Delaunay_triangulation_2<K, Tds> CDT;
+  typedef CGAL::Delaunay_mesh_size_criteria_2<CDT> Criteria;
+  CDT cdt;
+  for(const auto& loop : loops) cdt.insert_constraint(loop.begin(), loop.end(), true);
+  CGAL::refine_Delaunay_mesh_2(cdt, hole_seeds.begin(), hole_seeds.end(), Criteria(0.125, h), false);
+  Mesh m;
+  std::map<CDT::Vertex_handle, Mesh::Vertex_index> vmap;
+  for(CDT::Face_handle f : cdt.finite_face_handles())
+  {
+    if(!f->is_in_domain()) continue;
+    Mesh::Vertex_index v[3];
+    for(int i = 0; i < 3; ++i)
+    {
+      auto it = vmap.find(f->vertex(i));
+      if(it == vmap.end())
+        it = vmap.emplace(f->vertex(i), m.add_vertex(Point_3(f->vertex(i)->point().x(), f->vertex(i)->point().y(), 0.))).first;
+      v[i] = it->second;
+    }
+    m.add_face(v[0], v[1], v[2]);
+  }
+  return m;
+}
+
+std::vector<Point_2> circle(double cx, double cy, double r, double h, bool cw = false)
+{
+  std::vector<Point_2> c;
+  const int n = (std::max)(12, int(std::ceil(2. * pi * r / h)));
+  for(int i = 0; i < n; ++i)
+  {
+    const double a = (cw ? -1. : 1.) * 2. * pi * i / n;
+    c.emplace_back(cx + r * std::cos(a), cy + r * std::sin(a));
+  }
+  return c;
+}
+
+Mesh disk(double h) { return triangulate({ circle(0, 0, 1, h) }, {}, h); }
+
+Mesh plate4holes(double h)
+{
+  std::vector<std::vector<Point_2> > loops = { { Point_2(0, 0), Point_2(4, 0), Point_2(4, 2), Point_2(0, 2) } };
+  std::vector<Point_2> seeds;
+  const double holes[4][3] = { { 0.80, 0.70, 0.30 }, { 1.90, 1.25, 0.40 }, { 2.95, 0.60, 0.25 }, { 3.30, 1.40, 0.30 } };
+  for(const auto& c : holes)
+  {
+    loops.push_back(circle(c[0], c[1], c[2], h));
+    seeds.emplace_back(c[0], c[1]);
+  }
+  return triangulate(loops, seeds, h);
+}
+
+long status_kib(const char* key)
+{
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  const std::string k(key);
+  while(std::getline(in, line))
+    if(line.compare(0, k.size(), k) == 0) return std::atol(line.c_str() + k.size() + 1);
+  return -1;
+}
+
+// resets VmHWM to the current RSS (Linux: write 5 to clear_refs)
+void reset_peak()
+{
+  std::ofstream out("/proc/self/clear_refs");
+  out << "5";
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0)
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// one factorisation + solve of the real CR Laplacian restricted to interior edges
+double floor_time(const Mesh& m)
+{
+  typedef boost::graph_traits<Mesh> GT;
+  std::vector<GT::edge_descriptor> ev(edges(m).begin(), edges(m).end());
+  std::vector<GT::face_descriptor> fv(faces(m).begin(), faces(m).end());
+  auto eidx = get(CGAL::dynamic_edge_property_t<std::size_t>(), m);
+  auto fidx = get(CGAL::dynamic_face_property_t<std::size_t>(), m);
+  for(std::size_t i = 0; i < ev.size(); ++i) put(eidx, ev[i], i);
+  for(std::size_t i = 0; i < fv.size(); ++i) put(fidx, fv[i], i);
+  const auto d = CFQM::internal::build_cr_mesh_data(m, m.points(), ev, fv, eidx, fidx);
+  const CFQM::internal::Sp_matrix Kfull = CFQM::internal::cr_laplacian(d);
+  std::vector<int> free_of(d.n_edges, -1);
+  int nf = 0;
+  for(std::size_t e = 0; e < d.n_edges; ++e) if(!d.edge_on_border[e]) free_of[e] = nf++;
+  std::vector<Eigen::Triplet<double> > t;
+  for(int c = 0; c < Kfull.outerSize(); ++c)
+    for(CFQM::internal::Sp_matrix::InnerIterator it(Kfull, c); it; ++it)
+      if(free_of[it.row()] >= 0 && free_of[c] >= 0) t.emplace_back(free_of[it.row()], free_of[c], it.value());
+  CFQM::internal::Sp_matrix Kf(nf, nf);
+  Kf.setFromTriplets(t.begin(), t.end());
+  const Eigen::VectorXd b = Eigen::VectorXd::Ones(nf);
+  Eigen::VectorXd x;
+  CFQM::internal::Sparse_spd_solver solver;
+  const auto t0 = std::chrono::steady_clock::now();
+  const bool ok = solver.solve_once(Kf, b, x);
+  const double s = seconds_since(t0);
+  if(!ok) std::cerr << "floor: factorisation failed\n";
+  return s;
+}
+
+int main(int argc, char** argv)
+{
+  const long max_triangles = argc > 1 ? std::atol(argv[1]) : 150000;
+  std::cout << "# backend: " << CFQM::internal::Sparse_spd_solver::backend_name() << "\n";
+  std::cout << "# domain      triangles  edges     newton  conv  field_s   floor_s  ratio   peak_MiB  KiB/tri  singular\n";
+  struct Case { std::string name; double faces_per_inv_h2; };
+  // Mesh_2 with the size bound h gives about c / h^2 triangles (c measured on these domains)
+  const Case cases[] = { { "disk", 15.75 }, { "plate4holes", 33.8 } };
+  for(long target : { 10000L, 100000L, 1000000L })
+  {
+    if(target > max_triangles) continue;
+    for(const Case& c : cases)
+    {
+      const double h = std::sqrt(c.faces_per_inv_h2 / double(target));
+      Mesh m = c.name == "disk" ? disk(h) : plate4holes(h);
+      const double floor_s = floor_time(m);
+      auto field = m.add_property_map<Mesh::Edge_index, std::complex<double> >("e:cross_field").first;
+      reset_peak();
+      const long rss0 = status_kib("VmRSS:");
+      const auto t0 = std::chrono::steady_clock::now();
+      const CFQM::Cross_field_result r = CFQM::compute_cross_field(m, field, CFQMP::max_newton_iterations(200));
+      const double field_s = seconds_since(t0);
+      const long peak = status_kib("VmHWM:") - rss0;
+      const auto sing = CFQM::detect_singularities(m, field);
+      char line[256];
+      std::snprintf(line, sizeof line, "%-13s %9zu  %8zu  %6d  %4s  %8.2f  %7.3f  %6.1f  %8.1f  %7.2f  %zu\n",
+                    c.name.c_str(), std::size_t(num_faces(m)), std::size_t(num_edges(m)), r.newton_iterations,
+                    r.converged ? "yes" : "no", field_s, floor_s, field_s / floor_s, peak / 1024.,
+                    double(peak) / double(num_faces(m)), sing.size());
+      std::cout << line << std::flush;
+    }
+  }
+  return EXIT_SUCCESS;
+}

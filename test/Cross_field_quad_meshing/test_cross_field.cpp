@@ -1,0 +1,540 @@
+// Tests of the Ginzburg-Landau cross field (cross_field.h) and of its singularities
+// (singularities.h). Plain program with assertions; each check prints one line. The checks that
+// need the team's shared data folder (CFQM_SHARED_DIR) skip when it is absent.
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/boost/graph/IO/polygon_mesh_io.h>
+#include <CGAL/boost/graph/generators.h>
+#include <CGAL/Polygon_mesh_processing/connected_components.h>
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Delaunay_mesh_face_base_2.h>
+#include <CGAL/Delaunay_mesh_vertex_base_2.h>
+#include <CGAL/Delaunay_mesher_2.h>
+#include <CGAL/Delaunay_mesh_size_criteria_2.h>
+
+#include <CGAL/Cross_field_quad_meshing/cross_field.h>
+#include <CGAL/Cross_field_quad_meshing/singularities.h>
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <complex>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+typedef CGAL::Exact_predicates_inexact_constructions_kernel K;
+typedef K::Point_2 Point_2;
+typedef K::Point_3 Point_3;
+typedef K::Vector_3 Vector_3;
+typedef CGAL::Surface_mesh<Point_3> Mesh;
+typedef Mesh::Property_map<Mesh::Edge_index, std::complex<double> > Field;
+typedef CGAL::Cross_field_quad_meshing::Singularity<Mesh> Singularity;
+
+namespace CFQM = CGAL::Cross_field_quad_meshing;
+namespace CFQMP = CGAL::Cross_field_quad_meshing::parameters;
+
+static const double pi = 3.14159265358979323846;
+static const std::string data_dir = "data/bench/";
+
+#define CHECK(cond, what)                                                      \
+  do {                                                                         \
+    const bool ok_ = (cond);                                                   \
+    std::cout << (ok_ ? "  ok    " : "  FAIL  ") << what << std::endl;         \
+    assert(ok_);                                                               \
+    if(!ok_) std::exit(EXIT_FAILURE);                                          \
+  } while(false)
+
+// ---------------------------------------------------------------------------------------------
+// meshes
+
+Mesh read_mesh(const std::string& file)
+{
+  Mesh m;
+  if(!CGAL::IO::read_polygon_mesh(file, m))
+  {
+    std::cerr << "cannot read " << file << std::endl;
+    std::exit(EXIT_FAILURE);
+  }
+  return m;
+}
+
+// Mesh_2 triangulation of a polygon with holes (each loop closed implicitly), max edge length h.
+Mesh triangulate(const std::vector<std::vector<Point_2> >& loops, const std::vector<Point_2>& hole_seeds, double h)
+{
+  typedef CGAL::Triangulation_data_structure_2<CGAL::Delaunay_mesh_vertex_base_2<K>, CGAL::Delaunay_mesh_face_base_2<K> > Tds;
+  typedef CGAL::Constrained_Delaunay_triangulation_2<K, Tds> CDT;
+  typedef CGAL::Delaunay_mesh_size_criteria_2<CDT> Criteria;
+  CDT cdt;
+  for(const auto& loop : loops)
+    cdt.insert_constraint(loop.begin(), loop.end(), true);
+  CGAL::refine_Delaunay_mesh_2(cdt, hole_seeds.begin(), hole_seeds.end(), Criteria(0.125, h), false);
+  Mesh m;
+  std::map<CDT::Vertex_handle, Mesh::Vertex_index> vmap;
+  for(CDT::Face_handle f : cdt.finite_face_handles())
+  {
+    if(!f->is_in_domain()) continue;
+    Mesh::Vertex_index v[3];
+    for(int i = 0; i < 3; ++i)
+    {
+      auto it = vmap.find(f->vertex(i));
+      if(it == vmap.end())
+      {
+        const Point_2& p = f->vertex(i)->point();
+        it = vmap.emplace(f->vertex(i), m.add_vertex(Point_3(p.x(), p.y(), 0.))).first;
+      }
+      v[i] = it->second;
+    }
+    m.add_face(v[0], v[1], v[2]);
+  }
+  return m;
+}
+
+// ellipse with semi-axes 1 and b (b = 1: the unit disk)
+Mesh ellipse_mesh(double h, double b = 1.)
+{
+  std::vector<Point_2> c;
+  const int n = int(std::ceil(2. * pi / h));
+  for(int i = 0; i < n; ++i) c.emplace_back(std::cos(2. * pi * i / n), b * std::sin(2. * pi * i / n));
+  return triangulate({ c }, {}, h);
+}
+
+// a uniform grid of the unit square, triangulated
+Mesh grid_square(int n)
+{
+  Mesh m;
+  CGAL::make_grid(n, n, m, [n](int i, int j) { return Point_3(double(i) / n, double(j) / n, 0.); }, true);
+  return m;
+}
+
+// ---------------------------------------------------------------------------------------------
+// running the field
+
+struct Run
+{
+  CFQM::Cross_field_result result;
+  std::vector<Singularity> singularities;
+  CFQM::Poincare_hopf_check ph;
+};
+
+template <class NP>
+Run run(const Mesh& m, Field field, const NP& np, const std::string& name, bool require_convergence = true)
+{
+  Run r;
+  r.result = CFQM::compute_cross_field(m, field, np);
+  r.singularities = CFQM::detect_singularities(m, field, np);
+  r.ph = CFQM::check_poincare_hopf(r.singularities, m, np);
+  int plus = 0, minus = 0, other = 0;
+  for(const Singularity& s : r.singularities)
+    (s.index_quarters == 1 ? plus : s.index_quarters == -1 ? minus : other)++;
+  std::cout << name << ": " << num_faces(m) << " faces, eps " << r.result.coherence_length << ", "
+            << r.result.newton_iterations << " Newton steps, residual " << r.result.residual
+            << ", E " << r.result.energy << " | singularities +1/4: " << plus << ", -1/4: " << minus
+            << ", other: " << other << " | sum " << r.ph.sum_of_indices << " (expected " << r.ph.expected << ")" << std::endl;
+  // energy monotonically non-increasing
+  bool monotone = true;
+  for(std::size_t i = 1; i < r.result.energy_history.size(); ++i)
+    if(r.result.energy_history[i] > r.result.energy_history[i - 1]) monotone = false;
+  CHECK(monotone, name << ": energy non-increasing over " << r.result.energy_history.size() << " values");
+  if(require_convergence)
+    CHECK(r.result.converged && r.result.residual <= 1e-8, name << ": converged, residual " << r.result.residual << " <= 1e-8");
+  CHECK(r.ph.holds, name << ": Poincare-Hopf " << r.ph.sum_of_indices << " == " << r.ph.expected);
+  return r;
+}
+
+// the default max_newton_iterations (50) is not always enough to reach 1e-8 (the sphere's
+// vortices travel for ~70 steps): the tests ask for convergence, so they allow more steps
+Run run(const Mesh& m, Field field, const std::string& name)
+{
+  return run(m, field, CFQMP::max_newton_iterations(200), name);
+}
+
+Field new_field(Mesh& m)
+{
+  return m.add_property_map<Mesh::Edge_index, std::complex<double> >("e:cross_field").first;
+}
+
+int count_index(const Run& r, int q)
+{
+  int c = 0;
+  for(const Singularity& s : r.singularities) if(s.index_quarters == q) ++c;
+  return c;
+}
+
+// angle of the first branch at the centroid of f, in the global (x, y) frame of a planar mesh
+double global_angle_at_centroid(const Mesh& m, Field field, Mesh::Face_index f)
+{
+  const auto fr = CFQM::face_frame(m, f);
+  const double theta = CFQM::cross_angle_in_face(m, field, f, { 1. / 3., 1. / 3., 1. / 3. });
+  const double frame_angle = std::atan2(fr.x_axis.y(), fr.x_axis.x());
+  // a mesh with normals along -z measures angles clockwise
+  return (fr.normal.z() > 0 ? 1. : -1.) * theta + frame_angle;
+}
+
+// |exp(4 i a) - exp(4 i b)|: distance of two crosses
+double cross_distance(double a, double b) { return std::abs(std::polar(1., 4. * a) - std::polar(1., 4. * b)); }
+
+// ---------------------------------------------------------------------------------------------
+
+void test_invalid_input()
+{
+  std::cout << "== invalid input" << std::endl;
+  Mesh empty;
+  Field f = new_field(empty);
+  bool thrown = false;
+  try { CFQM::compute_cross_field(empty, f); } catch(const CFQM::Invalid_input&) { thrown = true; }
+  CHECK(thrown, "empty mesh throws Invalid_input");
+
+  Mesh quads;
+  CGAL::make_grid(3, 3, quads, [](int i, int j) { return Point_3(i, j, 0); }, false);
+  Field fq = new_field(quads);
+  thrown = false;
+  try { CFQM::compute_cross_field(quads, fq); } catch(const CFQM::Invalid_input&) { thrown = true; }
+  CHECK(thrown, "quad mesh throws Invalid_input");
+
+  Mesh sq = grid_square(4);
+  Field fs = new_field(sq);
+  for(double eps : { 0., -1., std::numeric_limits<double>::quiet_NaN() })
+  {
+    thrown = false;
+    try { CFQM::compute_cross_field(sq, fs, CFQMP::coherence_length(eps)); } catch(const CFQM::Invalid_input&) { thrown = true; }
+    CHECK(thrown, "coherence_length " << eps << " throws Invalid_input");
+  }
+}
+
+void check_axis_aligned(const Mesh& m, Field field, const std::string& name)
+{
+  double worst = 0.;
+  for(auto f : faces(m))
+    worst = (std::max)(worst, cross_distance(global_angle_at_centroid(m, field, f), 0.));
+  CHECK(worst < 4e-6, name << ": all crosses axis-aligned (max |e^{4i theta} - 1| = " << worst << ")");
+}
+
+void test_square()
+{
+  std::cout << "== unit square" << std::endl;
+  {
+    Mesh m = grid_square(16);
+    Field field = new_field(m);
+    Run r = run(m, field, "square (grid)");
+    CHECK(r.singularities.empty(), "square (grid): no singularity");
+    check_axis_aligned(m, field, "square (grid)");
+  }
+  {
+    Mesh m = triangulate({ { Point_2(0, 0), Point_2(1, 0), Point_2(1, 1), Point_2(0, 1) } }, {}, 0.06);
+    Field field = new_field(m);
+    Run r = run(m, field, "square (Delaunay)");
+    CHECK(r.singularities.empty(), "square (Delaunay): no singularity");
+    check_axis_aligned(m, field, "square (Delaunay)");
+  }
+  {
+    Mesh m = read_mesh(data_dir + "planar/square/small.off");
+    Field field = new_field(m);
+    Run r = run(m, field, "square (bench)");
+    CHECK(r.singularities.empty(), "square (bench): no singularity");
+    check_axis_aligned(m, field, "square (bench)");
+  }
+}
+
+// the four disk singularities: same radius, 90 degrees apart
+void check_disk_vortices(const Run& r, const std::string& name, double r_lo, double r_hi)
+{
+  CHECK(r.singularities.size() == 4 && count_index(r, 1) == 4, name << ": exactly 4 singularities of +1/4");
+  std::vector<double> rad, ang;
+  for(const Singularity& s : r.singularities)
+  {
+    rad.push_back(std::hypot(s.position.x(), s.position.y()));
+    ang.push_back(std::atan2(s.position.y(), s.position.x()));
+  }
+  const double rmin = *std::min_element(rad.begin(), rad.end()), rmax = *std::max_element(rad.begin(), rad.end());
+  const double rmean = (rad[0] + rad[1] + rad[2] + rad[3]) / 4.;
+  std::cout << "  " << name << ": radii";
+  for(double x : rad) std::cout << " " << x;
+  std::cout << ", angles (deg)";
+  std::sort(ang.begin(), ang.end());
+  for(double a : ang) std::cout << " " << a * 180. / pi;
+  std::cout << std::endl;
+  CHECK((rmax - rmin) / rmean < 0.02, name << ": radii equal within 2% (spread " << 100. * (rmax - rmin) / rmean << "%)");
+  CHECK(rmean > r_lo && rmean < r_hi, name << ": mean radius " << rmean << " in (" << r_lo << ", " << r_hi << ")");
+  double worst = 0.;
+  for(int i = 0; i < 4; ++i)
+  {
+    double d = ang[(i + 1) % 4] - ang[i];
+    if(i == 3) d += 2. * pi;
+    worst = (std::max)(worst, std::abs(d - pi / 2.));
+  }
+  CHECK(worst < 3. * pi / 180., name << ": 90 degrees apart within 3 (worst " << worst * 180. / pi << ")");
+}
+
+void test_disk()
+{
+  std::cout << "== disk" << std::endl;
+  Mesh m = read_mesh(data_dir + "planar/disk/small.off");
+  Field field = new_field(m);
+
+  // the Dirichlet start is ~ z^4: a single zero of order 4 at the centre
+  {
+    const CFQM::Cross_field_result r0 = CFQM::compute_cross_field(m, field, CFQMP::max_newton_iterations(0));
+    CHECK(r0.newton_iterations == 0, "disk start: no Newton step");
+    const auto s0 = CFQM::detect_singularities(m, field);
+    int q = 0;
+    double far = 0.;
+    for(const Singularity& s : s0)
+    {
+      q += s.index_quarters;
+      far = (std::max)(far, std::hypot(s.position.x(), s.position.y()));
+    }
+    std::cout << "  disk start: " << s0.size() << " singular tile(s), first index " << (s0.empty() ? 0 : s0[0].index_quarters)
+              << "/4, farthest " << far << " from the centre" << std::endl;
+    CHECK(q == 4 && far < 0.1, "disk start (z^4): index sum 4 quarters within 0.1 of the centre");
+  }
+
+  // reference (cross-field-facts.md): 0.837-0.843 on this mesh; the discrete minimiser depends
+  // on the pinning by the mesh at the scale of h = 0.046, allow 2% around that band
+  Run r = run(m, field, "disk (strong)");
+  check_disk_vortices(r, "disk (strong)", 0.837 * 0.98, 0.843 * 1.02);
+}
+
+void test_planar_bench()
+{
+  std::cout << "== planar bench domains" << std::endl;
+  for(const std::string name : { "ellipse_e071", "ellipse_e095" })
+  {
+    Mesh m = read_mesh(data_dir + "planar/" + name + "/small.off");
+    Run r = run(m, new_field(m), name);
+    CHECK(r.ph.sum_of_indices == 1. && count_index(r, 1) == 4 && r.singularities.size() == 4,
+          name << ": four singularities of +1/4, indices sum to 1");
+  }
+  {
+    Mesh m = read_mesh(data_dir + "planar/lshape/small.off");
+    Run r = run(m, new_field(m), "lshape");
+    CHECK(r.ph.expected == 0. && r.singularities.empty(), "lshape: expected sum 0, no singularity");
+  }
+  {
+    Mesh m = read_mesh(data_dir + "planar/square_hole/small.off");
+    Run r = run(m, new_field(m), "square_hole");
+    CHECK(r.singularities.size() == 4 && count_index(r, -1) == 4, "square_hole: 4 of -1/4");
+  }
+  {
+    Mesh m = read_mesh(data_dir + "planar/plate4holes/small.off");
+    Run r = run(m, new_field(m), "plate4holes");
+    CHECK(CFQM::index_budget(m).euler_characteristic == -3, "plate4holes: chi = -3");
+    CHECK(r.singularities.size() == 16 && count_index(r, -1) == 16, "plate4holes: 16 of -1/4");
+  }
+  {
+    Mesh m = read_mesh(data_dir + "planar/plate7holes/small.off");
+    Run r = run(m, new_field(m), "plate7holes");
+    CHECK(CFQM::index_budget(m).euler_characteristic == -6, "plate7holes: chi = -6");
+    int on_border = 0;
+    for(const Singularity& s : r.singularities) on_border += s.on_boundary ? 1 : 0;
+    std::cout << "  plate7holes: " << on_border << " singularities measured on border vertex stars" << std::endl;
+    CHECK(r.singularities.size() == 28 && count_index(r, -1) == 28, "plate7holes: 28 of -1/4");
+  }
+}
+
+void test_surfaces()
+{
+  std::cout << "== surfaces" << std::endl;
+  {
+    Mesh m = read_mesh(data_dir + "surfaces/sphere/small.off");
+    Run r = run(m, new_field(m), "sphere");
+    CHECK(r.singularities.size() == 8 && count_index(r, 1) == 8, "sphere: 8 of +1/4");
+  }
+  {
+    Mesh m = read_mesh(data_dir + "surfaces/torus/small.off");
+    Run r = run(m, new_field(m), "torus");
+    CHECK(r.ph.sum_of_indices == 0., "torus: indices sum to 0");
+  }
+  {
+    Mesh m = read_mesh(data_dir + "surfaces/cylinder/small.off");
+    Run r = run(m, new_field(m), "cylinder");
+    CHECK(r.ph.expected == 0., "cylinder: expected sum 0");
+  }
+  {
+    Mesh m = read_mesh(data_dir + "surfaces/hemisphere/small.off");
+    Run r = run(m, new_field(m), "hemisphere");
+    CHECK(r.singularities.size() == 4 && count_index(r, 1) == 4, "hemisphere: 4 of +1/4");
+  }
+}
+
+// rigid motion + scaling of plate4holes: singularities follow, theta shifts by the rotation
+void test_similarity()
+{
+  std::cout << "== similarity invariance" << std::endl;
+  Mesh m = read_mesh(data_dir + "planar/plate4holes/small.off");
+  Field f0 = new_field(m);
+  Run r0 = run(m, f0, "plate4holes (original)");
+
+  const double alpha = 0.3, scale = 2.5, tx = 3., ty = -1.;
+  auto map_point = [&](const Point_3& p) {
+    return Point_3(scale * (std::cos(alpha) * p.x() - std::sin(alpha) * p.y()) + tx,
+                   scale * (std::sin(alpha) * p.x() + std::cos(alpha) * p.y()) + ty, 0.);
+  };
+  Mesh t = m;
+  for(auto v : vertices(t)) t.point(v) = map_point(m.point(v));
+  Field f1 = t.property_map<Mesh::Edge_index, std::complex<double> >("e:cross_field").first;
+  Run r1 = run(t, f1, CFQMP::coherence_length(scale * r0.result.coherence_length).max_newton_iterations(200), "plate4holes (moved)");
+
+  CHECK(r0.singularities.size() == r1.singularities.size(), "moved: same number of singularities");
+  double worst = 0.;
+  for(const Singularity& s : r0.singularities)
+  {
+    const Point_3 q = map_point(s.position);
+    double best = std::numeric_limits<double>::infinity();
+    for(const Singularity& u : r1.singularities)
+      if(u.index_quarters == s.index_quarters) best = (std::min)(best, std::sqrt(CGAL::squared_distance(q, u.position)));
+    worst = (std::max)(worst, best);
+  }
+  const double size = scale * 4.; // plate4holes is a few units wide
+  CHECK(worst / size < 1e-6, "moved: singularities map within 1e-6 relative (" << worst / size << ")");
+  double worst_theta = 0., worst_u = 0.;
+  for(auto f : faces(m))
+    worst_theta = (std::max)(worst_theta, cross_distance(global_angle_at_centroid(t, f1, f), global_angle_at_centroid(m, f0, f) + alpha));
+  for(auto e : edges(m))
+    worst_u = (std::max)(worst_u, std::abs(f1[e] - f0[e]));
+  CHECK(worst_theta < 1e-6, "moved: theta shifted by the rotation angle mod pi/2 (" << worst_theta << ")");
+  CHECK(worst_u < 1e-6, "moved: u_e invariant in the edge frames (" << worst_u << ")");
+}
+
+double largest_displacement(const Run& a, const Run& b)
+{
+  double worst = 0.;
+  for(const Singularity& s : a.singularities)
+  {
+    double best = std::numeric_limits<double>::infinity();
+    for(const Singularity& u : b.singularities)
+      if(u.index_quarters == s.index_quarters) best = (std::min)(best, std::sqrt(CGAL::squared_distance(s.position, u.position)));
+    worst = (std::max)(worst, best);
+  }
+  return worst;
+}
+
+void test_refinement()
+{
+  // On the disk the four vortices may turn freely (rotational symmetry): compare their radii.
+  // On the ellipse e = 0.71 their positions are determined: compare the positions.
+  std::cout << "== refinement h -> h/2 (Mesh_2 disk and ellipse e = 0.71)" << std::endl;
+  const double h = 0.1;
+  {
+    Mesh m1 = ellipse_mesh(h), m2 = ellipse_mesh(h / 2.);
+    Run r1 = run(m1, new_field(m1), "disk h=0.1");
+    Run r2 = run(m2, new_field(m2), "disk h=0.05");
+    check_disk_vortices(r1, "disk h=0.1", 0.78, 0.9);
+    check_disk_vortices(r2, "disk h=0.05", 0.78, 0.9);
+    double r1m = 0., r2m = 0.;
+    for(const Singularity& s : r1.singularities) r1m += std::hypot(s.position.x(), s.position.y()) / 4.;
+    for(const Singularity& s : r2.singularities) r2m += std::hypot(s.position.x(), s.position.y()) / 4.;
+    CHECK(std::abs(r1m - r2m) < 2. * h, "disk refined: mean radius " << r1m << " -> " << r2m << ", moved less than 2h");
+  }
+  {
+    const double b = std::sqrt(1. - 0.71 * 0.71);
+    Mesh m1 = ellipse_mesh(h, b), m2 = ellipse_mesh(h / 2., b);
+    Run r1 = run(m1, new_field(m1), "ellipse h=0.1");
+    Run r2 = run(m2, new_field(m2), "ellipse h=0.05");
+    const double moved = (std::max)(largest_displacement(r1, r2), largest_displacement(r2, r1));
+    for(const Run* r : { &r1, &r2 })
+    {
+      std::cout << "  ellipse:";
+      for(const Singularity& s : r->singularities) std::cout << " (" << s.position.x() << ", " << s.position.y() << ")";
+      std::cout << std::endl;
+    }
+    CHECK(r1.singularities.size() == 4 && r2.singularities.size() == 4 && moved < 2. * h,
+          "ellipse refined: 4 and 4 singularities, moved by " << moved << " < 2h = " << 2. * h);
+  }
+}
+
+void test_weak_vs_strong()
+{
+  std::cout << "== weak vs strong boundary alignment (square_hole)" << std::endl;
+  Mesh m = read_mesh(data_dir + "planar/square_hole/small.off");
+  Field fs = new_field(m);
+  Run rs = run(m, fs, CFQMP::boundary_condition(CFQM::Boundary_condition::STRONG).max_newton_iterations(200), "square_hole strong");
+  Mesh mw = m;
+  Field fw = mw.property_map<Mesh::Edge_index, std::complex<double> >("e:cross_field").first;
+  Run rw = run(mw, fw, CFQMP::boundary_condition(CFQM::Boundary_condition::WEAK).max_newton_iterations(200), "square_hole weak");
+  double dev_s = 0., dev_w = 0., mean_w = 0.;
+  int nb = 0;
+  for(auto e : edges(m))
+    if(is_border(e, m))
+    {
+      dev_s = (std::max)(dev_s, std::abs(fs[e] - 1.));
+      dev_w = (std::max)(dev_w, std::abs(fw[e] - 1.));
+      mean_w += std::abs(fw[e] - 1.);
+      ++nb;
+    }
+  mean_w /= nb;
+  CHECK(dev_s < 1e-12, "strong: border u_e = 1 (max |u - 1| = " << dev_s << ")");
+  // the weak field deviates most at the corners of the hole, where alignment costs Dirichlet energy
+  CHECK(dev_w > 1e-4 && mean_w < 0.2, "weak: border u_e not exactly 1 (max |u - 1| = " << dev_w << ", mean " << mean_w << ")");
+  const double moved = largest_displacement(rs, rw);
+  std::cout << "  weak vs strong: " << rs.singularities.size() << " vs " << rw.singularities.size()
+            << " singularities, largest displacement " << moved << std::endl;
+  CHECK(moved > 1e-6, "weak and strong singularity positions differ");
+}
+
+// every surface of the public data set that CGAL reads as a single-component manifold
+void test_shared_surfaces()
+{
+#ifdef CFQM_SHARED_DIR
+  const std::filesystem::path dir = std::filesystem::path(CFQM_SHARED_DIR) / "data/public/surfaces";
+  if(!std::filesystem::exists(dir))
+  {
+    std::cout << "== shared surfaces: skipped (" << dir << " absent)" << std::endl;
+    return;
+  }
+  std::cout << "== shared surfaces (" << dir << ")" << std::endl;
+  std::vector<std::filesystem::path> files;
+  for(const auto& e : std::filesystem::recursive_directory_iterator(dir))
+  {
+    const std::string ext = e.path().extension().string();
+    if(e.is_regular_file() && (ext == ".off" || ext == ".obj" || ext == ".ply" || ext == ".stl"))
+      files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  for(const auto& p : files)
+  {
+    Mesh m;
+    if(!CGAL::IO::read_polygon_mesh(p.string(), m) || m.is_empty() || !CGAL::is_triangle_mesh(m))
+    {
+      std::cout << "  skip  " << p.filename() << " (not read as a triangle mesh)" << std::endl;
+      continue;
+    }
+    auto fcc = get(CGAL::dynamic_face_property_t<std::size_t>(), m);
+    if(CGAL::Polygon_mesh_processing::connected_components(m, fcc) != 1)
+    {
+      std::cout << "  skip  " << p.filename() << " (several components)" << std::endl;
+      continue;
+    }
+    // Poincare-Hopf holds for any field by construction of the tiling: a few Newton steps suffice
+    run(m, new_field(m), CFQMP::max_newton_iterations(15), p.filename().string(), false);
+  }
+#else
+  std::cout << "== shared surfaces: skipped (no CFQM_SHARED_DIR)" << std::endl;
+#endif
+}
+
+int main()
+{
+  if(!std::filesystem::exists(data_dir))
+  {
+    std::cerr << "run from test/Cross_field_quad_meshing (needs " << data_dir << ")" << std::endl;
+    return EXIT_FAILURE;
+  }
+  std::cout << "sparse backend: " << CFQM::internal::Sparse_spd_solver::backend_name() << std::endl;
+  test_invalid_input();
+  test_square();
+  test_disk();
+  test_planar_bench();
+  test_surfaces();
+  test_similarity();
+  test_refinement();
+  test_weak_vs_strong();
+  test_shared_surfaces();
+  std::cout << "all cross-field checks passed" << std::endl;
+  return EXIT_SUCCESS;
+}
