@@ -542,6 +542,8 @@ void test_invalid_inputs()
   }, {"segment 3", "point 7", "out of range"});
   expect_invalid("hole seed outside", [&] { CFQM::triangulate_planar_domain(pslg(sq, sq_segments, {Point_2(5, 5)}), m); },
                  {"hole seed 0", "outside"});
+  expect_invalid("hole seed on a segment", [&] { CFQM::triangulate_planar_domain(pslg(sq, sq_segments, {Point_2(0.3, 0)}), m); },
+                 {"hole seed 0", "lies on a segment"});
   expect_invalid("hole seed in the only region", [&] { CFQM::triangulate_planar_domain(pslg(sq, sq_segments, {Point_2(0.5, 0.5)}), m); },
                  {"empty domain"});
   expect_invalid("message names the source file", [&] {

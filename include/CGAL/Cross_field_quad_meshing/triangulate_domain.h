@@ -267,8 +267,10 @@ bool is_finite_point(const Point_2& p)
  * Segments that have the same region on both sides (dangling segments) and isolated points are kept:
  * they become edges and vertices of the triangulation if they lie in the domain, and disappear otherwise.
  *
- * <b>Mesh.</b> Long segments are first split into pieces no longer than the target edge length, then
- * Mesh_2 refines the triangulation until every triangle's longest edge is at most `target_edge_length`
+ * <b>Mesh.</b> Segments are first split at the input points that lie on them (T-junctions), then into pieces
+ * of equal length no longer than the target edge length, so that boundary edges come out close to it. The
+ * regions are marked as above, and Mesh_2 (`refine_Delaunay_mesh_2()` with these marks as the domain) refines the
+ * triangulation until every triangle's longest edge is at most `target_edge_length`
  * and its smallest angle is at least `minimum_angle` (triangles at input angles smaller than that may
  * keep smaller angles). Every input point stays a vertex of the result.
  *
@@ -466,7 +468,7 @@ void triangulate_planar_domain(const Planar_domain<K>& domain,
       const std::string where = "hole seed " + std::to_string(i) + " at " +
                                 internal::format_xy(CGAL::to_double(p.x()), CGAL::to_double(p.y()));
       if(lt == CDT::VERTEX || (lt == CDT::EDGE && f->is_constrained(li)))
-        fail(where + " lies on a segment");
+        fail(where + " lies on a segment or an input point");
       if(cdt.is_infinite(f) || f->info() == outer_region)
         fail(where + " lies outside every region");
       region_in_domain[f->info()] = 0;
