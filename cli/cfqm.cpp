@@ -23,6 +23,8 @@
 #include <CGAL/Cross_field_quad_meshing/cross_field.h>
 #include <CGAL/Cross_field_quad_meshing/singularities.h>
 
+#include <CGAL/Polygon_mesh_processing/bbox.h>
+
 #include <boost/program_options.hpp>
 #include <nlohmann/json.hpp>
 
@@ -34,6 +36,7 @@
 #include <cstdio>
 #include <iostream>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -360,6 +363,7 @@ void write_outputs(const Options& o, Domain& d, const CFQM::Domain_analysis<Mesh
     att.face_vectors.push_back({"cross_direction", branch});
     att.face_scalars.push_back({"cross_angle_in_face_frame", theta});
     att.face_scalars.push_back({"field_magnitude", magnitude});
+    att.point_value_name = "singularity_index";
     for(const auto& s : field->singularities) {
       Point_3 p = d.frame ? d.frame->from_plane(s.position) : s.position;
       att.points.push_back({p.x(), p.y(), p.z()});
@@ -377,14 +381,20 @@ void write_outputs(const Options& o, Domain& d, const CFQM::Domain_analysis<Mesh
       svg.add_boundary(d.mesh);
       svg.add_corners(d.mesh, analysis.corners);
       if(field) {
-        const double glyph = 0.35 * d.size;
+        // One cross per cell of a 40-cell grid over the bounding box: a cross per triangle is unreadable.
+        const CGAL::Bbox_3 box = CGAL::Polygon_mesh_processing::bbox(d.mesh);
+        const double cell = std::max(box.xmax() - box.xmin(), box.ymax() - box.ymin()) / 40.0;
+        std::set<std::pair<long, long> > taken;
         for(Face f : d.mesh.faces()) {
-          const std::array<double, 3> centre = {1. / 3, 1. / 3, 1. / 3};
-          const std::array<Vector_3, 4> dirs = CFQM::cross_directions(d.mesh, field->cross, f, centre);
           const Point_3 c = CGAL::centroid(d.mesh.point(d.mesh.source(d.mesh.halfedge(f))),
                                            d.mesh.point(d.mesh.target(d.mesh.halfedge(f))),
                                            d.mesh.point(d.mesh.target(d.mesh.next(d.mesh.halfedge(f)))));
-          svg.add_cross(c.x(), c.y(), std::atan2(dirs[0].y(), dirs[0].x()), glyph);
+          const std::pair<long, long> key(long(std::floor((c.x() - box.xmin()) / cell)),
+                                          long(std::floor((c.y() - box.ymin()) / cell)));
+          if(!taken.insert(key).second) continue;
+          const std::array<double, 3> centre = {1. / 3, 1. / 3, 1. / 3};
+          const std::array<Vector_3, 4> dirs = CFQM::cross_directions(d.mesh, field->cross, f, centre);
+          svg.add_cross(c.x(), c.y(), std::atan2(dirs[0].y(), dirs[0].x()), 0.4 * cell);
         }
         for(const auto& s : field->singularities)
           svg.add_singularity(s.position.x(), s.position.y(), s.index_quarters);

@@ -23,9 +23,11 @@ namespace Cross_field_quad_meshing {
  * \brief a planar straight-line graph that describes a planar domain: boundary and interior constraint
  * segments between points, and one seed point inside each hole.
  *
- * This is what Triangle's `.poly` files hold. The domain is the union of the bounded regions enclosed by
- * the segments, minus the regions that contain a hole seed. Segments inside the domain that do not bound it
- * (dangling segments) and isolated points are kept as constraints of the triangulation.
+ * This is what Triangle's `.poly` files hold. With hole seeds, the domain is the union of the bounded regions
+ * enclosed by the segments, minus the regions that contain a hole seed (Triangle's rule). Without hole seeds,
+ * a region belongs to the domain when it is nested an odd number of times (the outer boundary is level 1, a
+ * loop inside it bounds a hole, a loop inside that an island, ...). Segments inside the domain that do not
+ * bound it (dangling segments) and isolated points are kept as constraints of the triangulation.
  *
  * \tparam Kernel a CGAL kernel
  */
