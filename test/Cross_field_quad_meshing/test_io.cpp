@@ -50,7 +50,12 @@ static void check(bool ok, const std::string& what)
   }
 }
 
-static std::string shared_dir() { return CFQM_SHARED_DIR; }
+// the team folder: compile-time default, overridable with the environment variable CFQM_SHARED_DIR
+static std::string shared_dir()
+{
+  const char* env = std::getenv("CFQM_SHARED_DIR");
+  return env ? std::string(env) : std::string(CFQM_SHARED_DIR);
+}
 static bool have_shared() { return !shared_dir().empty() && fs::is_directory(shared_dir()); }
 
 static std::string read_text(const std::string& f)
