@@ -33,6 +33,9 @@
   X(minimum_angle_t,         minimum_angle,         minimum_angle)           \
   X(cross_field_map_t,       cross_field_map,       cross_field_map)         \
   X(energy_history_t,        energy_history,        energy_history)          \
+  X(tracing_step_t,          tracing_step,          tracing_step)            \
+  X(patch_radius_t,          patch_radius,          patch_radius)            \
+  X(max_separatrix_length_t, max_separatrix_length, max_separatrix_length)   \
   X(smoothing_iterations_t,  smoothing_iterations,  smoothing_iterations)
 
 namespace CGAL {

@@ -1,0 +1,208 @@
+// Copyright (c) 2026  Cross_field_quad_meshing authors.
+// All rights reserved.
+//
+// This file is part of the Cross_field_quad_meshing package, an extension of CGAL (www.cgal.org).
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// Author(s)     : Cross_field_quad_meshing team
+
+#ifndef CGAL_CROSS_FIELD_QUAD_MESHING_BLOCK_DECOMPOSITION_H
+#define CGAL_CROSS_FIELD_QUAD_MESHING_BLOCK_DECOMPOSITION_H
+
+#include <CGAL/Cross_field_quad_meshing/parameters.h>
+#include <CGAL/Cross_field_quad_meshing/errors.h>
+#include <CGAL/Cross_field_quad_meshing/separatrices.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace CGAL {
+namespace Cross_field_quad_meshing {
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingBlocks
+ * \brief what a node of the block graph is.
+ */
+enum class Block_node_kind
+{
+  SINGULARITY,   ///< a singularity of the cross field
+  CORNER,        ///< a corner of the domain
+  INTERSECTION,  ///< a crossing of separatrices (four or more curves)
+  BOUNDARY_HIT,  ///< where a separatrix meets the boundary
+  T_JUNCTION,    ///< an interior point where three curves meet (a separatrix ending on another one)
+  END,           ///< a dangling end of a separatrix
+  LOOP_POINT     ///< an arbitrary point of a closed curve that meets no other curve (e.g. an untouched hole)
+};
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingBlocks
+ * \brief a multi-block decomposition of a planar domain, as computed by `build_block_decomposition()`.
+ */
+template <class TriangleMesh>
+struct Block_decomposition
+{
+  typedef typename boost::property_traits<typename boost::property_map<TriangleMesh, CGAL::vertex_point_t>::const_type>::value_type Point_3;
+  typedef CGAL::Surface_mesh<Point_3> Mesh;
+
+  /// a node of the graph
+  struct Node
+  {
+    Point_3 position;
+    Block_node_kind kind = Block_node_kind::END;
+    int singularity = -1;   ///< index into the singularities, or -1
+    int corner = -1;        ///< index into the corners, or -1
+    int degree = 0;         ///< number of curve ends at the node
+  };
+  /// a piece of separatrix or of boundary between two nodes (the two are equal for a closed curve)
+  struct Curve
+  {
+    std::vector<Point_3> points;   ///< from `source` to `target`
+    std::size_t source = 0, target = 0; ///< node indices
+    int separatrix = -1;           ///< id of the separatrix it comes from, or -1
+    int boundary_loop = -1;        ///< index of the boundary loop it comes from, or -1
+  };
+  /// a curve on a block side, with its orientation
+  struct Side_curve
+  {
+    std::size_t curve = 0;
+    bool forward = true;   ///< the side walks the curve from `source` to `target`
+  };
+  /// a block
+  struct Block
+  {
+    std::vector<std::size_t> corners;             ///< corner nodes, counterclockwise (4 for a valid block)
+    std::array<std::vector<Side_curve>, 4> sides; ///< side k goes from `corners[k]` to `corners[(k+1)%4]` (filled for 4 corners)
+    std::vector<std::size_t> t_junctions;         ///< nodes on the sides that are not corners
+    std::vector<std::size_t> boundary_nodes;      ///< all nodes of the boundary cycle, counterclockwise
+    std::vector<double> node_angles_degrees;      ///< the block's interior angle at each of `boundary_nodes`
+    double area = 0.;
+    std::size_t boundary_cycles = 0;              ///< 1 for a topological disk
+    bool is_disk = false;                         ///< one boundary cycle, no pinched vertex
+    bool is_valid() const { return is_disk && corners.size() == 4; } ///< a four-sided disk
+  };
+  /// counters
+  struct Stats
+  {
+    std::size_t traced = 0, kept = 0, redundant_removed = 0, limit_cycles = 0;
+    std::size_t t_junctions = 0;                 ///< distinct nodes that are T-junctions of some block
+    std::size_t triangular_blocks_repaired = 0;  ///< separatrices removed to repair triangular blocks
+    std::size_t separatrices_used = 0;           ///< separatrices in the final graph
+  };
+
+  std::vector<Node> nodes;
+  std::vector<Curve> curves;
+  std::vector<Block> blocks;
+  Mesh triangulation;            ///< the domain triangulated with the boundary and separatrices as constraints (z of the input plane)
+  std::vector<int> face_block;   ///< block of each face of `triangulation`, indexed by `Face_index::idx()`
+  Stats stats;
+  double area = 0.;              ///< sum of the block areas
+  std::size_t holes = 0;         ///< boundary loops minus one (the domain is assumed connected)
+  std::size_t graph_components = 0; ///< connected components of the graph of nodes and curves
+  /// Euler's relation of the planar graph with the outer face and the holes as faces:
+  /// `nodes - curves + (blocks + 1 + holes) == 1 + graph_components`
+  bool euler_relation_holds() const
+  {
+    return long(nodes.size()) - long(curves.size()) + long(blocks.size() + 1 + holes) == 1 + long(graph_components);
+  }
+  bool valid = false;            ///< every block is a four-sided disk and no singularity is strictly inside a block
+  std::string message;           ///< why it is not valid (empty if it is)
+  std::vector<std::size_t> used_separatrices; ///< ids of the separatrices in the graph
+};
+
+} // namespace Cross_field_quad_meshing
+} // namespace CGAL
+
+// the construction, which needs the types above
+#include <CGAL/Cross_field_quad_meshing/internal/block_graph.h>
+
+namespace CGAL {
+namespace Cross_field_quad_meshing {
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingBlocks
+ * \brief builds the planar graph of the boundary and of the kept separatrices of `separatrices`, and its blocks.
+ *
+ * The boundary loops of `tm` and the polylines of the kept separatrices are inserted as constraints into a
+ * `Constrained_triangulation_plus_2` over a `Constrained_Delaunay_triangulation_2` with `Exact_predicates_tag`,
+ * so crossings become vertices. A separatrix end that lies on a boundary edge or inside a segment of another
+ * separatrix (within 1e-9 of the domain size) is inserted into that polyline first, so the graph is connected
+ * there exactly. Faces inside the domain (odd nesting level across the boundary constraints) are flood-filled
+ * without crossing constrained edges: each component is a block. Nodes are the vertices where the number of
+ * constrained edges is not 2, the singularities and the corners; curves are the chains of constrained edges
+ * between nodes. The corners of a block are the nodes of its boundary cycle where its interior angle, measured
+ * with chords of the mean edge length, is below 150 degrees.
+ *
+ * <b>Triangular blocks</b> (3 corners, paper §10) are repaired by removing the separatrix with the highest id on
+ * the block's boundary and rebuilding (counted in `stats.triangular_blocks_repaired`); continuing the tracing of
+ * a separatrix instead is not implemented.
+ *
+ * The function does not throw on an invalid decomposition: it returns it with `valid == false` and a `message`.
+ *
+ * \param tm the planar triangle mesh the separatrices were traced on
+ * \param separatrices the result of `trace_separatrices()` (its `removed` flags are updated by the repairs)
+ * \param singularities, corners the ones given to `trace_separatrices()`
+ * \param np `vertex_point_map`
+ * \throws Invalid_input if `tm` is empty, not a triangle mesh or not in a plane z = constant
+ */
+template <class TriangleMesh, class NamedParameters = parameters::Default_named_parameters>
+Block_decomposition<TriangleMesh>
+build_block_decomposition(const TriangleMesh& tm, Separatrix_set<TriangleMesh>& separatrices,
+                          const std::vector<Singularity<TriangleMesh> >& singularities,
+                          const std::vector<Domain_corner<TriangleMesh> >& corners,
+                          const NamedParameters& np = parameters::default_values())
+{
+  using parameters::choose_parameter;
+  using parameters::get_parameter;
+  typedef typename GetVertexPointMap<TriangleMesh, NamedParameters>::const_type VPM;
+  const VPM vpm = choose_parameter(get_parameter(np, internal_np::vertex_point), get_const_property_map(CGAL::vertex_point, tm));
+  const internal::Streamline_tracer<TriangleMesh, int, VPM> tr(tm, 0, vpm);
+
+  std::vector<internal::V2> spos, cpos;
+  std::vector<char> s_interior;
+  for(const auto& s : singularities)
+  {
+    spos.push_back(internal::V2(CGAL::to_double(s.position.x()), CGAL::to_double(s.position.y())));
+    s_interior.push_back(!s.on_boundary);
+  }
+  for(const auto& c : corners)
+    cpos.push_back(internal::V2(CGAL::to_double(c.position.x()), CGAL::to_double(c.position.y())));
+
+  Block_decomposition<TriangleMesh> bd;
+  std::size_t repaired = 0;
+  for(std::size_t round = 0;; ++round)
+  {
+    std::vector<std::vector<internal::V2> > polylines;
+    std::vector<std::size_t> ids;
+    for(const auto& s : separatrices.separatrices)
+    {
+      if(!s.kept()) continue;
+      std::vector<internal::V2> p;
+      for(const auto& q : s.points) p.push_back(internal::V2(CGAL::to_double(q.x()), CGAL::to_double(q.y())));
+      polylines.push_back(p);
+      ids.push_back(s.id);
+    }
+    bd = Block_decomposition<TriangleMesh>();
+    std::vector<std::vector<std::size_t> > triangular; // separatrix ids around each triangular block
+    internal::build_block_graph(tr, polylines, ids, spos, s_interior, cpos, bd, triangular);
+    if(triangular.empty() || round > separatrices.separatrices.size()) break;
+    // remove the highest id around the first triangular block
+    std::size_t victim = triangular.front().back();
+    separatrices.separatrices[victim].removed = true;
+    ++repaired;
+  }
+  separatrices.update_counts();
+  bd.stats.traced = separatrices.traced;
+  bd.stats.kept = separatrices.kept;
+  bd.stats.redundant_removed = separatrices.redundant_removed;
+  bd.stats.limit_cycles = separatrices.limit_cycles;
+  bd.stats.triangular_blocks_repaired = repaired;
+  return bd;
+}
+
+} // namespace Cross_field_quad_meshing
+} // namespace CGAL
+
+#endif // CGAL_CROSS_FIELD_QUAD_MESHING_BLOCK_DECOMPOSITION_H

@@ -1,0 +1,520 @@
+// Copyright (c) 2026  Cross_field_quad_meshing authors.
+// All rights reserved.
+//
+// This file is part of the Cross_field_quad_meshing package, an extension of CGAL (www.cgal.org).
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// Author(s)     : Cross_field_quad_meshing team
+
+#ifndef CGAL_CROSS_FIELD_QUAD_MESHING_SEPARATRICES_H
+#define CGAL_CROSS_FIELD_QUAD_MESHING_SEPARATRICES_H
+
+#include <CGAL/Cross_field_quad_meshing/parameters.h>
+#include <CGAL/Cross_field_quad_meshing/errors.h>
+#include <CGAL/Cross_field_quad_meshing/cross_field.h>
+#include <CGAL/Cross_field_quad_meshing/singularities.h>
+#include <CGAL/Cross_field_quad_meshing/domain_analysis.h>
+#include <CGAL/Cross_field_quad_meshing/internal/streamline.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace CGAL {
+namespace Cross_field_quad_meshing {
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingBlocks
+ * \brief how a separatrix starts or ends.
+ */
+enum class Separatrix_end_kind
+{
+  SINGULARITY,  ///< at a singularity (`index` into the singularity vector); an end is exactly at its position
+  CORNER,       ///< at a domain corner (`index` into the corner vector), exactly at its position
+  BOUNDARY,     ///< on the boundary, exactly on the boundary edge it crosses (`index`: the boundary loop)
+  T_JUNCTION,   ///< on another separatrix (`index`: its id): the cut of a limit cycle
+  LENGTH_BOUND  ///< the length bound was reached (a limit cycle that could not be cut; such a separatrix is `removed`)
+};
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingBlocks
+ * \brief a traced separatrix: a polyline in the plane of the domain.
+ */
+template <class TriangleMesh>
+struct Separatrix
+{
+  typedef typename boost::property_traits<typename boost::property_map<TriangleMesh, CGAL::vertex_point_t>::const_type>::value_type Point_3;
+  typedef typename boost::graph_traits<TriangleMesh>::face_descriptor face_descriptor;
+
+  std::size_t id = 0;                    ///< position in `Separatrix_set::separatrices`
+  std::vector<Point_3> points;           ///< the polyline, from the start to the end
+  std::vector<face_descriptor> faces;    ///< `faces[i]` is a face of the input mesh that contains `points[i]` (the faces the polyline crosses)
+  Separatrix_end_kind start_kind = Separatrix_end_kind::SINGULARITY; ///< `SINGULARITY` or `CORNER`
+  std::size_t start_index = 0;           ///< singularity or corner index
+  Separatrix_end_kind end_kind = Separatrix_end_kind::BOUNDARY;
+  std::size_t end_index = 0;             ///< singularity, corner, boundary loop or separatrix id, see `Separatrix_end_kind`
+  double length = 0.;                    ///< length of the polyline
+  bool limit_cycle = false;              ///< reached the length bound while tracing (then cut at a T-junction, or `removed`)
+  bool redundant = false;                ///< removed by the cleaning (Algorithm 1): another separatrix has the same ends and crossings
+  bool removed = false;                  ///< removed for another reason (an uncuttable limit cycle, or a triangular-block repair)
+  std::vector<std::size_t> crossed;      ///< ids of the separatrices it crosses (computed for the cleaning)
+  bool kept() const { return !redundant && !removed; } ///< part of the decomposition
+};
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingBlocks
+ * \brief the separatrices of a cross field, as returned by `trace_separatrices()`.
+ */
+template <class TriangleMesh>
+struct Separatrix_set
+{
+  std::vector<Separatrix<TriangleMesh> > separatrices; ///< every traced separatrix, kept or not
+  std::size_t traced = 0;             ///< number of traced separatrices
+  std::size_t kept = 0;               ///< number of separatrices with `kept()`
+  std::size_t redundant_removed = 0;  ///< removed by the cleaning
+  std::size_t limit_cycles = 0;       ///< separatrices that reached the length bound
+  std::size_t limit_cycles_cut = 0;   ///< ... and were cut at their first crossing with a separatrix (T-junction)
+  std::size_t limit_cycles_removed = 0; ///< ... and were removed (no crossing to cut at)
+  std::size_t start_anomalies = 0;    ///< singularities whose number of radial branches is not 4 - k
+  std::vector<double> patch_radius;   ///< critical patch radius used for each singularity
+  std::vector<std::string> warnings;  ///< human-readable notes on anomalies
+  double step = 0.;                   ///< tracing step used (0: relative to the local edge length)
+  double length_bound = 0.;           ///< length bound used
+
+  /// counts `kept`
+  void update_counts()
+  {
+    kept = 0; redundant_removed = 0;
+    for(const auto& s : separatrices) { if(s.kept()) ++kept; if(s.redundant) ++redundant_removed; }
+  }
+};
+
+namespace internal {
+
+struct Box2
+{
+  double xmin, xmax, ymin, ymax;
+  bool overlaps(const Box2& o) const { return !(o.xmin > xmax || o.xmax < xmin || o.ymin > ymax || o.ymax < ymin); }
+};
+inline Box2 box_of(const std::vector<V2>& p)
+{
+  Box2 b = { std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+             std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity() };
+  for(const V2& q : p) { b.xmin = (std::min)(b.xmin, q.x); b.xmax = (std::max)(b.xmax, q.x);
+                         b.ymin = (std::min)(b.ymin, q.y); b.ymax = (std::max)(b.ymax, q.y); }
+  return b;
+}
+
+// true if polylines a and b cross at a point that is not an end point of both
+inline bool polylines_cross(const std::vector<V2>& a, const std::vector<V2>& b, double tol)
+{
+  if(a.size() < 2 || b.size() < 2) return false;
+  if(!box_of(a).overlaps(box_of(b))) return false;
+  const V2 ends[4] = { a.front(), a.back(), b.front(), b.back() };
+  for(std::size_t i = 0; i + 1 < a.size(); ++i)
+  {
+    const Box2 sa = box_of({ a[i], a[i + 1] });
+    for(std::size_t j = 0; j + 1 < b.size(); ++j)
+    {
+      const Box2 sb = box_of({ b[j], b[j + 1] });
+      if(!sa.overlaps(sb)) continue;
+      double t, s;
+      if(!segment_intersection(a[i], a[i + 1], b[j], b[j + 1], t, s)) continue;
+      const V2 x = a[i] + (a[i + 1] - a[i]) * t;
+      bool at_end = false;
+      for(const V2& e : ends) if(norm(x - e) < tol) at_end = true;
+      if(!at_end) return true;
+    }
+  }
+  return false;
+}
+
+// A traced polyline before conversion.
+struct Trace
+{
+  std::vector<V2> pts;
+  std::vector<std::size_t> face_ids; // unused placeholder for symmetry
+  Separatrix_end_kind start_kind = Separatrix_end_kind::SINGULARITY, end_kind = Separatrix_end_kind::LENGTH_BOUND;
+  std::size_t start_index = 0, end_index = 0;
+};
+
+} // namespace internal
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingBlocks
+ * \brief traces the separatrices of a cross field on a planar triangulated domain and removes the
+ * redundant ones.
+ *
+ * <b>Starts.</b> Around each interior singularity of index \f$ k/4 \f$ (those with `on_boundary` are
+ * skipped), the field is sampled on a circle of radius \f$ r \f$ (the critical patch radius). The starting
+ * directions are the angles \f$ \varphi \f$ where a cross branch is radial, i.e. the zeros of
+ * \f$ \mathrm{wrap}_{\pi/2}(\theta(\varphi) - \varphi) \f$ (equations 11–12 of the paper); an isolated
+ * singularity has \f$ 4 - k \f$ of them. Another count is an anomaly: it is counted in `start_anomalies`,
+ * described in `warnings`, and the zeros found are used. At each corner of ideal valence \f$ n > 1 \f$
+ * (interior angle about \f$ 90 n \f$ degrees), \f$ n - 1 \f$ separatrices start along the branches closest to
+ * the directions that split the corner angle in \f$ n \f$ equal parts.
+ *
+ * <b>Tracing.</b> Heun's scheme (equations 13–15): from \f$ P_i \f$, \f$ u_i \f$ is the branch at \f$ P_i \f$ closest to the
+ * previous direction, \f$ P' = P_i + h u_i \f$, \f$ u_j \f$ the branch at \f$ P' \f$ closest to \f$ u_i \f$, and
+ * \f$ P_{i+1} = P_i + h (u_i + u_j)/|u_i + u_j| \f$. Points are located with an AABB tree and
+ * `PMP::locate_with_AABB_tree()`. A separatrix stops
+ * - at the boundary: the end point is the intersection of the last step with the boundary edge it crosses
+ *   (snapped to a corner closer than a quarter of the local edge length, to a boundary vertex closer than 1e-6 of it);
+ * - when a step passes closer than \f$ r \f$ to a singularity (its own one only after it went farther than \f$ 2r \f$):
+ *   it then ends exactly at that singularity's position;
+ * - at the length bound: the separatrix is a limit cycle. It is cut at its first crossing, after a length of
+ *   10 steps, with a separatrix that is not a limit cycle or with an already cut one (or with itself), and ends
+ *   there at a T-junction (the crossing point is inserted into the other polyline). If it crosses none, it is `removed`.
+ *
+ * <b>Cleaning</b> (Algorithm 1 of the paper). The end nodes of a separatrix are its start and end as
+ * singularities or corners (boundary and T-junction ends are never shared). Separatrices with the same
+ * unordered pair of end nodes form a group; within a group, the ones that cross the same set of separatrices of
+ * other groups are redundant copies: the one with the lowest id is kept, the others get `redundant`.
+ *
+ * \tparam TriangleMesh a model of `FaceListGraph`, `HalfedgeListGraph`, `EdgeListGraph`; planar, all points at one z
+ * \tparam EdgeCrossMap the cross field map of `compute_cross_field()`
+ *
+ * \cgalNamedParamsBegin
+ *   \cgalParamNBegin{tracing_step}
+ *     \cgalParamDescription{the step \f$ h \f$ of Heun's scheme (a length)}
+ *     \cgalParamType{double}
+ *     \cgalParamDefault{half the mean edge length of the face that holds the current point}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{patch_radius}
+ *     \cgalParamDescription{radius \f$ r \f$ of the critical patch of every singularity (a length)}
+ *     \cgalParamType{double}
+ *     \cgalParamDefault{1.5 times the mean edge length of the face holding the singularity, at most half its distance to the boundary}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{max_separatrix_length}
+ *     \cgalParamDescription{the length bound beyond which a separatrix is a limit cycle}
+ *     \cgalParamType{double}
+ *     \cgalParamDefault{3 times the length of the boundary}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{vertex_point_map}
+ *     \cgalParamDescription{a property map associating points to the vertices of `tm`}
+ *     \cgalParamType{a class model of `ReadablePropertyMap` with `vertex_descriptor` as key type and `%Point_3` as value type}
+ *     \cgalParamDefault{`boost::get(CGAL::vertex_point, tm)`}
+ *   \cgalParamNEnd
+ * \cgalNamedParamsEnd
+ *
+ * \throws Invalid_input if the mesh is empty, not a triangle mesh, or not in a plane z = constant
+ */
+template <class TriangleMesh, class EdgeCrossMap, class NamedParameters = parameters::Default_named_parameters>
+Separatrix_set<TriangleMesh>
+trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
+                   const std::vector<Singularity<TriangleMesh> >& singularities,
+                   const std::vector<Domain_corner<TriangleMesh> >& corners,
+                   const NamedParameters& np = parameters::default_values())
+{
+  using parameters::choose_parameter;
+  using parameters::get_parameter;
+  using namespace internal;
+  typedef typename GetVertexPointMap<TriangleMesh, NamedParameters>::const_type VPM;
+  typedef Streamline_tracer<TriangleMesh, EdgeCrossMap, VPM> Tracer;
+  typedef Separatrix<TriangleMesh> Sep;
+  typedef typename Sep::Point_3 Point_3;
+
+  const VPM vpm = choose_parameter(get_parameter(np, internal_np::vertex_point), get_const_property_map(CGAL::vertex_point, tm));
+  const Tracer tr(tm, field, vpm);
+
+  const double fixed_step = choose_parameter(get_parameter(np, internal_np::tracing_step), 0.);
+  const double fixed_patch = choose_parameter(get_parameter(np, internal_np::patch_radius), 0.);
+  const double length_bound = choose_parameter(get_parameter(np, internal_np::max_separatrix_length), 3. * tr.boundary_length);
+  if(!(fixed_step >= 0.) || !(fixed_patch >= 0.) || !(length_bound > 0.))
+    throw Invalid_input("separatrices: tracing_step, patch_radius and max_separatrix_length must be positive");
+
+  Separatrix_set<TriangleMesh> out;
+  out.step = fixed_step;
+  out.length_bound = length_bound;
+
+  auto to_v2 = [](const Point_3& p) { return V2(CGAL::to_double(p.x()), CGAL::to_double(p.y())); };
+  std::vector<V2> spos;
+  std::vector<double> radius;
+  for(const auto& s : singularities)
+  {
+    const V2 c = to_v2(s.position);
+    spos.push_back(c);
+    double r = fixed_patch > 0. ? fixed_patch : 1.5 * tr.face_size(s.face);
+    if(!s.on_boundary) r = (std::min)(r, 0.5 * tr.distance_to_boundary(c));
+    radius.push_back(r);
+  }
+  out.patch_radius = radius;
+  std::vector<V2> cpos;
+  for(const auto& c : corners) cpos.push_back(to_v2(c.position));
+
+  std::vector<Trace> traces;
+
+  // ---- the tracer
+  auto trace = [&](Trace& T, V2 P, V2 dir, int own_singularity)
+  {
+    double len = 0.;
+    for(std::size_t i = 1; i < T.pts.size(); ++i) len += norm(T.pts[i] - T.pts[i - 1]);
+    const V2 origin = T.pts.front();
+    bool left_own = own_singularity < 0;
+    for(;;)
+    {
+      const double h = fixed_step > 0. ? fixed_step : 0.5 * tr.local_size(P);
+      const V2 u1 = tr.closest_branch(P, dir);
+      const V2 Pp = P + u1 * h;
+      const V2 u2 = tr.closest_branch(Pp, u1);
+      const V2 d = unit(u1 + u2);
+      V2 Pn = P + d * h;
+      // boundary
+      double t, s; std::size_t seg;
+      if(tr.first_boundary_hit(P, Pn, 1e-9, t, seg, s))
+      {
+        const Boundary_segment& bs = tr.boundary[seg];
+        V2 X = bs.a + (bs.b - bs.a) * s;
+        const double hl = tr.local_size(X);
+        T.end_kind = Separatrix_end_kind::BOUNDARY;
+        T.end_index = bs.loop;
+        if(norm(X - bs.a) < 1e-6 * hl) X = bs.a;
+        else if(norm(X - bs.b) < 1e-6 * hl) X = bs.b;
+        for(std::size_t c = 0; c < cpos.size(); ++c)
+          if(norm(X - cpos[c]) < 0.25 * hl) { X = cpos[c]; T.end_kind = Separatrix_end_kind::CORNER; T.end_index = c; break; }
+        T.pts.push_back(X);
+        return;
+      }
+      // singularities
+      int hit = -1; double best = std::numeric_limits<double>::infinity();
+      for(std::size_t k = 0; k < spos.size(); ++k)
+      {
+        if(singularities[k].on_boundary) continue;
+        if(int(k) == own_singularity && !left_own) continue;
+        const double dk = point_segment_distance(spos[k], P, Pn);
+        if(dk < radius[k] && dk < best) { best = dk; hit = int(k); }
+      }
+      if(hit >= 0)
+      {
+        T.pts.push_back(spos[hit]);
+        T.end_kind = Separatrix_end_kind::SINGULARITY;
+        T.end_index = std::size_t(hit);
+        return;
+      }
+      T.pts.push_back(Pn);
+      len += h;
+      if(own_singularity >= 0 && !left_own && norm(Pn - origin) > 2. * radius[own_singularity]) left_own = true;
+      if(len > length_bound) { T.end_kind = Separatrix_end_kind::LENGTH_BOUND; return; }
+      dir = d;
+      P = Pn;
+    }
+  };
+
+  // ---- starts at singularities
+  for(std::size_t k = 0; k < singularities.size(); ++k)
+  {
+    const auto& S = singularities[k];
+    if(S.on_boundary) continue;
+    const V2 c = spos[k];
+    const double r = radius[k];
+    auto g = [&](double phi) {
+      const V2 q = c + V2(std::cos(phi), std::sin(phi)) * r;
+      return wrap_quarter(tr.branch_angle(q) - phi);
+    };
+    const int M = 720;
+    std::vector<double> gv(M + 1);
+    for(int j = 0; j <= M; ++j) gv[j] = g(2. * CGAL_PI * j / M);
+    std::vector<double> zeros;
+    for(int j = 0; j < M; ++j)
+    {
+      double a = 2. * CGAL_PI * j / M, b = 2. * CGAL_PI * (j + 1) / M;
+      double ga = gv[j], gb = gv[j + 1];
+      if(ga == 0.) { zeros.push_back(a); continue; }
+      if(!((ga < 0. && gb > 0.) || (ga > 0. && gb < 0.))) continue;
+      if(std::abs(ga - gb) > CGAL_PI / 4.) continue; // a wrap jump, not a zero
+      for(int it = 0; it < 40; ++it)
+      {
+        const double m = 0.5 * (a + b), gm = g(m);
+        if((gm < 0.) == (ga < 0.)) { a = m; ga = gm; } else { b = m; }
+      }
+      zeros.push_back(0.5 * (a + b));
+    }
+    const int expected = 4 - S.index_quarters;
+    if(int(zeros.size()) != expected)
+    {
+      ++out.start_anomalies;
+      out.warnings.push_back("singularity " + std::to_string(k) + " of index " + std::to_string(S.index_quarters) +
+                             "/4: " + std::to_string(zeros.size()) + " radial branches found, " +
+                             std::to_string(expected) + " expected");
+    }
+    for(double phi : zeros)
+    {
+      Trace T;
+      const V2 dir(std::cos(phi), std::sin(phi));
+      T.pts.push_back(c);
+      T.pts.push_back(c + dir * r);
+      T.start_kind = Separatrix_end_kind::SINGULARITY;
+      T.start_index = k;
+      trace(T, c + dir * r, dir, int(k));
+      traces.push_back(T);
+    }
+  }
+
+  // ---- starts at concave corners
+  for(std::size_t ci = 0; ci < corners.size(); ++ci)
+  {
+    const auto& C = corners[ci];
+    if(C.ideal_valence < 2) continue;
+    const V2 v = cpos[ci];
+    std::vector<V2> nb;
+    for(auto h : halfedges_around_target(halfedge(C.vertex, tm), tm))
+      if(is_border(h, tm) || is_border(opposite(h, tm), tm)) nb.push_back(to_v2(get(vpm, source(h, tm))));
+    if(nb.size() != 2) { out.warnings.push_back("corner " + std::to_string(ci) + " is not on a single boundary fan: skipped"); continue; }
+    const double alpha = C.angle_degrees * CGAL_PI / 180.;
+    double a0 = angle_of(nb[0] - v), a1 = angle_of(nb[1] - v);
+    double ccw01 = a1 - a0; while(ccw01 < 0.) ccw01 += 2. * CGAL_PI; while(ccw01 >= 2. * CGAL_PI) ccw01 -= 2. * CGAL_PI;
+    // the interior is the ccw sector of size alpha from one of the two edges
+    const double start = std::abs(ccw01 - alpha) < std::abs((2. * CGAL_PI - ccw01) - alpha) ? a0 : a1;
+    const double hl = tr.local_size(v);
+    const int n = C.ideal_valence;
+    for(int j = 1; j < n; ++j)
+    {
+      const double a = start + alpha * j / n;
+      const V2 ideal(std::cos(a), std::sin(a));
+      const V2 dir = tr.closest_branch(v + ideal * (0.3 * hl), ideal);
+      Trace T;
+      T.pts.push_back(v);
+      T.start_kind = Separatrix_end_kind::CORNER;
+      T.start_index = ci;
+      trace(T, v, dir, -1);
+      traces.push_back(T);
+    }
+  }
+
+  // ---- limit cycles: cut at the first crossing
+  const double tol = 1e-9 * (std::max)(1e-300, tr.diagonal);
+  std::vector<char> is_limit(traces.size(), 0), processed(traces.size(), 0), dead(traces.size(), 0);
+  for(std::size_t i = 0; i < traces.size(); ++i) is_limit[i] = traces[i].end_kind == Separatrix_end_kind::LENGTH_BOUND;
+  for(std::size_t i = 0; i < traces.size(); ++i)
+  {
+    if(!is_limit[i]) continue;
+    ++out.limit_cycles;
+    Trace& T = traces[i];
+    const double hmin = fixed_step > 0. ? fixed_step : 0.5 * tr.mean_edge_length;
+    double len = 0.;
+    bool cut = false;
+    for(std::size_t a = 0; a + 1 < T.pts.size() && !cut; ++a)
+    {
+      len += norm(T.pts[a + 1] - T.pts[a]);
+      if(len < 10. * hmin) continue;
+      double best_t = 2.; std::size_t best_j = 0, best_b = 0;
+      for(std::size_t j = 0; j < traces.size(); ++j)
+      {
+        if(dead[j]) continue;
+        if(j != i && is_limit[j] && !processed[j]) continue;
+        const std::vector<V2>& Q = traces[j].pts;
+        const std::size_t bmax = (j == i) ? (a >= 3 ? a - 2 : 0) : Q.size() - 1;
+        for(std::size_t b = 0; b < bmax && b + 1 < Q.size(); ++b)
+        {
+          double t, s;
+          if(!segment_intersection(T.pts[a], T.pts[a + 1], Q[b], Q[b + 1], t, s)) continue;
+          if(t <= 1e-12) continue;
+          const V2 X = T.pts[a] + (T.pts[a + 1] - T.pts[a]) * t;
+          if(norm(X - Q.front()) < tol || norm(X - Q.back()) < tol) continue;
+          if(t < best_t) { best_t = t; best_j = j; best_b = b; }
+        }
+      }
+      if(best_t <= 1.)
+      {
+        const V2 X = T.pts[a] + (T.pts[a + 1] - T.pts[a]) * best_t;
+        std::vector<V2>& Q = traces[best_j].pts;
+        T.pts.resize(a + 1);
+        T.pts.push_back(X);
+        if(best_j != i) Q.insert(Q.begin() + best_b + 1, X);
+        else T.pts.insert(T.pts.begin() + best_b + 1, X); // self crossing: best_b < a
+        T.end_kind = Separatrix_end_kind::T_JUNCTION;
+        T.end_index = best_j;
+        cut = true;
+      }
+    }
+    processed[i] = 1;
+    if(cut) ++out.limit_cycles_cut;
+    else { ++out.limit_cycles_removed; dead[i] = 1; }
+  }
+
+  // ---- conversion
+  for(std::size_t i = 0; i < traces.size(); ++i)
+  {
+    Sep s;
+    s.id = i;
+    // drop repeated points
+    std::vector<V2> p;
+    for(const V2& q : traces[i].pts) if(p.empty() || q != p.back()) p.push_back(q);
+    for(const V2& q : p)
+    {
+      s.points.push_back(tr.point3(q));
+      s.faces.push_back(tr.locate(q).first);
+    }
+    for(std::size_t j = 1; j < p.size(); ++j) s.length += norm(p[j] - p[j - 1]);
+    traces[i].pts = p;
+    s.start_kind = traces[i].start_kind; s.start_index = traces[i].start_index;
+    s.end_kind = traces[i].end_kind; s.end_index = traces[i].end_index;
+    s.limit_cycle = is_limit[i] != 0;
+    s.removed = dead[i] != 0;
+    out.separatrices.push_back(s);
+  }
+  out.traced = out.separatrices.size();
+
+  // ---- cleaning (Algorithm 1)
+  auto node_of = [](Separatrix_end_kind k, std::size_t idx) -> long {
+    if(k == Separatrix_end_kind::SINGULARITY) return long(2 * idx);
+    if(k == Separatrix_end_kind::CORNER) return long(2 * idx + 1);
+    return -1;
+  };
+  std::map<std::pair<long, long>, std::vector<std::size_t> > groups;
+  std::vector<long> group_of(traces.size(), -1);
+  long gid = 0;
+  std::map<std::pair<long, long>, long> group_id;
+  for(std::size_t i = 0; i < traces.size(); ++i)
+  {
+    if(dead[i]) continue;
+    const long a = node_of(traces[i].start_kind, traces[i].start_index), b = node_of(traces[i].end_kind, traces[i].end_index);
+    std::pair<long, long> key = (a >= 0 && b >= 0) ? std::make_pair((std::min)(a, b), (std::max)(a, b)) : std::make_pair(-1L - long(i), -1L);
+    auto it = group_id.find(key);
+    if(it == group_id.end()) it = group_id.insert(std::make_pair(key, gid++)).first;
+    group_of[i] = it->second;
+    groups[key].push_back(i);
+  }
+  for(std::size_t i = 0; i < traces.size(); ++i)
+  {
+    if(dead[i]) continue;
+    for(std::size_t j = 0; j < traces.size(); ++j)
+    {
+      if(j == i || dead[j]) continue;
+      if(polylines_cross(traces[i].pts, traces[j].pts, 1e-7 * tr.diagonal))
+        out.separatrices[i].crossed.push_back(j);
+    }
+  }
+  for(auto& gr : groups)
+  {
+    const std::vector<std::size_t>& ids = gr.second;
+    if(ids.size() < 2) continue;
+    std::vector<std::set<std::size_t> > sets;
+    for(std::size_t i : ids)
+    {
+      std::set<std::size_t> st;
+      for(std::size_t j : out.separatrices[i].crossed) if(group_of[j] != group_of[i]) st.insert(j);
+      sets.push_back(st);
+    }
+    for(std::size_t a = 0; a < ids.size(); ++a)
+    {
+      if(out.separatrices[ids[a]].redundant) continue;
+      for(std::size_t b = a + 1; b < ids.size(); ++b)
+        if(!out.separatrices[ids[b]].redundant && sets[a] == sets[b])
+          out.separatrices[ids[b]].redundant = true; // ids are increasing: the lower id is kept
+    }
+  }
+  out.update_counts();
+  return out;
+}
+
+} // namespace Cross_field_quad_meshing
+} // namespace CGAL
+
+#endif // CGAL_CROSS_FIELD_QUAD_MESHING_SEPARATRICES_H
