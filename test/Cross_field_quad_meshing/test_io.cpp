@@ -480,6 +480,15 @@ static void test_writers(const fs::path& tmp)
   const std::string qvtk = (tmp / "quads.vtk").string();
   CIO::write_mesh(qvtk, q, a);
   {
+    std::ostringstream msh_stream, vtk_stream;
+    CIO::write_msh(msh_stream, q, a);
+    CIO::write_vtk(vtk_stream, q, a);
+    const std::string again = (tmp / "again.msh").string();
+    CIO::write_msh(again, q, a);
+    check(msh_stream.str() == read_text(qmsh) && vtk_stream.str() == read_text(qvtk) && read_text(again) == read_text(qmsh),
+          "stream writers give the same bytes as write_mesh; writing twice gives identical files");
+  }
+  {
     Vtk_summary s = parse_vtk(qvtk);
     const std::size_t ncells = nf + 3 + 3;
     bool ok = s.points == nv + 5 + 3 && s.cells == ncells && s.types[9] == nf && s.types[3] == 3 && s.types[1] == 3;

@@ -797,9 +797,12 @@ void write_mesh(const std::string& filename, const PolygonMesh& m, const Mesh_at
   if(ext == "msh" || ext == "vtk")
   {
     const internal::Flat_polygon_mesh flat = internal::flatten_polygon_mesh(m);
-    try
+    try  // before anything is written
     {
-      internal::check_attachment_sizes(a, flat.points.size(), flat.faces.size());
+      if(ext == "msh")
+        internal::msh::check_writable_as_msh(flat, a);
+      else
+        internal::check_attachment_sizes(a, flat.points.size(), flat.faces.size());
     }
     catch(const Invalid_input& e)
     {

@@ -413,14 +413,20 @@ void write_data_view(std::ostream& os, const std::string& section, const std::st
   os << "$End" << section << "\n";
 }
 
-inline void write_flat_msh(std::ostream& os, const Flat_polygon_mesh& m, const Mesh_attachments& a)
+// Throws Invalid_input (without file name) if the mesh or the attachments cannot be written as .msh.
+inline void check_writable_as_msh(const Flat_polygon_mesh& m, const Mesh_attachments& a)
 {
-  const std::size_t nv = m.points.size(), nf = m.faces.size();
-  check_attachment_sizes(a, nv, nf);
-  for(std::size_t f = 0; f < nf; ++f)
+  check_attachment_sizes(a, m.points.size(), m.faces.size());
+  for(std::size_t f = 0; f < m.faces.size(); ++f)
     if(m.faces[f].size() != 3 && m.faces[f].size() != 4)
       throw Invalid_input("face " + std::to_string(f) + " has " + std::to_string(m.faces[f].size())
                           + " vertices; .msh output supports triangles and quads only");
+}
+
+inline void write_flat_msh(std::ostream& os, const Flat_polygon_mesh& m, const Mesh_attachments& a)
+{
+  const std::size_t nv = m.points.size(), nf = m.faces.size();
+  check_writable_as_msh(m, a);
 
   // surface entities: one per distinct tag; tags must be positive in Gmsh, so shift them if needed
   std::vector<int> face_entity(nf, 1);
@@ -594,6 +600,14 @@ template <class PolygonMesh>
 void write_msh(const std::string& filename, const PolygonMesh& m, const Mesh_attachments& a = Mesh_attachments())
 {
   const internal::Flat_polygon_mesh flat = internal::flatten_polygon_mesh(m);
+  try
+  {
+    internal::msh::check_writable_as_msh(flat, a);  // before anything is written
+  }
+  catch(const Invalid_input& e)
+  {
+    throw Invalid_input(internal::message_naming(filename, e.what()));
+  }
   write_file_atomically(filename, [&](std::ostream& os) { internal::msh::write_flat_msh(os, flat, a); });
 }
 

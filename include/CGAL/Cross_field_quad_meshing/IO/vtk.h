@@ -214,6 +214,14 @@ template <class PolygonMesh>
 void write_vtk(const std::string& filename, const PolygonMesh& m, const Mesh_attachments& a = Mesh_attachments())
 {
   const internal::Flat_polygon_mesh flat = internal::flatten_polygon_mesh(m);
+  try
+  {
+    internal::check_attachment_sizes(a, flat.points.size(), flat.faces.size());  // before anything is written
+  }
+  catch(const Invalid_input& e)
+  {
+    throw Invalid_input(internal::message_naming(filename, e.what()));
+  }
   write_file_atomically(filename, [&](std::ostream& os) { internal::vtk::write_flat_vtk(os, flat, a); });
 }
 
