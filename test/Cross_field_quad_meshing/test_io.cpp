@@ -564,6 +564,42 @@ static void test_writers(const fs::path& tmp)
             + " lines, " + std::to_string(points) + " points, " + std::to_string(ent) + " surfaces, " + std::to_string(nodes)
             + " nodes, " + std::to_string(views) + " views");
     }
+    // files written by Gmsh itself: 2.2 ASCII and 4.1 binary
+    const std::string convert = (tmp / "convert_with_gmsh.py").string();
+    std::ofstream cv(convert);
+    cv << "import sys, gmsh\n"
+          "gmsh.initialize(['gmsh', '-v', '0'])\n"
+          "gmsh.open(sys.argv[1])\n"
+          "gmsh.option.setNumber('Mesh.MshFileVersion', 2.2)\n"
+          "gmsh.write(sys.argv[2])\n"
+          "gmsh.option.setNumber('Mesh.MshFileVersion', 4.1)\n"
+          "gmsh.option.setNumber('Mesh.Binary', 1)\n"
+          "gmsh.write(sys.argv[3])\n"
+          "gmsh.finalize()\n";
+    cv.close();
+    const std::string src = "data/bench/planar/plate4holes/small.msh";
+    const std::string v22 = (tmp / "gmsh22.msh").string(), bin = (tmp / "gmsh_binary.msh").string();
+    if(run(python + " " + convert + " " + src + " " + v22 + " " + bin + " > /dev/null 2>&1"))
+    {
+      Mesh m41, m22;
+      CIO::read_triangle_mesh(src, m41);
+      const auto soup = CIO::read_msh(v22);
+      CIO::read_triangle_mesh(v22, m22);
+      bool same = soup.version == "2.2" && m22.number_of_vertices() == m41.number_of_vertices()
+                  && m22.number_of_faces() == m41.number_of_faces();
+      auto it = m22.vertices().begin();
+      for(auto v : m41.vertices())
+      {
+        if(!same) break;
+        same = m41.point(v) == m22.point(*it++);
+      }
+      check(same, "a 2.2 file written by Gmsh reads as the same mesh as its 4.1 source (" + std::to_string(m22.number_of_faces())
+                  + " triangles)");
+      expect_error("read_triangle_mesh(binary .msh written by Gmsh)", [&]() { Mesh b; CIO::read_triangle_mesh(bin, b); },
+                   {bin, "binary .msh is not supported, save as ASCII"});
+    }
+    else
+      check(false, "Gmsh converts " + src + " to 2.2 and binary");
   }
   else
     std::cout << "  skip  Gmsh check (python3 module gmsh not found)\n";
