@@ -152,10 +152,13 @@ struct Trace
  * redundant ones.
  *
  * <b>Starts.</b> Around each interior singularity of index \f$ k/4 \f$ (those with `on_boundary` are
- * skipped), the field is sampled on a circle of radius \f$ r \f$ (the critical patch radius). The starting
+ * skipped), the field is sampled on a circle of radius \f$ \min(r, d/2) \f$, with \f$ r \f$ the critical patch
+ * radius and \f$ d \f$ the distance of the singularity to the boundary. The starting
  * directions are the angles \f$ \varphi \f$ where a cross branch is radial, i.e. the zeros of
  * \f$ \mathrm{wrap}_{\pi/2}(\theta(\varphi) - \varphi) \f$ (equations 11–12 of the paper); an isolated
- * singularity has \f$ 4 - k \f$ of them. Another count is an anomaly: it is counted in `start_anomalies`,
+ * singularity has \f$ 4 - k \f$ of them (only the zeros where \f$ \mathrm{wrap}_{\pi/2}(\theta - \varphi) \f$ has the slope
+ * of \f$ (k - 4)\varphi/4 \f$ count, and zeros closer than a quarter of the ideal spacing are merged: the
+ * Crouzeix–Raviart field jumps slightly across edges). Another count is an anomaly: it is counted in `start_anomalies`,
  * described in `warnings`, and the zeros found are used. At each corner of ideal valence \f$ n > 1 \f$
  * (interior angle about \f$ 90 n \f$ degrees), \f$ n - 1 \f$ separatrices start along the branches closest to
  * the directions that split the corner angle in \f$ n \f$ equal parts.
@@ -235,16 +238,17 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
 
   auto to_v2 = [](const Point_3& p) { return V2(CGAL::to_double(p.x()), CGAL::to_double(p.y())); };
   std::vector<V2> spos;
-  std::vector<double> radius;
+  std::vector<double> radius, capture; // start circle radius (kept inside the domain), capture radius
   for(const auto& s : singularities)
   {
     const V2 c = to_v2(s.position);
     spos.push_back(c);
     double r = fixed_patch > 0. ? fixed_patch : 1.5 * tr.face_size(s.face);
+    capture.push_back(r);
     if(!s.on_boundary) r = (std::min)(r, 0.5 * tr.distance_to_boundary(c));
     radius.push_back(r);
   }
-  out.patch_radius = radius;
+  out.patch_radius = capture;
   std::vector<V2> cpos;
   for(const auto& c : corners) cpos.push_back(to_v2(c.position));
 
@@ -288,7 +292,7 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
         if(singularities[k].on_boundary) continue;
         if(int(k) == own_singularity && !left_own) continue;
         const double dk = point_segment_distance(spos[k], P, Pn);
-        if(dk < radius[k] && dk < best) { best = dk; hit = int(k); }
+        if(dk < capture[k] && dk < best) { best = dk; hit = int(k); }
       }
       if(hit >= 0)
       {
@@ -299,7 +303,7 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
       }
       T.pts.push_back(Pn);
       len += h;
-      if(own_singularity >= 0 && !left_own && norm(Pn - origin) > 2. * radius[own_singularity]) left_own = true;
+      if(own_singularity >= 0 && !left_own && norm(Pn - origin) > 2. * capture[own_singularity]) left_own = true;
       if(len > length_bound) { T.end_kind = Separatrix_end_kind::LENGTH_BOUND; return; }
       dir = d;
       P = Pn;
@@ -320,22 +324,48 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
     const int M = 720;
     std::vector<double> gv(M + 1);
     for(int j = 0; j <= M; ++j) gv[j] = g(2. * CGAL_PI * j / M);
-    std::vector<double> zeros;
+    // zeros of g: for an index k/4 < 1, g decreases by (4 - k) pi/2 along the circle and the separatrices are its
+    // downward zeros. The Crouzeix-Raviart field jumps slightly across edges, which can add a spurious pair of
+    // zeros next to a true one: only the zeros of the expected slope are kept, and those closer than a quarter of
+    // the ideal spacing are merged.
+    const int expected = 4 - S.index_quarters;
+    const int want = expected > 0 ? -1 : 1;
+    std::vector<double> raw;
     for(int j = 0; j < M; ++j)
     {
       double a = 2. * CGAL_PI * j / M, b = 2. * CGAL_PI * (j + 1) / M;
       double ga = gv[j], gb = gv[j + 1];
-      if(ga == 0.) { zeros.push_back(a); continue; }
-      if(!((ga < 0. && gb > 0.) || (ga > 0. && gb < 0.))) continue;
+      if(!((ga <= 0. && gb > 0.) || (ga >= 0. && gb < 0.))) continue;
       if(std::abs(ga - gb) > CGAL_PI / 4.) continue; // a wrap jump, not a zero
+      if((gb > ga ? 1 : -1) != want) continue;
       for(int it = 0; it < 40; ++it)
       {
         const double m = 0.5 * (a + b), gm = g(m);
         if((gm < 0.) == (ga < 0.)) { a = m; ga = gm; } else { b = m; }
       }
-      zeros.push_back(0.5 * (a + b));
+      raw.push_back(0.5 * (a + b));
     }
-    const int expected = 4 - S.index_quarters;
+    std::vector<double> zeros;
+    {
+      const double gap = 0.25 * 2. * CGAL_PI / (std::max)(1, std::abs(expected));
+      std::vector<std::vector<double> > clusters;
+      for(double z : raw)
+      {
+        if(!clusters.empty() && z - clusters.back().back() < gap) clusters.back().push_back(z);
+        else clusters.push_back(std::vector<double>(1, z));
+      }
+      if(clusters.size() > 1 && clusters.front().front() + 2. * CGAL_PI - clusters.back().back() < gap)
+      {
+        for(double z : clusters.front()) clusters.back().push_back(z + 2. * CGAL_PI);
+        clusters.erase(clusters.begin());
+      }
+      for(const auto& c : clusters)
+      {
+        double z = 0.5 * (c.front() + c.back());
+        if(z >= 2. * CGAL_PI) z -= 2. * CGAL_PI;
+        zeros.push_back(z);
+      }
+    }
     if(int(zeros.size()) != expected)
     {
       ++out.start_anomalies;

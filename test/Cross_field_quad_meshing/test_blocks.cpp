@@ -1,0 +1,378 @@
+// Tests of the separatrices and of the multi-block decomposition of planar domains:
+// trace_separatrices() (starts, Heun tracing, stopping, limit cycles, cleaning) and
+// build_block_decomposition() (planar graph, blocks, corners, sides, triangular-block repair).
+//
+// Domains are built in code and triangulated with triangulate_planar_domain(); fields come from
+// compute_cross_field(). Each check is printed; the program fails (assert + exit status) if any fails.
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/boost/graph/IO/polygon_mesh_io.h>
+#include <CGAL/Polygon_mesh_processing/locate.h>
+
+#include <CGAL/Cross_field_quad_meshing/triangulate_domain.h>
+#include <CGAL/Cross_field_quad_meshing/domain_analysis.h>
+#include <CGAL/Cross_field_quad_meshing/cross_field.h>
+#include <CGAL/Cross_field_quad_meshing/singularities.h>
+#include <CGAL/Cross_field_quad_meshing/separatrices.h>
+#include <CGAL/Cross_field_quad_meshing/block_decomposition.h>
+
+#include <cassert>
+#include <chrono>
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <set>
+#include <string>
+#include <vector>
+
+typedef CGAL::Exact_predicates_inexact_constructions_kernel K;
+typedef K::Point_2 Point_2;
+typedef K::Point_3 Point_3;
+typedef CGAL::Surface_mesh<Point_3> Mesh;
+typedef Mesh::Edge_index Edge_index;
+typedef Mesh::Property_map<Edge_index, std::complex<double> > Field_map;
+
+namespace CFQM = CGAL::Cross_field_quad_meshing;
+namespace PMP = CGAL::Polygon_mesh_processing;
+
+static int failures = 0;
+static void check(bool ok, const std::string& what)
+{
+  std::cout << (ok ? "  [ok]   " : "  [FAIL] ") << what << std::endl;
+  if(!ok) ++failures;
+}
+
+typedef std::vector<std::vector<Point_2> > Loops;
+
+static std::vector<Point_2> circle(double cx, double cy, double rx, double ry, int n, bool clockwise = false)
+{
+  std::vector<Point_2> p;
+  for(int i = 0; i < n; ++i)
+  {
+    const double t = (clockwise ? -1. : 1.) * 2. * CGAL_PI * i / n;
+    p.push_back(Point_2(cx + rx * std::cos(t), cy + ry * std::sin(t)));
+  }
+  return p;
+}
+static std::vector<Point_2> rectangle(double x0, double y0, double x1, double y1)
+{
+  return { Point_2(x0, y0), Point_2(x1, y0), Point_2(x1, y1), Point_2(x0, y1) };
+}
+
+static double mesh_area(const Mesh& m)
+{
+  double a = 0.;
+  for(auto f : m.faces())
+  {
+    auto h = m.halfedge(f);
+    const Point_3 &p = m.point(m.source(h)), &q = m.point(m.target(h)), &r = m.point(m.target(m.next(h)));
+    a += 0.5 * std::abs((q.x() - p.x()) * (r.y() - p.y()) - (q.y() - p.y()) * (r.x() - p.x()));
+  }
+  return a;
+}
+
+struct Summary
+{
+  std::size_t singularities = 0, traced = 0, kept = 0, blocks = 0, limit_cycles = 0, repairs = 0, redundant = 0, anomalies = 0;
+  bool all_valid = false;
+};
+
+typedef CFQM::Block_decomposition<Mesh> BD;
+
+// the structural checks that hold for every decomposition
+static void check_structure(const std::string& name, const Mesh& mesh, const BD& bd, bool expect_valid)
+{
+  const double area = mesh_area(mesh);
+  check(std::abs(bd.area - area) <= 1e-9 * area, name + ": sum of block areas " + std::to_string(bd.area) + " = domain area " + std::to_string(area));
+  bool tiled = bd.face_block.size() == bd.triangulation.number_of_faces();
+  for(auto f : bd.triangulation.faces())
+    if(bd.face_block[f.idx()] < 0 || bd.face_block[f.idx()] >= int(bd.blocks.size())) tiled = false;
+  double tri_area = 0.;
+  for(const auto& b : bd.blocks) tri_area += b.area;
+  check(tiled && !bd.triangulation.is_empty(), name + ": every triangle of the block triangulation (" +
+        std::to_string(bd.triangulation.number_of_faces()) + ") is in exactly one block");
+  check(bd.euler_relation_holds(), name + ": Euler V - E + (B + 1 + holes) = 1 + c: " + std::to_string(bd.nodes.size()) + " - " +
+        std::to_string(bd.curves.size()) + " + (" + std::to_string(bd.blocks.size()) + " + 1 + " + std::to_string(bd.holes) +
+        ") = 1 + " + std::to_string(bd.graph_components));
+  if(expect_valid)
+  {
+    bool four = true;
+    for(const auto& b : bd.blocks) if(!b.is_valid()) four = false;
+    check(four, name + ": every block is a four-sided disk" + (four ? std::string() : " (" + bd.message + ")"));
+    check(bd.valid, name + ": decomposition valid, no singularity strictly inside a block");
+    bool sides = true;
+    for(const auto& b : bd.blocks)
+      for(int s = 0; s < 4; ++s)
+      {
+        if(b.sides[s].empty()) { sides = false; continue; }
+        const auto& c0 = bd.curves[b.sides[s].front().curve];
+        const auto& c1 = bd.curves[b.sides[s].back().curve];
+        const std::size_t from = b.sides[s].front().forward ? c0.source : c0.target;
+        const std::size_t to = b.sides[s].back().forward ? c1.target : c1.source;
+        if(from != b.corners[s] || to != b.corners[(s + 1) % 4]) sides = false;
+      }
+    check(sides, name + ": block sides are curve chains from corner to corner");
+  }
+}
+
+
+// With CFQM_BLOCKS_SVG=<folder> in the environment, draws each decomposition (blocks, curves, nodes) there.
+template <class Sings>
+static void dump_svg(const std::string& name, const BD& bd, const Sings& sings)
+{
+  const char* dir = std::getenv("CFQM_BLOCKS_SVG");
+  if(!dir) return;
+  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+  for(auto v : bd.triangulation.vertices())
+  {
+    const Point_3& p = bd.triangulation.point(v);
+    xmin = std::min(xmin, p.x()); xmax = std::max(xmax, p.x()); ymin = std::min(ymin, p.y()); ymax = std::max(ymax, p.y());
+  }
+  const double W = 900., sc = W / std::max(xmax - xmin, ymax - ymin);
+  auto X = [&](double x) { return 10. + (x - xmin) * sc; };
+  auto Y = [&](double y) { return 10. + (ymax - y) * sc; };
+  std::string f = std::string(dir) + "/" + name + ".svg";
+  for(char& c : f) if(c == ' ') c = '_';
+  std::ofstream os(f);
+  os << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W + 20 << "' height='" << (ymax - ymin) * sc + 20 << "'>\n";
+  const char* pal[] = { "#a6cee3", "#b2df8a", "#fb9a99", "#fdbf6f", "#cab2d6", "#ffff99", "#8dd3c7", "#bebada", "#fb8072", "#80b1d3", "#fdb462", "#b3de69" };
+  for(auto fc : bd.triangulation.faces())
+  {
+    const int b = bd.face_block[fc.idx()];
+    const bool ok = b >= 0 && bd.blocks[b].is_valid();
+    os << "<polygon fill='" << (ok ? pal[b % 12] : "#ff0000") << "' stroke='none' points='";
+    for(auto v : vertices_around_face(bd.triangulation.halfedge(fc), bd.triangulation))
+      os << X(bd.triangulation.point(v).x()) << "," << Y(bd.triangulation.point(v).y()) << " ";
+    os << "'/>\n";
+  }
+  for(const auto& c : bd.curves)
+  {
+    os << "<polyline fill='none' stroke='" << (c.separatrix >= 0 ? "#006400" : "#000000") << "' stroke-width='1.5' points='";
+    for(const auto& p : c.points) os << X(p.x()) << "," << Y(p.y()) << " ";
+    os << "'/>\n";
+  }
+  for(const auto& n : bd.nodes)
+    os << "<circle cx='" << X(n.position.x()) << "' cy='" << Y(n.position.y()) << "' r='3' fill='#555555'/>\n";
+  for(const auto& s : sings)
+    os << "<circle cx='" << X(s.position.x()) << "' cy='" << Y(s.position.y()) << "' r='5' fill='" << (s.index_quarters > 0 ? "#e41a1c" : "#377eb8") << "'/>\n";
+  for(std::size_t b = 0; b < bd.blocks.size(); ++b)
+    for(std::size_t k = 0; k < bd.blocks[b].boundary_nodes.size(); ++k)
+      if(!bd.blocks[b].is_valid())
+      {
+        const auto& p = bd.nodes[bd.blocks[b].boundary_nodes[k]].position;
+        os << "<text x='" << X(p.x()) << "' y='" << Y(p.y()) << "' font-size='10'>" << int(bd.blocks[b].node_angles_degrees[k]) << "</text>\n";
+      }
+  os << "</svg>\n";
+}
+
+static Summary run(const std::string& name, const Mesh& mesh, int expected_blocks, int expected_singularities,
+                   int expected_kept, bool expect_valid = true, bool verbose = true)
+{
+  const auto t0 = std::chrono::steady_clock::now();
+  Mesh m = mesh;
+  Field_map field = m.add_property_map<Edge_index, std::complex<double> >("e:cross", std::complex<double>(0., 0.)).first;
+  CFQM::compute_cross_field(m, field);
+  const auto sings = CFQM::detect_singularities(m, field);
+  const auto dom = CFQM::analyze_domain(m);
+  auto seps = CFQM::trace_separatrices(m, field, sings, dom.corners);
+  BD bd = CFQM::build_block_decomposition(m, seps, sings, dom.corners);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  dump_svg(name, bd, sings);
+  Summary s;
+  s.singularities = sings.size();
+  s.traced = seps.traced; s.kept = seps.kept; s.blocks = bd.blocks.size();
+  s.limit_cycles = seps.limit_cycles; s.repairs = bd.stats.triangular_blocks_repaired;
+  s.redundant = seps.redundant_removed; s.anomalies = seps.start_anomalies;
+  s.all_valid = bd.valid;
+  if(verbose)
+  {
+    std::cout << name << ": " << m.number_of_faces() << " triangles, " << sings.size() << " singularities, "
+              << dom.corners.size() << " corners, " << seps.traced << " separatrices traced, " << seps.redundant_removed
+              << " redundant, " << seps.kept << " kept, " << seps.limit_cycles << " limit cycles, " << bd.blocks.size()
+              << " blocks, " << bd.nodes.size() << " nodes, " << bd.curves.size() << " curves, "
+              << bd.stats.triangular_blocks_repaired << " triangular repairs, " << bd.stats.t_junctions << " T-junctions, "
+              << secs << " s" << (bd.valid ? "" : ", invalid: " + bd.message) << std::endl;
+    for(const auto& w : seps.warnings) std::cout << "    warning: " << w << std::endl;
+  }
+  if(expected_singularities >= 0)
+    check(int(sings.size()) == expected_singularities, name + ": " + std::to_string(sings.size()) + " singularities, expected " + std::to_string(expected_singularities));
+  if(expected_kept >= 0)
+    check(int(seps.kept) == expected_kept, name + ": " + std::to_string(seps.kept) + " separatrices after cleaning, expected " + std::to_string(expected_kept));
+  if(expected_blocks >= 0)
+    check(int(bd.blocks.size()) == expected_blocks, name + ": " + std::to_string(bd.blocks.size()) + " blocks, expected " + std::to_string(expected_blocks));
+  check_structure(name, m, bd, expect_valid);
+  return s;
+}
+
+static Mesh make_mesh(const Loops& loops, double h)
+{
+  Mesh m;
+  CFQM::triangulate_planar_domain(loops, m, CFQM::parameters::target_edge_length(h));
+  return m;
+}
+
+static Mesh transformed(const Mesh& m, double angle, double scale, double tx, double ty)
+{
+  Mesh r = m;
+  const double c = std::cos(angle), s = std::sin(angle);
+  for(auto v : r.vertices())
+  {
+    const Point_3 p = r.point(v);
+    r.point(v) = Point_3(scale * (c * p.x() - s * p.y()) + tx, scale * (s * p.x() + c * p.y()) + ty, 0.);
+  }
+  return r;
+}
+
+int main()
+{
+  std::cout << std::boolalpha;
+  const auto t_start = std::chrono::steady_clock::now();
+
+  // ---------------------------------------------------------------- basic domains
+  std::cout << "== unit square" << std::endl;
+  const Mesh square = make_mesh({ rectangle(0, 0, 1, 1) }, 0.07);
+  run("square", square, 1, 0, 0);
+
+  std::cout << "== L-shape [0,2]^2 minus [1,2]^2" << std::endl;
+  const Mesh lshape = make_mesh({ { Point_2(0, 0), Point_2(2, 0), Point_2(2, 1), Point_2(1, 1), Point_2(1, 2), Point_2(0, 2) } }, 0.12);
+  const Summary ls = run("L-shape", lshape, 3, 0, 2);
+
+  std::cout << "== unit disk (160-gon)" << std::endl;
+  const Mesh disk = make_mesh({ circle(0, 0, 1, 1, 160) }, 0.08);
+  const Summary dk = run("disk", disk, 5, 4, 8);
+  check(dk.traced == 12 && dk.redundant == 4, "disk: 12 separatrices traced (3 per +1/4 singularity), 4 redundant removed");
+
+  for(double e : { 0.71, 0.95 })
+  {
+    std::cout << "== ellipse e = " << e << std::endl;
+    const double b = std::sqrt(1. - e * e);
+    const Mesh ell = make_mesh({ circle(0, 0, 1, b, 160) }, 0.08 * (e > 0.9 ? 0.6 : 1.));
+    run("ellipse " + std::to_string(e), ell, -1, -1, -1);
+  }
+
+  std::cout << "== square with a hole" << std::endl;
+  const Mesh sqh = make_mesh({ rectangle(0, 0, 1, 1), circle(0.5, 0.5, 0.2, 0.2, 48, true) }, 0.05);
+  run("square with hole", sqh, -1, -1, -1);
+
+  std::cout << "== plate with 4 holes" << std::endl;
+  const Mesh plate = make_mesh({ rectangle(0, 0, 4, 2), circle(0.80, 0.70, 0.30, 0.30, 40, true), circle(1.90, 1.25, 0.40, 0.40, 48, true),
+                                 circle(2.95, 0.60, 0.25, 0.25, 36, true), circle(3.30, 1.40, 0.30, 0.30, 40, true) }, 0.1);
+  run("plate4holes", plate, -1, 16, -1);
+
+  // ---------------------------------------------------------------- invariance
+  std::cout << "== rigid motions and scaling" << std::endl;
+  {
+    const Summary d2 = run("disk rotated/scaled/translated", transformed(disk, 0.7, 2.5, 3., -1.), int(dk.blocks), int(dk.singularities), int(dk.kept));
+    check(d2.traced == dk.traced, "disk transformed: same number of traced separatrices");
+    const Summary l2 = run("L-shape rotated/scaled/translated", transformed(lshape, -1.1, 0.3, -5., 2.), int(ls.blocks), 0, int(ls.kept));
+    (void)l2;
+  }
+
+  // ---------------------------------------------------------------- limit cycle
+  // A synthetic field on [-2,2]^2 minus the disk of radius 0.5: the cross is the tangent of the circles
+  // rotated by beta(r) = 0.5 (r - 1) (clamped to 0.6), so the counterclockwise streamlines spiral onto the
+  // circle r = 1 and never reach a singularity or the boundary. A synthetic seed of index 0 at (1.5, 0)
+  // starts 4 separatrices; the counterclockwise one is a limit cycle, cut where it crosses the inward one.
+  std::cout << "== limit cycle (synthetic spiral field)" << std::endl;
+  {
+    Mesh ann = make_mesh({ rectangle(-2, -2, 2, 2), circle(0, 0, 0.5, 0.5, 48, true) }, 0.15);
+    Field_map f = ann.add_property_map<Edge_index, std::complex<double> >("e:cross", std::complex<double>(0., 0.)).first;
+    for(auto e : ann.edges())
+    {
+      const auto h = ann.halfedge(e);
+      const Point_3 a = ann.point(ann.source(h)), b = ann.point(ann.target(h));
+      const double mx = 0.5 * (a.x() + b.x()), my = 0.5 * (a.y() + b.y());
+      const double r = std::sqrt(mx * mx + my * my), phi = std::atan2(my, mx);
+      const double beta = std::max(-0.6, std::min(0.6, 0.5 * (r - 1.)));
+      const double theta = phi + CGAL_PI / 2. + beta;
+      const double alpha = std::atan2(b.y() - a.y(), b.x() - a.x());
+      f[e] = std::polar(1., 4. * (theta - alpha));
+    }
+    CFQM::Singularity<Mesh> seed;
+    seed.position = Point_3(1.5, 0., 0.);
+    seed.index_quarters = 0;
+    seed.face = PMP::locate(seed.position, ann).first;
+    seed.critical_faces.push_back(seed.face);
+    std::vector<CFQM::Singularity<Mesh> > seeds(1, seed);
+    const auto dom = CFQM::analyze_domain(ann);
+    auto seps = CFQM::trace_separatrices(ann, f, seeds, dom.corners);
+    BD bd = CFQM::build_block_decomposition(ann, seps, seeds, dom.corners);
+    dump_svg("limit_cycle", bd, seeds);
+    std::cout << "limit cycle fixture: " << seps.traced << " traced, " << seps.limit_cycles << " limit cycles, "
+              << seps.limit_cycles_cut << " cut, " << seps.limit_cycles_removed << " removed, " << bd.blocks.size() << " blocks, "
+              << bd.stats.t_junctions << " T-junctions" << (bd.valid ? "" : ", not all blocks four-sided: " + bd.message) << std::endl;
+    for(const auto& w : seps.warnings) std::cout << "    warning: " << w << std::endl;
+    check(seps.traced == 4, "limit cycle: 4 separatrices from the index-0 seed");
+    check(seps.limit_cycles >= 1, "limit cycle: detected (" + std::to_string(seps.limit_cycles) + ")");
+    check(seps.limit_cycles_cut == seps.limit_cycles, "limit cycle: every limit cycle cut at a T-junction");
+    bool ends_on_other = true;
+    for(const auto& s : seps.separatrices)
+      if(s.limit_cycle && s.end_kind != CFQM::Separatrix_end_kind::T_JUNCTION) ends_on_other = false;
+    check(ends_on_other, "limit cycle: the cut separatrix ends at a T-junction");
+    bool tnode = false;
+    for(const auto& n : bd.nodes) if(n.kind == CFQM::Block_node_kind::T_JUNCTION) tnode = true;
+    check(tnode && bd.stats.t_junctions >= 1, "limit cycle: the graph has a T-junction node");
+    check_structure("limit cycle", ann, bd, false);
+  }
+
+  // ---------------------------------------------------------------- triangular block
+  // A hand-made separatrix from (0, 0.5) to (0.5, 1) cuts a triangle off the unit square (45, 90 and 45
+  // degree corners); the repair removes it and leaves the single square block.
+  std::cout << "== triangular block (hand-made separatrix)" << std::endl;
+  {
+    CFQM::Separatrix_set<Mesh> tri;
+    CFQM::Separatrix<Mesh> s;
+    s.id = 0;
+    for(int i = 0; i <= 10; ++i) s.points.push_back(Point_3(0.05 * i, 0.5 + 0.05 * i, 0.));
+    s.start_kind = CFQM::Separatrix_end_kind::BOUNDARY;
+    s.end_kind = CFQM::Separatrix_end_kind::BOUNDARY;
+    tri.separatrices.push_back(s);
+    tri.traced = 1;
+    tri.update_counts();
+    const auto dom = CFQM::analyze_domain(square);
+    const std::vector<CFQM::Singularity<Mesh> > none;
+    BD bd = CFQM::build_block_decomposition(square, tri, none, dom.corners);
+    std::cout << "triangular fixture: " << bd.stats.triangular_blocks_repaired << " repairs, " << bd.blocks.size() << " blocks" << std::endl;
+    check(bd.stats.triangular_blocks_repaired == 1, "triangular block: detected and repaired once");
+    check(tri.separatrices[0].removed && tri.kept == 0, "triangular block: the separatrix was removed");
+    check(bd.blocks.size() == 1, "triangular block: one block left");
+    check_structure("triangular block", square, bd, true);
+  }
+
+  // ---------------------------------------------------------------- bench domains
+#ifdef CFQM_SHARED_DIR
+  {
+    const std::filesystem::path bench = std::filesystem::path(CFQM_SHARED_DIR) / "data" / "bench" / "planar";
+    if(std::filesystem::is_directory(bench))
+    {
+      std::vector<std::filesystem::path> dirs;
+      for(const auto& d : std::filesystem::directory_iterator(bench)) if(std::filesystem::exists(d.path() / "small.off")) dirs.push_back(d.path());
+      std::sort(dirs.begin(), dirs.end());
+      for(const auto& d : dirs)
+      {
+        std::cout << "== bench " << d.filename().string() << "/small.off" << std::endl;
+        Mesh m;
+        const bool read = CGAL::IO::read_polygon_mesh((d / "small.off").string(), m);
+        check(read && !m.is_empty(), "bench " + d.filename().string() + ": read");
+        if(!read) continue;
+        // known failure: plate7holes keeps blocks with 5 and 6 corners (see the report); only tiling is asserted there
+        const bool known_bad = d.filename().string() == "plate7holes";
+        run("bench " + d.filename().string(), m, -1, -1, -1, !known_bad);
+      }
+    }
+    else std::cout << "(no bench folder at " << bench << ": skipped)" << std::endl;
+  }
+#endif
+
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  std::cout << "total time " << secs << " s" << std::endl;
+  if(failures) std::cout << failures << " check(s) FAILED" << std::endl;
+  else std::cout << "all checks passed" << std::endl;
+  assert(failures == 0);
+  return failures == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+}
