@@ -22,6 +22,8 @@
 #include <CGAL/Cross_field_quad_meshing/domain_analysis.h>
 #include <CGAL/Cross_field_quad_meshing/cross_field.h>
 #include <CGAL/Cross_field_quad_meshing/singularities.h>
+#include <CGAL/Cross_field_quad_meshing/separatrices.h>
+#include <CGAL/Cross_field_quad_meshing/block_decomposition.h>
 
 #include <CGAL/Polygon_mesh_processing/bbox.h>
 
@@ -78,6 +80,7 @@ struct Options
   double newton_tolerance = 1e-8;
   double boundary_penalty = 0.0; // 0: the library's default
   bool quiet = false;
+  bool allow_invalid_blocks = false;
 };
 
 const char* const usage_head =
@@ -86,7 +89,7 @@ const char* const usage_head =
   "commands:\n"
   "  triangulate   planar input -> triangle mesh (CGAL Mesh_2)\n"
   "  field         + Ginzburg-Landau cross field and its singularities\n"
-  "  blocks        + separatrices and multi-block decomposition (not available yet)\n"
+  "  blocks        + separatrices and multi-block decomposition (planar inputs)\n"
   "  mesh          + conforming all-quad mesh (not available yet)\n"
   "\n"
   "INPUT: .poly (Triangle), .msh (Gmsh 2.2/4.1 ASCII), .off, .obj, .ply, .stl\n"
@@ -103,6 +106,8 @@ po::options_description make_option_descriptions(Options& o)
     ("report", po::value<std::string>(&o.report), "write the JSON report to this file")
     ("svg", po::value<std::string>(&o.svg), "write an SVG picture of the result (planar inputs)")
     ("quiet", po::bool_switch(&o.quiet), "no progress on stderr")
+    ("allow-invalid-blocks", po::bool_switch(&o.allow_invalid_blocks),
+     "blocks: write the decomposition even when some block is not four-sided (exit status 0, with a warning)")
     ("feature-angle", po::value<double>(&o.feature_angle)->default_value(30.0),
      "a boundary vertex turning by more than this (degrees) is a corner")
     ("min-angle", po::value<double>(&o.minimum_angle)->default_value(20.7),
@@ -343,12 +348,33 @@ struct Field_data
   Mesh::Property_map<Edge, std::complex<double> > cross;
 };
 
+struct Blocks_data
+{
+  CFQM::Separatrix_set<Mesh> separatrices;
+  CFQM::Block_decomposition<Mesh> decomposition;
+};
+
+// The outline of a four-sided block: its side curves, end to end, counterclockwise.
+std::vector<Point_3> block_outline(const CFQM::Block_decomposition<Mesh>& bd,
+                                   const CFQM::Block_decomposition<Mesh>::Block& b)
+{
+  std::vector<Point_3> outline;
+  for(const auto& side : b.sides)
+    for(const auto& sc : side) {
+      const std::vector<Point_3>& pts = bd.curves[sc.curve].points;
+      const std::size_t n = pts.size();
+      for(std::size_t k = 0; k + 1 < n; ++k) // the last point is the next curve's first
+        outline.push_back(sc.forward ? pts[k] : pts[n - 1 - k]);
+    }
+  return outline;
+}
+
 // Writes OUTPUT (and the SVG) for the stage that ran. Planar results are moved back into their plane.
 void write_outputs(const Options& o, Domain& d, const CFQM::Domain_analysis<Mesh>& analysis,
-                   const Field_data* field, Written_outputs& written)
+                   const Field_data* field, Blocks_data* blocks, Written_outputs& written)
 {
   CFQM::IO::Mesh_attachments att;
-  if(field) {
+  if(field && !blocks) {
     std::vector<double> theta, magnitude;
     std::vector<std::array<double, 3> > branch;
     for(Face f : d.mesh.faces()) {
@@ -363,11 +389,29 @@ void write_outputs(const Options& o, Domain& d, const CFQM::Domain_analysis<Mesh
     att.face_vectors.push_back({"cross_direction", branch});
     att.face_scalars.push_back({"cross_angle_in_face_frame", theta});
     att.face_scalars.push_back({"field_magnitude", magnitude});
+  }
+  if(field) {
     att.point_value_name = "singularity_index";
     for(const auto& s : field->singularities) {
       Point_3 p = d.frame ? d.frame->from_plane(s.position) : s.position;
       att.points.push_back({p.x(), p.y(), p.z()});
       att.point_values.push_back(s.index());
+    }
+  }
+  if(blocks) {
+    const auto& bd = blocks->decomposition;
+    att.face_entity = bd.face_block;
+    att.face_entity_name = "block";
+    att.polyline_value_name = "separatrix";
+    for(const auto& c : bd.curves) {
+      if(c.separatrix < 0) continue; // boundary pieces are the mesh boundary already
+      std::vector<std::array<double, 3> > line;
+      for(const Point_3& q : c.points) {
+        const Point_3 p = d.frame ? d.frame->from_plane(q) : q;
+        line.push_back({p.x(), p.y(), p.z()});
+      }
+      att.polylines.push_back(line);
+      att.polyline_values.push_back(c.separatrix);
     }
   }
 
@@ -377,10 +421,19 @@ void write_outputs(const Options& o, Domain& d, const CFQM::Domain_analysis<Mesh
       std::cerr << "cfqm: warning: --svg draws planar inputs only; no picture written for this surface\n";
     } else {
       CFQM::IO::Svg_picture svg;
+      if(blocks) {
+        const auto& bd = blocks->decomposition;
+        for(std::size_t i = 0; i < bd.blocks.size(); ++i)
+          if(bd.blocks[i].corners.size() == 4) svg.add_polygon(block_outline(bd, bd.blocks[i]), int(i), "blocks");
+      }
       svg.add_triangulation(d.mesh);
       svg.add_boundary(d.mesh);
       svg.add_corners(d.mesh, analysis.corners);
-      if(field) {
+      if(blocks) {
+        for(const auto& c : blocks->decomposition.curves)
+          if(c.separatrix >= 0) svg.add_polyline(c.points, "#e31a1c", "separatrices");
+      }
+      if(field && !blocks) {
         // One cross per cell of a 40-cell grid over the bounding box: a cross per triangle is unreadable.
         const CGAL::Bbox_3 box = CGAL::Polygon_mesh_processing::bbox(d.mesh);
         const double cell = std::max(box.xmax() - box.xmin(), box.ymax() - box.ymin()) / 40.0;
@@ -396,15 +449,17 @@ void write_outputs(const Options& o, Domain& d, const CFQM::Domain_analysis<Mesh
           const std::array<Vector_3, 4> dirs = CFQM::cross_directions(d.mesh, field->cross, f, centre);
           svg.add_cross(c.x(), c.y(), std::atan2(dirs[0].y(), dirs[0].x()), 0.4 * cell);
         }
+      }
+      if(field)
         for(const auto& s : field->singularities)
           svg.add_singularity(s.position.x(), s.position.y(), s.index_quarters);
-      }
       svg.save(o.svg);
       written.files.push_back(o.svg);
     }
   }
-  if(d.frame) CFQM::transform_from_plane(d.mesh, *d.frame);
-  CFQM::IO::write_mesh(o.output, d.mesh, att);
+  Mesh& out = blocks ? blocks->decomposition.triangulation : d.mesh;
+  if(d.frame) CFQM::transform_from_plane(out, *d.frame);
+  CFQM::IO::write_mesh(o.output, out, att);
   written.files.push_back(o.output);
 }
 
@@ -417,9 +472,9 @@ int run(const Options& o, json& report, Written_outputs& written)
   const std::string out_ext = lowercase_extension(o.output);
   if(out_ext != "msh" && out_ext != "vtk" && out_ext != "off" && out_ext != "obj")
     throw Usage_error(o.output + ": unknown output extension '." + out_ext + "' (expected .msh, .vtk, .off or .obj)");
-  if(o.stage == Stage::BLOCKS || o.stage == Stage::MESH)
-    throw Usage_error("'" + o.command + "' is not available yet: the separatrix/block and quad-meshing stages "
-                      "are not built; the deepest stage today is 'field'");
+  if(o.stage == Stage::MESH)
+    throw Usage_error("'mesh' is not available yet: the quad-meshing stage is not built; the deepest stage "
+                      "today is 'blocks'");
 
   report["parameters"]["feature_angle_degrees"] = o.feature_angle;
   Domain d = load_domain(o, report, progress, timings);
@@ -480,8 +535,45 @@ int run(const Options& o, json& report, Written_outputs& written)
                 << ph.sum_of_indices << ", expected " << ph.expected << "\n";
   }
 
+  std::optional<Blocks_data> blocks;
+  if(o.stage >= Stage::BLOCKS) {
+    if(!d.planar)
+      throw Usage_error(o.input + ": 'blocks' works on planar domains only for now; this input is a surface");
+    blocks.emplace();
+    Stopwatch sep_clock;
+    blocks->separatrices = CFQM::trace_separatrices(d.mesh, field->cross, field->singularities, analysis.corners);
+    timings["separatrices"] = sep_clock.seconds();
+    progress("separatrices (" + std::to_string(blocks->separatrices.traced) + " traced)", sep_clock.seconds());
+    for(const std::string& w : blocks->separatrices.warnings) std::cerr << "cfqm: warning: " << w << "\n";
+    Stopwatch block_clock;
+    blocks->decomposition = CFQM::build_block_decomposition(d.mesh, blocks->separatrices, field->singularities,
+                                                            analysis.corners);
+    const auto& bd = blocks->decomposition;
+    timings["blocks"] = block_clock.seconds();
+    progress("blocks (" + std::to_string(bd.blocks.size()) + ")", block_clock.seconds());
+    report["separatrices"] = {{"traced", bd.stats.traced},
+                              {"kept", bd.stats.kept},
+                              {"redundant_removed", bd.stats.redundant_removed},
+                              {"limit_cycles", bd.stats.limit_cycles}};
+    std::size_t four_sided = 0;
+    for(const auto& b : bd.blocks) four_sided += b.is_valid() ? 1 : 0;
+    report["blocks"] = {{"count", bd.blocks.size()},
+                        {"nodes", bd.nodes.size()},
+                        {"t_junctions", bd.stats.t_junctions},
+                        {"triangular_blocks_repaired", bd.stats.triangular_blocks_repaired},
+                        {"four_sided", four_sided},
+                        {"valid", bd.valid},
+                        {"euler_relation_holds", bd.euler_relation_holds()}};
+    if(!bd.valid) {
+      if(!o.allow_invalid_blocks)
+        throw std::runtime_error(o.input + ": invalid block decomposition: " + bd.message +
+                                 " (--allow-invalid-blocks writes it anyway)");
+      std::cerr << "cfqm: WARNING: invalid block decomposition of " << o.input << ": " << bd.message << "\n";
+    }
+  }
+
   Stopwatch write_clock;
-  write_outputs(o, d, analysis, field ? &*field : nullptr, written);
+  write_outputs(o, d, analysis, field ? &*field : nullptr, blocks ? &*blocks : nullptr, written);
   timings["write"] = write_clock.seconds();
   progress("write " + o.output, write_clock.seconds());
 

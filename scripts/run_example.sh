@@ -9,8 +9,8 @@ mkdir -p build
 bash scripts/build.sh --target cfqm
 mkdir -p out
 input=examples/Cross_field_quad_meshing/data/plate4holes.poly
-# The deepest stage that exists today is the cross field; switch to `mesh` when it lands.
-stage=field
+# The deepest stage that exists today is the block decomposition; switch to `mesh` when it lands.
+stage=blocks
 ./build/bin/cfqm "$stage" "$input" -o out/plate4holes.vtk --svg out/plate4holes.svg --report out/plate4holes.json
 echo
 echo "Wrote $(pwd)/out/plate4holes.vtk (open in ParaView or Gmsh),"

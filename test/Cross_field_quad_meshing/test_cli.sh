@@ -54,7 +54,7 @@ expect_error "negative size" "size" "$work/x.msh" triangulate "$examples/disk.po
 expect_error "NaN size" "size" "$work/x.msh" triangulate "$examples/disk.poly" -o "$work/x.msh" --size nan
 expect_error "size larger than the domain" "larger" "$work/x.msh" triangulate "$examples/disk.poly" -o "$work/x.msh" --size 100
 expect_error "bad --boundary" "boundary" "$work/x.msh" field "$examples/disk.poly" -o "$work/x.msh" --boundary sideways
-expect_error "blocks not available yet" "not available yet" "$work/x.msh" blocks "$examples/disk.poly" -o "$work/x.msh"
+expect_error "blocks on a surface" "planar domains only" "$work/x.msh" blocks "$data/bench/surfaces/sphere/small.off" -o "$work/x.msh"
 expect_error "mesh not available yet" "not available yet" "$work/x.msh" mesh "$examples/disk.poly" -o "$work/x.msh"
 
 # --- bad input files ----------------------------------------------------------------------------
@@ -107,6 +107,18 @@ expect_success "field sphere (surface)" field "$data/bench/surfaces/sphere/small
 if [ "$(json_get "$work/sphere.json" "r['input']['kind']")" = "surface" ] &&
    [ "$(json_get "$work/sphere.json" "sorted(s['index'] for s in r['singularities'])")" = "[0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25]" ]; then
   ok "sphere: surface with eight of +1/4"; else fail "sphere: $(json_get "$work/sphere.json" "r.get('singularities')")"; fi
+
+# --- blocks: disk (5 blocks, 8 separatrices after cleaning), L-shape (3), plate with 4 holes (all four-sided) ---
+expect_success "blocks disk" blocks "$examples/disk.poly" -o "$work/bdisk.msh" --report "$work/bdisk.json" --svg "$work/bdisk.svg" --size 0.05 --quiet
+if [ "$(json_get "$work/bdisk.json" "(r['blocks']['count'], r['blocks']['four_sided'], r['separatrices']['kept'], len(r['singularities']), r['blocks']['valid'])")" = "(5, 5, 8, 4, True)" ]; then
+  ok "disk: 5 four-sided blocks, 8 separatrices, 4 singularities"; else fail "disk blocks: $(json_get "$work/bdisk.json" "(r.get('blocks'), r.get('separatrices'))")"; fi
+expect_success "blocks lshape" blocks "$examples/lshape.poly" -o "$work/blshape.vtk" --report "$work/blshape.json" --size 0.1 --quiet
+if [ "$(json_get "$work/blshape.json" "(r['blocks']['count'], r['blocks']['four_sided'])")" = "(3, 3)" ]; then
+  ok "lshape: 3 four-sided blocks"; else fail "lshape blocks: $(json_get "$work/blshape.json" "r.get('blocks')")"; fi
+if grep -q "separatrix" "$work/blshape.vtk" && grep -q "block" "$work/blshape.vtk"; then ok "blocks vtk has separatrices and block ids"; else fail "blocks vtk content"; fi
+expect_success "blocks plate4holes" blocks "$examples/plate4holes.poly" -o "$work/bplate.msh" --report "$work/bplate.json" --quiet
+if [ "$(json_get "$work/bplate.json" "r['blocks']['count'] == r['blocks']['four_sided'] and r['blocks']['valid'] and r['blocks']['euler_relation_holds']")" = "True" ]; then
+  ok "plate4holes: every block four-sided, Euler's relation holds"; else fail "plate4holes blocks: $(json_get "$work/bplate.json" "r.get('blocks')")"; fi
 
 # --- a planar mesh in an oblique plane is processed as planar and written back in its plane ---------
 python3 - "$data/bench/planar/disk/small.msh" "$work/oblique.off" <<'EOF'
