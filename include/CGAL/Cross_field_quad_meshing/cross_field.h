@@ -378,7 +378,7 @@ Cross_field_result compute_cross_field(const TriangleMesh& tm, EdgeCrossMap cros
   }
 
   const internal::Sp_matrix A = internal::real_connection_laplacian(d);
-  internal::Ginzburg_landau_solver solver(A, d.edge_mass, fixed, penalty, target, eps);
+  internal::Ginzburg_landau_solver solver(A, d.edge_mass, fixed, penalty, target, eps, d.planar);
   Eigen::VectorXd x = solver.initial_guess(verbose);
   // 20 diffusion + normalisation steps over a time 10 eps^2 each (one factorisation): the naive
   // start's singularities split and move towards their places at the cost of solves only

@@ -90,6 +90,48 @@ inline Sp_matrix real_connection_laplacian(const Cr_mesh_data& d)
   return A;
 }
 
+// Solves with a matrix of the interleaved real form (Re, Im per edge). When the operator is real
+// (planar meshes: no coupling between the components, the same block for both), only the scalar
+// n x n matrix of one component is factorised and both components are solved with it: that is the
+// planar fast path, half the size and about a quarter of the factorisation work.
+class Interleaved_spd_solver
+{
+public:
+  typedef Eigen::VectorXd Vector;
+
+  bool factor(const Sp_matrix& Q, bool split_components)
+  {
+    m_split = split_components;
+    if(!m_split)
+      return m_solver.solve_once_factor(Q);
+    std::vector<Sp_triplet> t;
+    t.reserve(Q.nonZeros() / 2);
+    for(int c = 0; c < Q.outerSize(); c += 2)
+      for(Sp_matrix::InnerIterator it(Q, c); it; ++it)
+        if(it.row() % 2 == 0)
+          t.emplace_back(int(it.row() / 2), c / 2, it.value());
+    Sp_matrix S(Q.rows() / 2, Q.cols() / 2);
+    S.setFromTriplets(t.begin(), t.end());
+    return m_solver.solve_once_factor(S);
+  }
+
+  Vector solve(const Vector& b) const
+  {
+    if(!m_split)
+      return m_solver.solve(b);
+    const Eigen::Index m = b.size() / 2;
+    Eigen::Map<const Vector, 0, Eigen::InnerStride<2> > re(b.data(), m), im(b.data() + 1, m);
+    const Vector xr = m_solver.solve(Vector(re)), xi = m_solver.solve(Vector(im));
+    Vector x(b.size());
+    for(Eigen::Index k = 0; k < m; ++k) { x[2 * k] = xr[k]; x[2 * k + 1] = xi[k]; }
+    return x;
+  }
+
+private:
+  Sparse_spd_solver m_solver;
+  bool m_split = false;
+};
+
 struct Gl_report
 {
   bool converged = false;
@@ -110,9 +152,10 @@ public:
   // (strong alignment); penalty: p_e (weak alignment, 0 = none); target: t_e.
   Ginzburg_landau_solver(const Sp_matrix& A, const std::vector<double>& mass,
                          const std::vector<char>& fixed, const std::vector<double>& penalty,
-                         const std::vector<std::complex<double> >& target, double epsilon)
+                         const std::vector<std::complex<double> >& target, double epsilon,
+                         bool real_operator = false)
     : m_A(A), m_mass(mass), m_fixed(fixed), m_penalty(penalty), m_target(target),
-      m_inv_eps2(1. / (epsilon * epsilon)), m_n(mass.size())
+      m_inv_eps2(1. / (epsilon * epsilon)), m_n(mass.size()), m_real(real_operator)
   {
     m_free_of_edge.assign(m_n, -1);
     for(std::size_t e = 0; e < m_n; ++e)
@@ -183,7 +226,7 @@ public:
       return x;
 
     Sp_matrix Q = free_block_of_A();
-    Sparse_spd_solver solver;
+    Interleaved_spd_solver solver;
     if(any_constraint)
     {
       // Q x_f = -(A x_c)_f + P t
@@ -196,9 +239,8 @@ public:
         rhs[2 * k] = -Axc[2 * e] + m_penalty[e] * m_target[e].real();
         rhs[2 * k + 1] = -Axc[2 * e + 1] + m_penalty[e] * m_target[e].imag();
       }
-      Vector xf;
-      if(solver.solve_once(Q, rhs, xf))
-        scatter(xf, x);
+      if(solver.factor(Q, m_real))
+        scatter(solver.solve(rhs), x);
       else if(verbose)
         std::cerr << "[cross field] the constrained quadratic problem is singular\n";
     }
@@ -219,8 +261,7 @@ public:
       Sp_matrix Sh(S.rows(), S.cols());
       Sh.setFromTriplets(t.begin(), t.end());
       S += Sh;
-      solver.analyze(S);
-      if(solver.factorize(S))
+      if(solver.factor(S, m_real))
       {
         // deterministic start: a smooth-ish non-zero vector
         Vector y(S.rows());
@@ -263,9 +304,8 @@ public:
     Sp_matrix Mf(S.rows(), S.cols());
     Mf.setFromTriplets(t.begin(), t.end());
     S += Mf;
-    Sparse_spd_solver solver;
-    solver.analyze(S);
-    if(!solver.factorize(S)) return;
+    Interleaved_spd_solver solver;
+    if(!solver.factor(S, m_real)) return;
     // constant part of the right-hand side: -tau (A x_c)_f + tau P t
     Vector xc = x;
     for(std::size_t e : m_free_edges) { xc[2 * e] = 0.; xc[2 * e + 1] = 0.; }
@@ -538,6 +578,7 @@ private:
   const std::vector<std::complex<double> >& m_target;
   double m_inv_eps2;
   std::size_t m_n;
+  bool m_real; // A has no coupling between Re and Im (planar meshes)
   std::vector<int> m_free_of_edge;
   std::vector<std::size_t> m_free_edges;
 };

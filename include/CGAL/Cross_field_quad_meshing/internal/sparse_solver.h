@@ -81,6 +81,13 @@ public:
 
   Vector solve(const Vector& b) const { return m_solver.solve(b); }
 
+  // convenience: analyse + factorise
+  bool solve_once_factor(const Matrix& A)
+  {
+    analyze(A);
+    return factorize(A);
+  }
+
   // convenience: analyse + factorise + one solve
   bool solve_once(const Matrix& A, const Vector& b, Vector& x)
   {
