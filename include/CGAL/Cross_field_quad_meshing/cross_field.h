@@ -389,7 +389,8 @@ Cross_field_result compute_cross_field(const TriangleMesh& tm, EdgeCrossMap cros
   if(verbose)
     std::cerr << "[cross field] " << d.n_edges << " edges, eps = " << eps << (d.planar ? ", planar" : ", surface")
               << ", " << internal::Sparse_spd_solver::backend_name() << ": " << rep.iterations
-              << " Newton steps (" << rep.modified_hessian_steps << " modified), residual " << rep.residual << "\n";
+              << " Newton steps (" << rep.modified_hessian_steps << " shifted, " << rep.inexact_steps
+              << " by preconditioned CG), " << rep.factorizations << " factorisations, residual " << rep.residual << "\n";
 
   // back from the gauge frame to the edge frames
   for(std::size_t i = 0; i < d.n_edges; ++i)

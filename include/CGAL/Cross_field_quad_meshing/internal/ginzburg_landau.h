@@ -140,6 +140,7 @@ struct Gl_report
   double residual = 0.;
   int modified_hessian_steps = 0;
   int factorizations = 0;
+  int inexact_steps = 0;
   std::vector<double> history;
 };
 
@@ -371,6 +372,11 @@ public:
     // factorisation of H(1) cannot fail (A_ff is positive definite with at least one aligned edge
     // per component, or thanks to the potential otherwise).
     double mu = 0.;
+    // Inexact Newton: while the steps are full, the Hessian changes little from one step to the
+    // next, so the last factorisation preconditions conjugate gradients on the new Hessian (a few
+    // solves instead of a factorisation). CG stops on negative curvature or when it does not reach
+    // the forcing tolerance; the step then falls back to a fresh factorisation.
+    bool stale_factor_usable = false;
     for(int it = 0; it < max_iterations; ++it)
     {
       if(g.norm() <= tolerance * g0)
@@ -378,6 +384,18 @@ public:
       Vector d;
       double slope = 0.;
       bool ok = false;
+      if(stale_factor_usable)
+      {
+        set_hessian(H, base, slots, x, mu);
+        const double eta = (std::min)(1e-2, std::sqrt(g.norm() / g0));
+        ok = preconditioned_cg(H, solver, g, d, eta, 30);
+        if(ok)
+        {
+          slope = g.dot(d);
+          ok = std::isfinite(slope) && slope < 0.;
+        }
+        if(ok) ++rep.inexact_steps;
+      }
       while(!ok)
       {
         set_hessian(H, base, slots, x, mu);
@@ -424,6 +442,7 @@ public:
         break;
       }
       const double used_mu = mu;
+      stale_factor_usable = (t == 1.);
       // trust the quadratic model more after a full step, less after a damped one
       if(t == 1.) mu = (mu < 1e-6) ? 0. : mu / mu_down();
       else mu = (std::min)(1., (std::max)(mu_first(), mu_up() * mu));
@@ -434,7 +453,8 @@ public:
       rep.history.push_back(E);
       if(verbose)
         std::cerr << "[cross field] Newton " << rep.iterations << ": E = " << E << ", |g|/|g0| = "
-                  << g.norm() / g0 << ", step " << t << ", shift " << used_mu << ", factorisations " << rep.factorizations << "\n";
+                  << g.norm() / g0 << ", step " << t << ", shift " << used_mu << ", factorisations " << rep.factorizations
+                  << ", inexact steps " << rep.inexact_steps << "\n";
     }
     rep.energy = E;
     rep.residual = g.norm() / g0;
@@ -443,6 +463,34 @@ public:
   }
 
 private:
+  // conjugate gradients on H d = -g, preconditioned by a factorisation of a nearby Hessian;
+  // false on negative curvature or when |H d + g| <= eta |g| is not reached in maxit iterations
+  static bool preconditioned_cg(const Sp_matrix& H, const Sparse_spd_solver& P, const Vector& g, Vector& d,
+                                double eta, int maxit)
+  {
+    d = Vector::Zero(g.size());
+    Vector r = -g;
+    const double stop = eta * r.norm();
+    Vector z = P.solve(r);
+    Vector p = z;
+    double rz = r.dot(z);
+    for(int k = 0; k < maxit; ++k)
+    {
+      const Vector Hp = H * p;
+      const double pHp = p.dot(Hp);
+      if(!(pHp > 0.)) return false;
+      const double a = rz / pHp;
+      d += a * p;
+      r -= a * Hp;
+      if(r.norm() <= stop) return true;
+      z = P.solve(r);
+      const double rz_new = r.dot(z);
+      p = z + (rz_new / rz) * p;
+      rz = rz_new;
+    }
+    return false;
+  }
+
   // shift schedule: first non-zero shift, growth on a failed factorisation (or a damped step),
   // decrease after a full step
   static double mu_first() { return 1e-3; }
