@@ -43,7 +43,7 @@ struct Cross_field_result
   bool converged = false;           ///< the relative gradient norm reached `newton_tolerance`
   int newton_iterations = 0;        ///< number of accepted Newton steps
   double energy = 0.;               ///< final Ginzburg–Landau energy
-  double residual = 0.;             ///< final gradient norm relative to the gradient of the start field
+  double residual = 0.;             ///< final gradient norm relative to \f$ g_0 \f$ (see `compute_cross_field()`)
   double coherence_length = 0.;     ///< the \f$ \varepsilon \f$ that was used
   std::vector<double> energy_history; ///< energy of the start field, then after each Newton step (non-increasing)
 };
@@ -242,9 +242,14 @@ void compute_face_cross_directions(const TriangleMesh& tm, const EdgeCrossMap& c
  * normalisation that share one factorisation. It is followed by Newton–Raphson iterations: the exact Hessian when it is
  * positive definite, otherwise the Hessian with \f$ (|u|^2-1) \f$ clamped at 0 (positive semi-definite);
  * an Armijo backtracking line search on \f$ E \f$ keeps the energy monotonically non-increasing.
- * The iterations stop when the Euclidean norm of the gradient drops below `newton_tolerance` times its
- * value at the start field. Each step factorises one sparse matrix of fixed pattern (symbolic
- * analysis done once) with CHOLMOD when `CGAL_CFQM_USE_CHOLMOD` is defined, Eigen's `SimplicialLDLT` otherwise.
+ * The iterations stop when the Euclidean norm of the gradient (over the free unknowns, in the real
+ * form) drops below `newton_tolerance` times \f$ g_0 = \max(|g(u_{start})|, (\sum_e m_e^2/\varepsilon^4)^{1/2}) \f$
+ * (the second term is the gradient scale of the potential; it keeps a start that is already the solution,
+ * e.g. the constant field of a square, from chasing rounding errors); `Cross_field_result::residual` is that ratio.
+ * A step factorises one sparse matrix of fixed pattern (symbolic analysis done once) with CHOLMOD when
+ * `CGAL_CFQM_USE_CHOLMOD` is defined, Eigen's `SimplicialLDLT` otherwise; after a full step, the next one
+ * first tries conjugate gradients preconditioned by that factorisation (inexact Newton), and factorises
+ * again only when they fail.
  *
  * \tparam TriangleMesh a model of `FaceListGraph`, `EdgeListGraph` and `HalfedgeListGraph`
  * \tparam EdgeCrossMap a model of `ReadWritePropertyMap` with `boost::graph_traits<TriangleMesh>::%edge_descriptor`
