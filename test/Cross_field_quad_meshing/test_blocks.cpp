@@ -156,6 +156,12 @@ static void dump_svg(const std::string& name, const BD& bd, const Sings& sings)
     for(const auto& p : c.points) os << X(p.x()) << "," << Y(p.y()) << " ";
     os << "'/>\n";
   }
+  for(const auto& c : bd.curves)
+    if(c.separatrix >= 0)
+    {
+      const auto& p = c.points[c.points.size() / 2];
+      os << "<text x='" << X(p.x()) << "' y='" << Y(p.y()) << "' font-size='8' fill='#004400'>s" << c.separatrix << "</text>\n";
+    }
   for(const auto& n : bd.nodes)
     os << "<circle cx='" << X(n.position.x()) << "' cy='" << Y(n.position.y()) << "' r='3' fill='#555555'/>\n";
   for(const auto& s : sings)
@@ -180,7 +186,21 @@ static Summary run(const std::string& name, const Mesh& mesh, int expected_block
   const auto sings = CFQM::detect_singularities(m, field);
   const auto dom = CFQM::analyze_domain(m);
   auto seps = CFQM::trace_separatrices(m, field, sings, dom.corners);
+  const auto seps_before = seps;
   BD bd = CFQM::build_block_decomposition(m, seps, sings, dom.corners);
+  if(std::getenv("CFQM_BLOCKS_SVG") && bd.stats.triangular_blocks_repaired > 0)
+  {
+    auto copy = seps_before;
+    dump_svg(name + "_before_repair", CFQM::build_block_decomposition(m, copy, sings, dom.corners,
+                                                                       CFQM::parameters::repair_triangular_blocks(false)), sings);
+    std::cout << "    removed for repair:";
+    for(std::size_t id : bd.removed_for_repair)
+    {
+      const auto& sp = seps.separatrices[id];
+      std::cout << " " << id << " (start kind " << int(sp.start_kind) << " #" << sp.start_index << ", end kind " << int(sp.end_kind) << " #" << sp.end_index << ")";
+    }
+    std::cout << std::endl;
+  }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   dump_svg(name, bd, sings);
   Summary s;
@@ -262,7 +282,7 @@ int main()
   std::cout << "== plate with 4 holes" << std::endl;
   const Mesh plate = make_mesh({ rectangle(0, 0, 4, 2), circle(0.80, 0.70, 0.30, 0.30, 40, true), circle(1.90, 1.25, 0.40, 0.40, 48, true),
                                  circle(2.95, 0.60, 0.25, 0.25, 36, true), circle(3.30, 1.40, 0.30, 0.30, 40, true) }, 0.1);
-  run("plate4holes", plate, -1, 16, -1);
+  const Summary pl = run("plate4holes", plate, -1, 16, -1);
 
   // ---------------------------------------------------------------- invariance
   std::cout << "== rigid motions and scaling" << std::endl;
@@ -271,6 +291,8 @@ int main()
     check(d2.traced == dk.traced, "disk transformed: same number of traced separatrices");
     const Summary l2 = run("L-shape rotated/scaled/translated", transformed(lshape, -1.1, 0.3, -5., 2.), int(ls.blocks), 0, int(ls.kept));
     (void)l2;
+    const Summary p2 = run("plate4holes rotated/scaled/translated", transformed(plate, 2.0, 1.7, 10., 4.), int(pl.blocks), int(pl.singularities), int(pl.kept));
+    check(p2.traced == pl.traced && p2.redundant == pl.redundant, "plate4holes transformed: same traced and redundant counts");
   }
 
   // ---------------------------------------------------------------- limit cycle
@@ -360,9 +382,7 @@ int main()
         const bool read = CGAL::IO::read_polygon_mesh((d / "small.off").string(), m);
         check(read && !m.is_empty(), "bench " + d.filename().string() + ": read");
         if(!read) continue;
-        // known failure: plate7holes keeps blocks with 5 and 6 corners (see the report); only tiling is asserted there
-        const bool known_bad = d.filename().string() == "plate7holes";
-        run("bench " + d.filename().string(), m, -1, -1, -1, !known_bad);
+        run("bench " + d.filename().string(), m, -1, -1, -1, true);
       }
     }
     else std::cout << "(no bench folder at " << bench << ": skipped)" << std::endl;

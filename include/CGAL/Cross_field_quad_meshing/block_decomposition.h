@@ -16,6 +16,7 @@
 #include <CGAL/Surface_mesh.h>
 
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -110,6 +111,7 @@ struct Block_decomposition
   bool valid = false;            ///< every block is a four-sided disk and no singularity is strictly inside a block
   std::string message;           ///< why it is not valid (empty if it is)
   std::vector<std::size_t> used_separatrices; ///< ids of the separatrices in the graph
+  std::vector<std::size_t> removed_for_repair; ///< ids of the separatrices removed to repair triangular blocks, in order
 };
 
 } // namespace Cross_field_quad_meshing
@@ -135,16 +137,19 @@ namespace Cross_field_quad_meshing {
  * between nodes. The corners of a block are the nodes of its boundary cycle where its interior angle, measured
  * with chords of the mean edge length, is below 150 degrees.
  *
- * <b>Triangular blocks</b> (3 corners, paper §10) are repaired by removing the separatrix with the highest id on
- * the block's boundary and rebuilding (counted in `stats.triangular_blocks_repaired`); continuing the tracing of
- * a separatrix instead is not implemented.
+ * <b>Triangular blocks</b> (3 corners, paper §10) are repaired one at a time by removing one separatrix of the
+ * block's boundary and rebuilding (counted in `stats.triangular_blocks_repaired`): each candidate removal is
+ * tried and the one that leaves the fewest invalid blocks is kept (ties: the highest id). Continuing the tracing
+ * of a separatrix instead (the paper's other repair) is not implemented.
  *
  * The function does not throw on an invalid decomposition: it returns it with `valid == false` and a `message`.
  *
  * \param tm the planar triangle mesh the separatrices were traced on
  * \param separatrices the result of `trace_separatrices()` (its `removed` flags are updated by the repairs)
- * \param singularities, corners the ones given to `trace_separatrices()`
- * \param np `vertex_point_map`
+ * \param singularities, corners the ones given to `trace_separatrices()` (a singularity strictly inside the domain,
+ *        see `trace_separatrices()`, that is not a node makes the decomposition invalid)
+ * \param np `vertex_point_map`, and `repair_triangular_blocks` (bool, default `true`: repair them; `false`:
+ *        leave them, e.g. to look at them)
  * \throws Invalid_input if `tm` is empty, not a triangle mesh or not in a plane z = constant
  */
 template <class TriangleMesh, class NamedParameters = parameters::Default_named_parameters>
@@ -164,14 +169,17 @@ build_block_decomposition(const TriangleMesh& tm, Separatrix_set<TriangleMesh>& 
   std::vector<char> s_interior;
   for(const auto& s : singularities)
   {
-    spos.push_back(internal::V2(CGAL::to_double(s.position.x()), CGAL::to_double(s.position.y())));
-    s_interior.push_back(!s.on_boundary);
+    const internal::V2 c(CGAL::to_double(s.position.x()), CGAL::to_double(s.position.y()));
+    spos.push_back(c);
+    s_interior.push_back(tr.distance_to_boundary(c) > 1e-3 * tr.local_size(c) && tr.distance_to_domain(c) == 0.);
   }
   for(const auto& c : corners)
     cpos.push_back(internal::V2(CGAL::to_double(c.position.x()), CGAL::to_double(c.position.y())));
 
+  const bool repair = choose_parameter(get_parameter(np, internal_np::repair_triangular_blocks), true);
   Block_decomposition<TriangleMesh> bd;
   std::size_t repaired = 0;
+  std::vector<std::size_t> removed_ids;
   for(std::size_t round = 0;; ++round)
   {
     std::vector<std::vector<internal::V2> > polylines;
@@ -187,10 +195,27 @@ build_block_decomposition(const TriangleMesh& tm, Separatrix_set<TriangleMesh>& 
     bd = Block_decomposition<TriangleMesh>();
     std::vector<std::vector<std::size_t> > triangular; // separatrix ids around each triangular block
     internal::build_block_graph(tr, polylines, ids, spos, s_interior, cpos, bd, triangular);
-    if(triangular.empty() || round > separatrices.separatrices.size()) break;
-    // remove the highest id around the first triangular block
+    if(!repair || triangular.empty() || round > separatrices.separatrices.size()) break;
+    // try removing each separatrix around the first triangular block; keep the removal that leaves the fewest
+    // invalid blocks (ties: the highest id)
     std::size_t victim = triangular.front().back();
+    std::size_t best_invalid = std::numeric_limits<std::size_t>::max();
+    for(auto it = triangular.front().rbegin(); it != triangular.front().rend(); ++it)
+    {
+      std::vector<std::vector<internal::V2> > pl;
+      std::vector<std::size_t> pid;
+      for(std::size_t i = 0; i < ids.size(); ++i)
+        if(ids[i] != *it) { pl.push_back(polylines[i]); pid.push_back(ids[i]); }
+      Block_decomposition<TriangleMesh> trial;
+      std::vector<std::vector<std::size_t> > tri2;
+      internal::build_block_graph(tr, pl, pid, spos, s_interior, cpos, trial, tri2);
+      std::size_t invalid = 0;
+      for(const auto& b : trial.blocks) if(!b.is_valid()) ++invalid;
+      for(const auto& n : trial.nodes) (void)n;
+      if(invalid < best_invalid) { best_invalid = invalid; victim = *it; }
+    }
     separatrices.separatrices[victim].removed = true;
+    removed_ids.push_back(victim);
     ++repaired;
   }
   separatrices.update_counts();
@@ -199,6 +224,7 @@ build_block_decomposition(const TriangleMesh& tm, Separatrix_set<TriangleMesh>& 
   bd.stats.redundant_removed = separatrices.redundant_removed;
   bd.stats.limit_cycles = separatrices.limit_cycles;
   bd.stats.triangular_blocks_repaired = repaired;
+  bd.removed_for_repair = removed_ids;
   return bd;
 }
 

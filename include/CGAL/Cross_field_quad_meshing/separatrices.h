@@ -135,6 +135,24 @@ inline bool polylines_cross(const std::vector<V2>& a, const std::vector<V2>& b, 
   return false;
 }
 
+// distance from p to the polyline q
+inline double point_polyline_distance(const V2& p, const std::vector<V2>& q)
+{
+  double d = std::numeric_limits<double>::infinity();
+  if(q.size() == 1) return norm(p - q[0]);
+  for(std::size_t i = 0; i + 1 < q.size(); ++i) d = (std::min)(d, point_segment_distance(p, q[i], q[i + 1]));
+  return d;
+}
+
+// symmetric Hausdorff distance between two polylines, measured at their vertices
+inline double hausdorff(const std::vector<V2>& a, const std::vector<V2>& b)
+{
+  double d = 0.;
+  for(const V2& p : a) d = (std::max)(d, point_polyline_distance(p, b));
+  for(const V2& p : b) d = (std::max)(d, point_polyline_distance(p, a));
+  return d;
+}
+
 // A traced polyline before conversion.
 struct Trace
 {
@@ -151,8 +169,9 @@ struct Trace
  * \brief traces the separatrices of a cross field on a planar triangulated domain and removes the
  * redundant ones.
  *
- * <b>Starts.</b> Around each interior singularity of index \f$ k/4 \f$ (those with `on_boundary` are
- * skipped), the field is sampled on a circle of radius \f$ \min(r, d/2) \f$, with \f$ r \f$ the critical patch
+ * <b>Starts.</b> Around each singularity of index \f$ k/4 \f$ that lies strictly inside the domain (farther than
+ * 1e-3 of the local edge length from the boundary; `on_boundary` singularities detected on a border vertex star
+ * usually do, and are traced like the others; the ones on the boundary are skipped), the field is sampled on a circle of radius \f$ \min(r, d/2) \f$, with \f$ r \f$ the critical patch
  * radius and \f$ d \f$ the distance of the singularity to the boundary. The starting
  * directions are the angles \f$ \varphi \f$ where a cross branch is radial, i.e. the zeros of
  * \f$ \mathrm{wrap}_{\pi/2}(\theta(\varphi) - \varphi) \f$ (equations 11–12 of the paper); an isolated
@@ -178,7 +197,9 @@ struct Trace
  * <b>Cleaning</b> (Algorithm 1 of the paper). The end nodes of a separatrix are its start and end as
  * singularities or corners (boundary and T-junction ends are never shared). Separatrices with the same
  * unordered pair of end nodes form a group; within a group, the ones that cross the same set of separatrices of
- * other groups are redundant copies: the one with the lowest id is kept, the others get `redundant`.
+ * other groups, and that run close to each other (Hausdorff distance below the larger of 3 mean edge lengths and a
+ * tenth of the shorter length: two connections of the same singularities on either side of a hole are not copies),
+ * are redundant copies: the one with the lowest id is kept, the others get `redundant`.
  *
  * \tparam TriangleMesh a model of `FaceListGraph`, `HalfedgeListGraph`, `EdgeListGraph`; planar, all points at one z
  * \tparam EdgeCrossMap the cross field map of `compute_cross_field()`
@@ -238,6 +259,7 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
 
   auto to_v2 = [](const Point_3& p) { return V2(CGAL::to_double(p.x()), CGAL::to_double(p.y())); };
   std::vector<V2> spos;
+  std::vector<char> active; // strictly inside the domain
   std::vector<double> radius, capture; // start circle radius (kept inside the domain), capture radius
   for(const auto& s : singularities)
   {
@@ -245,7 +267,9 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
     spos.push_back(c);
     double r = fixed_patch > 0. ? fixed_patch : 1.5 * tr.face_size(s.face);
     capture.push_back(r);
-    if(!s.on_boundary) r = (std::min)(r, 0.5 * tr.distance_to_boundary(c));
+    const double db = tr.distance_to_boundary(c);
+    active.push_back(db > 1e-3 * tr.face_size(s.face) && tr.distance_to_domain(c) == 0.);
+    r = (std::min)(r, 0.5 * db);
     radius.push_back(r);
   }
   out.patch_radius = capture;
@@ -289,7 +313,7 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
       int hit = -1; double best = std::numeric_limits<double>::infinity();
       for(std::size_t k = 0; k < spos.size(); ++k)
       {
-        if(singularities[k].on_boundary) continue;
+        if(!active[k]) continue;
         if(int(k) == own_singularity && !left_own) continue;
         const double dk = point_segment_distance(spos[k], P, Pn);
         if(dk < capture[k] && dk < best) { best = dk; hit = int(k); }
@@ -314,7 +338,7 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   for(std::size_t k = 0; k < singularities.size(); ++k)
   {
     const auto& S = singularities[k];
-    if(S.on_boundary) continue;
+    if(!active[k]) continue;
     const V2 c = spos[k];
     const double r = radius[k];
     auto g = [&](double phi) {
@@ -536,7 +560,9 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
     {
       if(out.separatrices[ids[a]].redundant) continue;
       for(std::size_t b = a + 1; b < ids.size(); ++b)
-        if(!out.separatrices[ids[b]].redundant && sets[a] == sets[b])
+        if(!out.separatrices[ids[b]].redundant && sets[a] == sets[b] &&
+           hausdorff(traces[ids[a]].pts, traces[ids[b]].pts) <
+             (std::max)(3. * tr.mean_edge_length, 0.1 * (std::min)(out.separatrices[ids[a]].length, out.separatrices[ids[b]].length)))
           out.separatrices[ids[b]].redundant = true; // ids are increasing: the lower id is kept
     }
   }
