@@ -22,6 +22,7 @@
 #include <complex>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <limits>
 #include <map>
@@ -196,6 +197,16 @@ void test_invalid_input()
   thrown = false;
   try { CFQM::compute_cross_field(quads, fq); } catch(const CFQM::Invalid_input&) { thrown = true; }
   CHECK(thrown, "quad mesh throws Invalid_input");
+
+  // energy_history(std::ref(v)) receives the same history as the result
+  {
+    Mesh sqh = read_mesh(data_dir + "planar/square_hole/small.off");
+    Field fh = new_field(sqh);
+    std::vector<double> hist;
+    const CFQM::Cross_field_result r = CFQM::compute_cross_field(sqh, fh, CFQMP::energy_history(std::ref(hist)));
+    CHECK(hist == r.energy_history && hist.size() == std::size_t(r.newton_iterations) + 1,
+          "energy_history(std::ref(v)) receives " << hist.size() << " energies");
+  }
 
   Mesh sq = grid_square(4);
   Field fs = new_field(sq);

@@ -29,6 +29,7 @@
 #include <iostream>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace CGAL {
@@ -299,6 +300,11 @@ void compute_face_cross_directions(const TriangleMesh& tm, const EdgeCrossMap& c
  *     \cgalParamType{double}
  *     \cgalParamDefault{1e-8}
  *   \cgalParamNEnd
+ *   \cgalParamNBegin{energy_history}
+ *     \cgalParamDescription{receives the energy of the start field and after each Newton step (same as `Cross_field_result::energy_history`)}
+ *     \cgalParamType{`std::reference_wrapper<std::vector<double> >` (pass `std::ref(v)`)}
+ *     \cgalParamDefault{unused}
+ *   \cgalParamNEnd
  *   \cgalParamNBegin{vertex_point_map}
  *     \cgalParamDescription{a property map associating points to the vertices of `tm`}
  *     \cgalParamType{a class model of `ReadablePropertyMap` with `boost::graph_traits<TriangleMesh>::%vertex_descriptor`
@@ -411,6 +417,13 @@ Cross_field_result compute_cross_field(const TriangleMesh& tm, EdgeCrossMap cros
   res.residual = rep.residual;
   res.coherence_length = eps;
   res.energy_history = rep.history;
+  // optional copy of the history into a caller's vector: energy_history(std::ref(v))
+  {
+    auto&& out = parameters::get_parameter_reference(np, internal_np::energy_history);
+    typedef typename std::decay<decltype(out)>::type Out;
+    if constexpr(std::is_same<Out, std::vector<double> >::value)
+      out = rep.history;
+  }
   return res;
 }
 
