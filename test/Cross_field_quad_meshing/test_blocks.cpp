@@ -219,6 +219,37 @@ static Summary run(const std::string& name, const Mesh& mesh, int expected_block
               << secs << " s" << (bd.valid ? "" : ", invalid: " + bd.message) << std::endl;
     for(const auto& w : seps.warnings) std::cout << "    warning: " << w << std::endl;
   }
+  {
+    bool faces_ok = true;
+    for(const auto& sp : seps.separatrices)
+    {
+      if(sp.crossed_faces.empty() || sp.faces.size() != sp.points.size()) { faces_ok = false; continue; }
+      const std::set<Mesh::Face_index> cs(sp.crossed_faces.begin(), sp.crossed_faces.end());
+      for(std::size_t i = 0; i < sp.faces.size(); ++i)
+        if(!cs.count(sp.faces[i]))
+        {
+          if(faces_ok)
+            std::cout << "    separatrix " << sp.id << ": face " << sp.faces[i] << " of point " << i << " / " << sp.points.size()
+                      << " (" << sp.points[i] << ") not among the crossed faces" << std::endl;
+          faces_ok = false;
+        }
+      for(std::size_t i = 1; i < sp.crossed_faces.size(); ++i)
+      {
+        std::set<Mesh::Vertex_index> a, b;
+        for(auto v : vertices_around_face(m.halfedge(sp.crossed_faces[i - 1]), m)) a.insert(v);
+        bool shared = false;
+        for(auto v : vertices_around_face(m.halfedge(sp.crossed_faces[i]), m)) if(a.count(v)) shared = true;
+        if(!shared)
+        {
+          if(faces_ok)
+            std::cout << "    separatrix " << sp.id << " (start kind " << int(sp.start_kind) << ", end kind " << int(sp.end_kind)
+                      << "): faces " << sp.crossed_faces[i - 1] << " and " << sp.crossed_faces[i] << " are not adjacent" << std::endl;
+          faces_ok = false;
+        }
+      }
+    }
+    check(faces_ok, name + ": separatrix polylines record the faces they cross (consecutive ones adjacent)");
+  }
   if(expected_singularities >= 0)
     check(int(sings.size()) == expected_singularities, name + ": " + std::to_string(sings.size()) + " singularities, expected " + std::to_string(expected_singularities));
   if(expected_kept >= 0)
@@ -294,6 +325,17 @@ int main()
     const Summary p2 = run("plate4holes rotated/scaled/translated", transformed(plate, 2.0, 1.7, 10., 4.), int(pl.blocks), int(pl.singularities), int(pl.kept));
     check(p2.traced == pl.traced && p2.redundant == pl.redundant, "plate4holes transformed: same traced and redundant counts");
   }
+
+  // exploration only (CFQM_BLOCKS_SWEEP set): other mesh sizes, nothing asserted beyond the structure
+  if(std::getenv("CFQM_BLOCKS_SWEEP"))
+    for(double f : { 0.6, 0.8, 1.25, 1.5 })
+    {
+      run("sweep disk h x" + std::to_string(f), make_mesh({ circle(0, 0, 1, 1, 160) }, 0.08 * f), -1, -1, -1, false);
+      run("sweep ellipse .95 h x" + std::to_string(f), make_mesh({ circle(0, 0, 1, std::sqrt(1 - 0.95 * 0.95), 160) }, 0.048 * f), -1, -1, -1, false);
+      run("sweep square hole h x" + std::to_string(f), make_mesh({ rectangle(0, 0, 1, 1), circle(0.5, 0.5, 0.2, 0.2, 48, true) }, 0.05 * f), -1, -1, -1, false);
+      run("sweep plate4holes h x" + std::to_string(f), make_mesh({ rectangle(0, 0, 4, 2), circle(0.80, 0.70, 0.30, 0.30, 40, true), circle(1.90, 1.25, 0.40, 0.40, 48, true),
+                                 circle(2.95, 0.60, 0.25, 0.25, 36, true), circle(3.30, 1.40, 0.30, 0.30, 40, true) }, 0.1 * f), -1, -1, -1, false);
+    }
 
   // ---------------------------------------------------------------- limit cycle
   // A synthetic field on [-2,2]^2 minus the disk of radius 0.5: the cross is the tangent of the circles

@@ -54,7 +54,8 @@ struct Separatrix
 
   std::size_t id = 0;                    ///< position in `Separatrix_set::separatrices`
   std::vector<Point_3> points;           ///< the polyline, from the start to the end
-  std::vector<face_descriptor> faces;    ///< `faces[i]` is a face of the input mesh that contains `points[i]` (the faces the polyline crosses)
+  std::vector<face_descriptor> faces;    ///< `faces[i]` is a face of the input mesh that contains `points[i]`
+  std::vector<face_descriptor> crossed_faces; ///< every face of the input mesh the polyline meets, in order along it (no immediate repeats)
   Separatrix_end_kind start_kind = Separatrix_end_kind::SINGULARITY; ///< `SINGULARITY` or `CORNER`
   std::size_t start_index = 0;           ///< singularity or corner index
   Separatrix_end_kind end_kind = Separatrix_end_kind::BOUNDARY;
@@ -316,7 +317,8 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
         if(!active[k]) continue;
         if(int(k) == own_singularity && !left_own) continue;
         const double dk = point_segment_distance(spos[k], P, Pn);
-        if(dk < capture[k] && dk < best) { best = dk; hit = int(k); }
+        double tb, sb; std::size_t segb;
+        if(dk < capture[k] && dk < best && !tr.first_boundary_hit(P, spos[k], 1e-9, tb, segb, sb)) { best = dk; hit = int(k); }
       }
       if(hit >= 0)
       {
@@ -505,7 +507,17 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
       s.points.push_back(tr.point3(q));
       s.faces.push_back(tr.locate(q).first);
     }
-    for(std::size_t j = 1; j < p.size(); ++j) s.length += norm(p[j] - p[j - 1]);
+    for(std::size_t j = 1; j < p.size(); ++j)
+    {
+      s.length += norm(p[j] - p[j - 1]);
+      // the located faces of the ends too: an end computed on an edge may be found just outside the faces met
+      std::vector<typename Sep::face_descriptor> fs(1, s.faces[j - 1]);
+      for(auto f : tr.faces_on_segment(p[j - 1], p[j])) fs.push_back(f);
+      fs.push_back(s.faces[j]);
+      for(auto f : fs)
+        if(s.crossed_faces.empty() || s.crossed_faces.back() != f) s.crossed_faces.push_back(f);
+    }
+    if(p.size() == 1) s.crossed_faces = s.faces;
     traces[i].pts = p;
     s.start_kind = traces[i].start_kind; s.start_index = traces[i].start_index;
     s.end_kind = traces[i].end_kind; s.end_index = traces[i].end_index;

@@ -25,7 +25,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <iterator>
 #include <limits>
+#include <utility>
 #include <vector>
 
 namespace CGAL {
@@ -231,6 +233,45 @@ public:
     for(int k = 1; k < 4; ++k)
       if(dot(b[k], dir) > dot(b[best], dir)) best = k;
     return b[best];
+  }
+
+  // the faces met by the segment [p, q], ordered along it (by the projection of their centroids)
+  std::vector<face_descriptor> faces_on_segment(const V2& p, const V2& q) const
+  {
+    std::vector<face_descriptor> hits;
+    if(p == q) { hits.push_back(locate(p).first); return hits; }
+    typedef typename K::Segment_3 Segment_3;
+    tree.all_intersected_primitives(Segment_3(point3(p), point3(q)), std::back_inserter(hits));
+    // order: the middle of the parameter interval of [p, q] clipped by the triangle (Cyrus-Beck)
+    const V2 d = q - p;
+    std::vector<std::pair<double, face_descriptor> > keyed;
+    for(face_descriptor f : hits)
+    {
+      std::array<V2, 3> t;
+      int k = 0;
+      for(halfedge_descriptor h : halfedges_around_face(halfedge(f, tm), tm))
+      {
+        const Point_3& x = get(vpm, target(h, tm));
+        if(k < 3) t[k] = V2(CGAL::to_double(x.x()), CGAL::to_double(x.y()));
+        ++k;
+      }
+      const double orient = cross(t[1] - t[0], t[2] - t[0]) >= 0. ? 1. : -1.;
+      double lo = 0., hi = 1.;
+      for(int i = 0; i < 3; ++i)
+      {
+        const V2 a = t[i], b = t[(i + 1) % 3];
+        // inside: orient * cross(b - a, x - a) >= 0, with x = p + s d
+        const double c0 = orient * cross(b - a, p - a), c1 = orient * cross(b - a, d);
+        if(c1 == 0.) { if(c0 < 0.) { lo = 1.; hi = 0.; } continue; }
+        const double s0 = -c0 / c1;
+        if(c1 > 0.) lo = (std::max)(lo, s0); else hi = (std::min)(hi, s0);
+      }
+      keyed.push_back(std::make_pair(lo <= hi ? 0.5 * (lo + hi) : 0.5 * (lo + hi), f));
+    }
+    std::sort(keyed.begin(), keyed.end(), [](const std::pair<double, face_descriptor>& a, const std::pair<double, face_descriptor>& b) { return a.first < b.first; });
+    hits.clear();
+    for(const auto& k : keyed) hits.push_back(k.second);
+    return hits;
   }
 
   // squared distance from p to the mesh (0 inside the domain)
