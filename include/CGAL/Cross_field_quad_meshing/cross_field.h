@@ -42,11 +42,11 @@ namespace Cross_field_quad_meshing {
 struct Cross_field_result
 {
   bool converged = false;           ///< the relative gradient norm reached `newton_tolerance`
-  int newton_iterations = 0;        ///< number of accepted Newton steps
+  int newton_iterations = 0;        ///< number of accepted Newton steps (continuation stages included)
   double energy = 0.;               ///< final Ginzburg–Landau energy
   double residual = 0.;             ///< final gradient norm relative to \f$ g_0 \f$ (see `compute_cross_field()`)
   double coherence_length = 0.;     ///< the \f$ \varepsilon \f$ that was used
-  std::vector<double> energy_history; ///< energy of the start field, then after each Newton step (non-increasing)
+  std::vector<double> energy_history; ///< energies of the final solve (at `coherence_length`): its start, then after each Newton step (non-increasing)
 };
 
 /*!
@@ -240,7 +240,11 @@ void compute_face_cross_directions(const TriangleMesh& tm, const EdgeCrossMap& c
  * <b>Solver.</b> The start is the "naive" field (the minimiser of the Dirichlet energy under the
  * alignment constraints, or the smallest eigenvector of the connection Laplacian when nothing is
  * constrained), normalised, then smoothed by 20 steps of diffusion (time \f$ 10\varepsilon^2 \f$) and
- * normalisation that share one factorisation. It is followed by Newton–Raphson iterations: the exact Hessian when it is
+ * normalisation that share one factorisation. On fine meshes (when \f$ 2\varepsilon \f$ is below
+ * \f$ \sqrt{\text{area}}/20 \f$) the solve is preceded by a continuation: loose solves (relative residual
+ * \f$ 10^{-4} \f$) at \f$ \varepsilon_k = 2^k\varepsilon \f$, from the largest such one down, because singularities travel
+ * about one core size per Newton step (on the 118k-triangle disk: 42 steps instead of 170).
+ * Each solve uses Newton–Raphson iterations: the exact Hessian when it is
  * positive definite, otherwise the Hessian with \f$ (|u|^2-1) \f$ clamped at 0 (positive semi-definite);
  * an Armijo backtracking line search on \f$ E \f$ keeps the energy monotonically non-increasing.
  * The iterations stop when the Euclidean norm of the gradient (over the free unknowns, in the real
@@ -391,12 +395,31 @@ Cross_field_result compute_cross_field(const TriangleMesh& tm, EdgeCrossMap cros
   const internal::Sp_matrix A = internal::real_connection_laplacian(d);
   internal::Ginzburg_landau_solver solver(A, d.edge_mass, fixed, penalty, target, eps, d.planar);
   Eigen::VectorXd x = solver.initial_guess(verbose);
-  // 20 diffusion + normalisation steps over a time 10 eps^2 each (one factorisation): the naive
-  // start's singularities split and move towards their places at the cost of solves only
-  // (on the disk: 41 instead of 68 Newton steps, same minimiser).
+  // Continuation in eps: singularities travel about one core size per Newton step, so on fine
+  // meshes they first find their places with larger cores (eps_k = 2^k eps, as long as eps_k stays
+  // below a 1/20 of the domain's size, sqrt(area)), each stage solved loosely, then the final
+  // solve at eps. Each stage starts with 20 diffusion + normalisation steps over a time 10 eps_k^2
+  // (one factorisation): the naive start's singularities split and move at the cost of solves only.
+  std::vector<double> stages;
   if(max_iterations > 0)
+    for(double e = 2. * eps; e <= std::sqrt(d.total_area) / 20.; e *= 2.)
+      stages.insert(stages.begin(), e);
+  int stage_iterations = 0;
+  const int stage_budget = (std::max)(5, max_iterations / 8);
+  for(double e : stages)
+  {
+    solver.set_epsilon(e);
+    solver.mbo_smoothing(x, 20, 10. * e * e);
+    const internal::Gl_report r = solver.newton(x, stage_budget, 1e-4, verbose);
+    stage_iterations += r.iterations;
+    if(verbose)
+      std::cerr << "[cross field] continuation stage eps = " << e << ": " << r.iterations << " Newton steps\n";
+  }
+  solver.set_epsilon(eps);
+  if(max_iterations > 0 && stages.empty())
     solver.mbo_smoothing(x, 20, 10. * eps * eps);
-  const internal::Gl_report rep = solver.newton(x, max_iterations, tolerance, verbose);
+  internal::Gl_report rep = solver.newton(x, (std::max)(0, max_iterations - stage_iterations), tolerance, verbose);
+  rep.iterations += stage_iterations;
   if(verbose)
     std::cerr << "[cross field] " << d.n_edges << " edges, eps = " << eps << (d.planar ? ", planar" : ", surface")
               << ", " << internal::Sparse_spd_solver::backend_name() << ": " << rep.iterations

@@ -169,6 +169,9 @@ public:
 
   std::size_t number_of_free_edges() const { return m_free_edges.size(); }
 
+  // the coherence length of the potential (continuation in eps changes it between solves)
+  void set_epsilon(double epsilon) { m_inv_eps2 = 1. / (epsilon * epsilon); }
+
   // E(x)
   double energy(const Vector& x) const
   {
