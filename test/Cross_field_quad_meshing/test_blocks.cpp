@@ -409,27 +409,38 @@ int main()
   }
 
   // ---------------------------------------------------------------- bench domains
-#ifdef CFQM_SHARED_DIR
+  // The small meshes of the team's bench (copied into data/bench/planar; the team folder CFQM_SHARED_DIR is used
+  // when the copy is absent): every decomposition valid. plate7holes is also the natural triangular-block case:
+  // separatrices captured by a singularity at a grazing angle make 3 triangular blocks, all repaired.
   {
-    const std::filesystem::path bench = std::filesystem::path(CFQM_SHARED_DIR) / "data" / "bench" / "planar";
+    std::filesystem::path bench = "data/bench/planar";
+#ifdef CFQM_SHARED_DIR
+    if(!std::filesystem::is_directory(bench)) bench = std::filesystem::path(CFQM_SHARED_DIR) / "data" / "bench" / "planar";
+#endif
     if(std::filesystem::is_directory(bench))
     {
       std::vector<std::filesystem::path> dirs;
       for(const auto& d : std::filesystem::directory_iterator(bench)) if(std::filesystem::exists(d.path() / "small.off")) dirs.push_back(d.path());
       std::sort(dirs.begin(), dirs.end());
+      check(dirs.size() >= 8, "bench: " + std::to_string(dirs.size()) + " planar domains found in " + bench.string());
       for(const auto& d : dirs)
       {
-        std::cout << "== bench " << d.filename().string() << "/small.off" << std::endl;
+        const std::string dn = d.filename().string();
+        std::cout << "== bench " << dn << "/small.off" << std::endl;
         Mesh m;
         const bool read = CGAL::IO::read_polygon_mesh((d / "small.off").string(), m);
-        check(read && !m.is_empty(), "bench " + d.filename().string() + ": read");
+        check(read && !m.is_empty(), "bench " + dn + ": read");
         if(!read) continue;
-        run("bench " + d.filename().string(), m, -1, -1, -1, true);
+        const Summary b = run("bench " + dn, m, -1, -1, -1, true);
+        if(dn == "plate7holes")
+          check(b.repairs >= 1 && b.all_valid, "bench plate7holes: triangular blocks detected and repaired (" + std::to_string(b.repairs) + "), decomposition valid");
+        if(dn == "disk") check(b.blocks == 5 && b.kept == 8, "bench disk: 5 blocks, 8 separatrices");
+        if(dn == "lshape") check(b.blocks == 3, "bench lshape: 3 blocks");
+        if(dn == "square") check(b.blocks == 1, "bench square: 1 block");
       }
     }
-    else std::cout << "(no bench folder at " << bench << ": skipped)" << std::endl;
+    else std::cout << "(no bench folder: skipped)" << std::endl;
   }
-#endif
 
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   std::cout << "total time " << secs << " s" << std::endl;
