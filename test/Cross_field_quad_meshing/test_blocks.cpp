@@ -78,7 +78,7 @@ static double mesh_area(const Mesh& m)
 
 struct Summary
 {
-  std::size_t singularities = 0, traced = 0, kept = 0, blocks = 0, limit_cycles = 0, repairs = 0, redundant = 0, anomalies = 0;
+  std::size_t singularities = 0, traced = 0, kept = 0, blocks = 0, limit_cycles = 0, repairs = 0, continued = 0, redundant = 0, anomalies = 0;
   bool all_valid = false;
 };
 
@@ -206,7 +206,7 @@ static Summary run(const std::string& name, const Mesh& mesh, int expected_block
   Summary s;
   s.singularities = sings.size();
   s.traced = seps.traced; s.kept = seps.kept; s.blocks = bd.blocks.size();
-  s.limit_cycles = seps.limit_cycles; s.repairs = bd.stats.triangular_blocks_repaired;
+  s.limit_cycles = seps.limit_cycles; s.repairs = bd.stats.triangular_blocks_repaired; s.continued = bd.stats.separatrices_continued;
   s.redundant = seps.redundant_removed; s.anomalies = seps.start_anomalies;
   s.all_valid = bd.valid;
   if(verbose)
@@ -215,7 +215,7 @@ static Summary run(const std::string& name, const Mesh& mesh, int expected_block
               << dom.corners.size() << " corners, " << seps.traced << " separatrices traced, " << seps.redundant_removed
               << " redundant, " << seps.kept << " kept, " << seps.limit_cycles << " limit cycles, " << bd.blocks.size()
               << " blocks, " << bd.nodes.size() << " nodes, " << bd.curves.size() << " curves, "
-              << bd.stats.triangular_blocks_repaired << " triangular repairs, " << bd.stats.t_junctions << " T-junctions, "
+              << bd.stats.triangular_blocks_repaired << " triangular repairs (" << bd.stats.separatrices_continued << " by continuation), " << bd.stats.t_junctions << " T-junctions, "
               << secs << " s" << (bd.valid ? "" : ", invalid: " + bd.message) << std::endl;
     for(const auto& w : seps.warnings) std::cout << "    warning: " << w << std::endl;
   }
@@ -411,7 +411,8 @@ int main()
   // ---------------------------------------------------------------- bench domains
   // The small meshes of the team's bench (copied into data/bench/planar; the team folder CFQM_SHARED_DIR is used
   // when the copy is absent): every decomposition valid. plate7holes is also the natural triangular-block case:
-  // separatrices captured by a singularity at a grazing angle make 3 triangular blocks, all repaired.
+  // separatrices captured by a singularity at a grazing angle make triangular blocks, all repaired (some by
+  // continuing the captured separatrix past the singularity, some by removing a separatrix).
   {
     std::filesystem::path bench = "data/bench/planar";
 #ifdef CFQM_SHARED_DIR
@@ -433,7 +434,8 @@ int main()
         if(!read) continue;
         const Summary b = run("bench " + dn, m, -1, -1, -1, true);
         if(dn == "plate7holes")
-          check(b.repairs >= 1 && b.all_valid, "bench plate7holes: triangular blocks detected and repaired (" + std::to_string(b.repairs) + "), decomposition valid");
+          check(b.repairs >= 1 && b.continued >= 1 && b.all_valid, "bench plate7holes: triangular blocks detected and repaired (" + std::to_string(b.repairs) +
+                ", " + std::to_string(b.continued) + " by continuing a separatrix past a singularity), decomposition valid");
         if(dn == "disk") check(b.blocks == 5 && b.kept == 8, "bench disk: 5 blocks, 8 separatrices");
         if(dn == "lshape") check(b.blocks == 3, "bench lshape: 3 blocks");
         if(dn == "square") check(b.blocks == 1, "bench square: 1 block");

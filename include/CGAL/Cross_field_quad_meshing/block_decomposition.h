@@ -89,7 +89,8 @@ struct Block_decomposition
   {
     std::size_t traced = 0, kept = 0, redundant_removed = 0, limit_cycles = 0;
     std::size_t t_junctions = 0;                 ///< distinct nodes that are T-junctions of some block
-    std::size_t triangular_blocks_repaired = 0;  ///< separatrices removed to repair triangular blocks
+    std::size_t triangular_blocks_repaired = 0;  ///< triangular blocks repaired (by a continuation or a removal)
+    std::size_t separatrices_continued = 0;      ///< repairs that continued a separatrix past the singularity it ended at
     std::size_t separatrices_used = 0;           ///< separatrices in the final graph
   };
 
@@ -137,10 +138,12 @@ namespace Cross_field_quad_meshing {
  * between nodes. The corners of a block are the nodes of its boundary cycle where its interior angle, measured
  * with chords of the mean edge length, is below 150 degrees.
  *
- * <b>Triangular blocks</b> (3 corners, paper §10) are repaired one at a time by removing one separatrix of the
- * block's boundary and rebuilding (counted in `stats.triangular_blocks_repaired`): each candidate removal is
- * tried and the one that leaves the fewest invalid blocks is kept (ties: the highest id). Continuing the tracing
- * of a separatrix instead (the paper's other repair) is not implemented.
+ * <b>Triangular blocks</b> (3 corners, paper §10) are repaired one at a time. For each separatrix on the block's
+ * boundary, two repairs are tried: continuing its tracing past the singularity it ends at
+ * (`Separatrix_set::continue_tracing`, the paper's re-propagation, Fig. 41), and removing it (Fig. 42). The graph
+ * is rebuilt for each candidate and the one that leaves the fewest invalid blocks is applied (ties: continuations
+ * first, then the highest id). Repairs are counted in `stats.triangular_blocks_repaired` (of which
+ * `stats.separatrices_continued` continuations; the removed ids are in `removed_for_repair`).
  *
  * The function does not throw on an invalid decomposition: it returns it with `valid == false` and a `message`.
  *
@@ -180,6 +183,7 @@ build_block_decomposition(const TriangleMesh& tm, Separatrix_set<TriangleMesh>& 
   Block_decomposition<TriangleMesh> bd;
   std::size_t repaired = 0;
   std::vector<std::size_t> removed_ids;
+  std::size_t continued_count = 0;
   for(std::size_t round = 0;; ++round)
   {
     std::vector<std::vector<internal::V2> > polylines;
@@ -196,26 +200,55 @@ build_block_decomposition(const TriangleMesh& tm, Separatrix_set<TriangleMesh>& 
     std::vector<std::vector<std::size_t> > triangular; // separatrix ids around each triangular block
     internal::build_block_graph(tr, polylines, ids, spos, s_interior, cpos, bd, triangular);
     if(!repair || triangular.empty() || round > separatrices.separatrices.size()) break;
-    // try removing each separatrix around the first triangular block; keep the removal that leaves the fewest
-    // invalid blocks (ties: the highest id)
+    // candidate repairs of the first triangular block, for each separatrix on its boundary: continue tracing it
+    // past the singularity it ends at (paper Fig. 41), or remove it (Fig. 42). The candidate that leaves the
+    // fewest invalid blocks wins; ties go to continuations first, then to the highest id.
+    auto count_invalid = [&](const std::vector<std::vector<internal::V2> >& pl, const std::vector<std::size_t>& pid) {
+      Block_decomposition<TriangleMesh> trial;
+      std::vector<std::vector<std::size_t> > tri2;
+      internal::build_block_graph(tr, pl, pid, spos, s_interior, cpos, trial, tri2);
+      std::size_t invalid = 0;
+      for(const auto& b : trial.blocks) if(!b.is_valid()) ++invalid;
+      return invalid;
+    };
     std::size_t victim = triangular.front().back();
+    bool continue_victim = false;
+    Separatrix<TriangleMesh> continued;
     std::size_t best_invalid = std::numeric_limits<std::size_t>::max();
+    if(separatrices.continue_tracing)
+      for(auto it = triangular.front().rbegin(); it != triangular.front().rend(); ++it)
+      {
+        Separatrix<TriangleMesh> copy = separatrices.separatrices[*it];
+        if(!separatrices.continue_tracing(copy)) continue;
+        std::vector<std::vector<internal::V2> > pl = polylines;
+        for(std::size_t i = 0; i < ids.size(); ++i)
+          if(ids[i] == *it)
+          {
+            pl[i].clear();
+            for(const auto& q : copy.points) pl[i].push_back(internal::V2(CGAL::to_double(q.x()), CGAL::to_double(q.y())));
+          }
+        const std::size_t invalid = count_invalid(pl, ids);
+        if(invalid < best_invalid) { best_invalid = invalid; victim = *it; continue_victim = true; continued = copy; }
+      }
     for(auto it = triangular.front().rbegin(); it != triangular.front().rend(); ++it)
     {
       std::vector<std::vector<internal::V2> > pl;
       std::vector<std::size_t> pid;
       for(std::size_t i = 0; i < ids.size(); ++i)
         if(ids[i] != *it) { pl.push_back(polylines[i]); pid.push_back(ids[i]); }
-      Block_decomposition<TriangleMesh> trial;
-      std::vector<std::vector<std::size_t> > tri2;
-      internal::build_block_graph(tr, pl, pid, spos, s_interior, cpos, trial, tri2);
-      std::size_t invalid = 0;
-      for(const auto& b : trial.blocks) if(!b.is_valid()) ++invalid;
-      for(const auto& n : trial.nodes) (void)n;
-      if(invalid < best_invalid) { best_invalid = invalid; victim = *it; }
+      const std::size_t invalid = count_invalid(pl, pid);
+      if(invalid < best_invalid) { best_invalid = invalid; victim = *it; continue_victim = false; }
     }
-    separatrices.separatrices[victim].removed = true;
-    removed_ids.push_back(victim);
+    if(continue_victim)
+    {
+      separatrices.separatrices[victim] = continued;
+      ++continued_count;
+    }
+    else
+    {
+      separatrices.separatrices[victim].removed = true;
+      removed_ids.push_back(victim);
+    }
     ++repaired;
   }
   separatrices.update_counts();
@@ -225,6 +258,7 @@ build_block_decomposition(const TriangleMesh& tm, Separatrix_set<TriangleMesh>& 
   bd.stats.limit_cycles = separatrices.limit_cycles;
   bd.stats.triangular_blocks_repaired = repaired;
   bd.removed_for_repair = removed_ids;
+  bd.stats.separatrices_continued = continued_count;
   return bd;
 }
 

@@ -19,8 +19,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <map>
+#include <memory>
 #include <set>
 #include <string>
 #include <utility>
@@ -87,6 +89,10 @@ struct Separatrix_set
   std::vector<std::string> warnings;  ///< human-readable notes on anomalies
   double step = 0.;                   ///< tracing step used (0: relative to the local edge length)
   double length_bound = 0.;           ///< length bound used
+  /// continues tracing a separatrix that ends at a singularity past that singularity (to its next stop); returns
+  /// false (and leaves it unchanged) if it cannot. Set by `trace_separatrices()`; it refers to the mesh, which
+  /// must outlive it. Used by the triangular-block repair of `build_block_decomposition()`.
+  std::function<bool(Separatrix<TriangleMesh>&)> continue_tracing;
 
   /// counts `kept`
   void update_counts()
@@ -162,6 +168,105 @@ struct Trace
   Separatrix_end_kind start_kind = Separatrix_end_kind::SINGULARITY, end_kind = Separatrix_end_kind::LENGTH_BOUND;
   std::size_t start_index = 0, end_index = 0;
 };
+
+// what the tracer needs besides the mesh and the field
+struct Tracing_data
+{
+  double fixed_step = 0., length_bound = 0.;
+  std::vector<V2> spos, cpos;
+  std::vector<double> capture;
+  std::vector<char> active;
+};
+
+// traces from P (the last point of T) in the direction closest to dir until a stop; see trace_separatrices()
+template <class Tracer>
+void trace_streamline(const Tracer& tr, const Tracing_data& D, Trace& T, V2 P, V2 dir, int own_singularity)
+{
+  double len = 0.;
+  for(std::size_t i = 1; i < T.pts.size(); ++i) len += norm(T.pts[i] - T.pts[i - 1]);
+  const V2 origin = own_singularity >= 0 ? D.spos[own_singularity] : T.pts.front();
+  bool left_own = own_singularity < 0;
+  for(;;)
+  {
+    const double h = D.fixed_step > 0. ? D.fixed_step : 0.5 * tr.local_size(P);
+    const V2 u1 = tr.closest_branch(P, dir);
+    const V2 Pp = P + u1 * h;
+    const V2 u2 = tr.closest_branch(Pp, u1);
+    const V2 d = unit(u1 + u2);
+    V2 Pn = P + d * h;
+    // boundary
+    double t, s; std::size_t seg;
+    if(tr.first_boundary_hit(P, Pn, 1e-9, t, seg, s))
+    {
+      const Boundary_segment& bs = tr.boundary[seg];
+      V2 X = bs.a + (bs.b - bs.a) * s;
+      const double hl = tr.local_size(X);
+      T.end_kind = Separatrix_end_kind::BOUNDARY;
+      T.end_index = bs.loop;
+      if(norm(X - bs.a) < 1e-6 * hl) X = bs.a;
+      else if(norm(X - bs.b) < 1e-6 * hl) X = bs.b;
+      for(std::size_t c = 0; c < D.cpos.size(); ++c)
+        if(norm(X - D.cpos[c]) < 0.25 * hl) { X = D.cpos[c]; T.end_kind = Separatrix_end_kind::CORNER; T.end_index = c; break; }
+      T.pts.push_back(X);
+      return;
+    }
+    // singularities
+    int hit = -1; double best = std::numeric_limits<double>::infinity();
+    for(std::size_t k = 0; k < D.spos.size(); ++k)
+    {
+      if(!D.active[k]) continue;
+      if(int(k) == own_singularity && !left_own) continue;
+      const double dk = point_segment_distance(D.spos[k], P, Pn);
+      double tb, sb; std::size_t segb;
+      if(dk < D.capture[k] && dk < best && !tr.first_boundary_hit(P, D.spos[k], 1e-9, tb, segb, sb)) { best = dk; hit = int(k); }
+    }
+    if(hit >= 0)
+    {
+      T.pts.push_back(D.spos[hit]);
+      T.end_kind = Separatrix_end_kind::SINGULARITY;
+      T.end_index = std::size_t(hit);
+      return;
+    }
+    T.pts.push_back(Pn);
+    len += h;
+    if(own_singularity >= 0 && !left_own && norm(Pn - origin) > 2. * D.capture[own_singularity]) left_own = true;
+    if(len > D.length_bound) { T.end_kind = Separatrix_end_kind::LENGTH_BOUND; return; }
+    dir = d;
+    P = Pn;
+  }
+}
+
+template <class Tracer>
+struct Tracing_context
+{
+  Tracer tr;
+  Tracing_data D;
+  template <class TM, class FM, class VPM>
+  Tracing_context(const TM& tm, FM f, VPM vpm) : tr(tm, f, vpm) {}
+};
+
+// fills the geometry of a separatrix from its polyline
+template <class Tracer, class Sep>
+void fill_separatrix_geometry(const Tracer& tr, Sep& s, const std::vector<V2>& p)
+{
+  s.points.clear(); s.faces.clear(); s.crossed_faces.clear(); s.length = 0.;
+  for(const V2& q : p)
+  {
+    s.points.push_back(tr.point3(q));
+    s.faces.push_back(tr.locate(q).first);
+  }
+  for(std::size_t j = 1; j < p.size(); ++j)
+  {
+    s.length += norm(p[j] - p[j - 1]);
+    // the located faces of the ends too: an end computed on an edge may be found just outside the faces met
+    std::vector<typename Sep::face_descriptor> fs(1, s.faces[j - 1]);
+    for(auto f : tr.faces_on_segment(p[j - 1], p[j])) fs.push_back(f);
+    fs.push_back(s.faces[j]);
+    for(auto f : fs)
+      if(s.crossed_faces.empty() || s.crossed_faces.back() != f) s.crossed_faces.push_back(f);
+  }
+  if(p.size() == 1) s.crossed_faces = s.faces;
+}
 
 } // namespace internal
 
@@ -246,7 +351,8 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   typedef typename Sep::Point_3 Point_3;
 
   const VPM vpm = choose_parameter(get_parameter(np, internal_np::vertex_point), get_const_property_map(CGAL::vertex_point, tm));
-  const Tracer tr(tm, field, vpm);
+  auto ctx = std::make_shared<Tracing_context<Tracer> >(tm, field, vpm);
+  const Tracer& tr = ctx->tr;
 
   const double fixed_step = choose_parameter(get_parameter(np, internal_np::tracing_step), 0.);
   const double fixed_patch = choose_parameter(get_parameter(np, internal_np::patch_radius), 0.);
@@ -276,65 +382,17 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   out.patch_radius = capture;
   std::vector<V2> cpos;
   for(const auto& c : corners) cpos.push_back(to_v2(c.position));
+  ctx->D.fixed_step = fixed_step;
+  ctx->D.length_bound = length_bound;
+  ctx->D.spos = spos;
+  ctx->D.cpos = cpos;
+  ctx->D.capture = capture;
+  ctx->D.active = active;
 
   std::vector<Trace> traces;
 
   // ---- the tracer
-  auto trace = [&](Trace& T, V2 P, V2 dir, int own_singularity)
-  {
-    double len = 0.;
-    for(std::size_t i = 1; i < T.pts.size(); ++i) len += norm(T.pts[i] - T.pts[i - 1]);
-    const V2 origin = T.pts.front();
-    bool left_own = own_singularity < 0;
-    for(;;)
-    {
-      const double h = fixed_step > 0. ? fixed_step : 0.5 * tr.local_size(P);
-      const V2 u1 = tr.closest_branch(P, dir);
-      const V2 Pp = P + u1 * h;
-      const V2 u2 = tr.closest_branch(Pp, u1);
-      const V2 d = unit(u1 + u2);
-      V2 Pn = P + d * h;
-      // boundary
-      double t, s; std::size_t seg;
-      if(tr.first_boundary_hit(P, Pn, 1e-9, t, seg, s))
-      {
-        const Boundary_segment& bs = tr.boundary[seg];
-        V2 X = bs.a + (bs.b - bs.a) * s;
-        const double hl = tr.local_size(X);
-        T.end_kind = Separatrix_end_kind::BOUNDARY;
-        T.end_index = bs.loop;
-        if(norm(X - bs.a) < 1e-6 * hl) X = bs.a;
-        else if(norm(X - bs.b) < 1e-6 * hl) X = bs.b;
-        for(std::size_t c = 0; c < cpos.size(); ++c)
-          if(norm(X - cpos[c]) < 0.25 * hl) { X = cpos[c]; T.end_kind = Separatrix_end_kind::CORNER; T.end_index = c; break; }
-        T.pts.push_back(X);
-        return;
-      }
-      // singularities
-      int hit = -1; double best = std::numeric_limits<double>::infinity();
-      for(std::size_t k = 0; k < spos.size(); ++k)
-      {
-        if(!active[k]) continue;
-        if(int(k) == own_singularity && !left_own) continue;
-        const double dk = point_segment_distance(spos[k], P, Pn);
-        double tb, sb; std::size_t segb;
-        if(dk < capture[k] && dk < best && !tr.first_boundary_hit(P, spos[k], 1e-9, tb, segb, sb)) { best = dk; hit = int(k); }
-      }
-      if(hit >= 0)
-      {
-        T.pts.push_back(spos[hit]);
-        T.end_kind = Separatrix_end_kind::SINGULARITY;
-        T.end_index = std::size_t(hit);
-        return;
-      }
-      T.pts.push_back(Pn);
-      len += h;
-      if(own_singularity >= 0 && !left_own && norm(Pn - origin) > 2. * capture[own_singularity]) left_own = true;
-      if(len > length_bound) { T.end_kind = Separatrix_end_kind::LENGTH_BOUND; return; }
-      dir = d;
-      P = Pn;
-    }
-  };
+  auto trace = [&](Trace& T, V2 P, V2 dir, int own_singularity) { trace_streamline(tr, ctx->D, T, P, dir, own_singularity); };
 
   // ---- starts at singularities
   for(std::size_t k = 0; k < singularities.size(); ++k)
@@ -502,22 +560,7 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
     // drop repeated points
     std::vector<V2> p;
     for(const V2& q : traces[i].pts) if(p.empty() || q != p.back()) p.push_back(q);
-    for(const V2& q : p)
-    {
-      s.points.push_back(tr.point3(q));
-      s.faces.push_back(tr.locate(q).first);
-    }
-    for(std::size_t j = 1; j < p.size(); ++j)
-    {
-      s.length += norm(p[j] - p[j - 1]);
-      // the located faces of the ends too: an end computed on an edge may be found just outside the faces met
-      std::vector<typename Sep::face_descriptor> fs(1, s.faces[j - 1]);
-      for(auto f : tr.faces_on_segment(p[j - 1], p[j])) fs.push_back(f);
-      fs.push_back(s.faces[j]);
-      for(auto f : fs)
-        if(s.crossed_faces.empty() || s.crossed_faces.back() != f) s.crossed_faces.push_back(f);
-    }
-    if(p.size() == 1) s.crossed_faces = s.faces;
+    fill_separatrix_geometry(tr, s, p);
     traces[i].pts = p;
     s.start_kind = traces[i].start_kind; s.start_index = traces[i].start_index;
     s.end_kind = traces[i].end_kind; s.end_index = traces[i].end_index;
@@ -579,6 +622,27 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
     }
   }
   out.update_counts();
+
+  // continuation past a singularity end (used by the triangular-block repair); keeps the mesh by reference
+  std::shared_ptr<Tracing_context<Tracer> > keep = ctx;
+  out.continue_tracing = [keep](Separatrix<TriangleMesh>& sp) -> bool
+  {
+    if(sp.end_kind != Separatrix_end_kind::SINGULARITY || sp.points.size() < 3) return false;
+    Trace T;
+    for(const auto& q : sp.points) T.pts.push_back(V2(CGAL::to_double(q.x()), CGAL::to_double(q.y())));
+    T.pts.pop_back();
+    const V2 P = T.pts.back();
+    const V2 dir = unit(P - T.pts[T.pts.size() - 2]);
+    T.start_kind = sp.start_kind; T.start_index = sp.start_index;
+    trace_streamline(keep->tr, keep->D, T, P, dir, int(sp.end_index));
+    if(T.end_kind == Separatrix_end_kind::LENGTH_BOUND) return false;
+    std::vector<V2> p;
+    for(const V2& q : T.pts) if(p.empty() || q != p.back()) p.push_back(q);
+    fill_separatrix_geometry(keep->tr, sp, p);
+    sp.end_kind = T.end_kind;
+    sp.end_index = T.end_index;
+    return true;
+  };
   return out;
 }
 
