@@ -17,7 +17,7 @@ if(NOT DEFINED CFQM_SHARED_DIR)
   set(CFQM_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../../../shared")
 endif()
 
-foreach(t test_io test_domain test_cross_field test_blocks)
+foreach(t test_io test_domain test_cross_field test_blocks test_quad_mesh)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${t}.cpp")
     create_single_source_cgal_program("${t}.cpp")
     target_link_libraries(${t} PRIVATE CGAL::Cross_field_quad_meshing)

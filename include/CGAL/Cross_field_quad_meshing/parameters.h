@@ -37,7 +37,9 @@
   X(patch_radius_t,          patch_radius,          patch_radius)            \
   X(max_separatrix_length_t, max_separatrix_length, max_separatrix_length)   \
   X(repair_triangular_blocks_t, repair_triangular_blocks, repair_triangular_blocks) \
-  X(smoothing_iterations_t,  smoothing_iterations,  smoothing_iterations)
+  X(smoothing_iterations_t,  smoothing_iterations,  smoothing_iterations)    \
+  X(smoothing_tolerance_t,   smoothing_tolerance,   smoothing_tolerance)     \
+  X(finishing_sweeps_t,      finishing_sweeps,      finishing_sweeps)
 
 namespace CGAL {
 namespace Cross_field_quad_meshing {

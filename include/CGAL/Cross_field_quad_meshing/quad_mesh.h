@@ -1,0 +1,311 @@
+// Copyright (c) 2026  Cross_field_quad_meshing authors.
+// All rights reserved.
+//
+// This file is part of the Cross_field_quad_meshing package, an extension of CGAL (www.cgal.org).
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// Author(s)     : Cross_field_quad_meshing team
+
+#ifndef CGAL_CROSS_FIELD_QUAD_MESHING_QUAD_MESH_H
+#define CGAL_CROSS_FIELD_QUAD_MESHING_QUAD_MESH_H
+
+#include <CGAL/Cross_field_quad_meshing/parameters.h>
+#include <CGAL/Cross_field_quad_meshing/errors.h>
+#include <CGAL/Cross_field_quad_meshing/domain_analysis.h>
+#include <CGAL/Cross_field_quad_meshing/cross_field.h>
+#include <CGAL/Cross_field_quad_meshing/singularities.h>
+#include <CGAL/Cross_field_quad_meshing/separatrices.h>
+#include <CGAL/Cross_field_quad_meshing/block_decomposition.h>
+#include <CGAL/Cross_field_quad_meshing/subdivision.h>
+#include <CGAL/Cross_field_quad_meshing/block_meshing.h>
+#include <CGAL/Cross_field_quad_meshing/winslow_smoothing.h>
+#include <CGAL/Cross_field_quad_meshing/quality.h>
+
+#include <CGAL/boost/graph/helpers.h>
+#include <CGAL/boost/graph/properties.h>
+
+#include <chrono>
+#include <cmath>
+#include <complex>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace CGAL {
+namespace Cross_field_quad_meshing {
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingQuadMesh
+ * \brief an irregular vertex of a quad mesh.
+ */
+struct Irregular_vertex
+{
+  std::size_t vertex = 0;  ///< vertex index (in the order of `Planar_quad_mesh::points` and of `vertices(out)`)
+  int valence = 0;         ///< number of incident quads
+  int ideal_valence = 4;   ///< 4 inside, `max(1, round(angle / 90 degrees))` on the boundary
+  bool on_boundary = false;
+  int node = -1;           ///< node of the block graph at the vertex, or -1
+  int singularity = -1;    ///< singularity at that node, or -1
+};
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingQuadMesh
+ * \brief everything `quad_mesh_planar_domain()` computed, stage by stage.
+ */
+template <class TriangleMesh>
+struct Quad_mesh_result
+{
+  /// wall-clock seconds per stage
+  struct Timings
+  {
+    double analysis = 0., cross_field = 0., singularities = 0., separatrices = 0., blocks = 0.;
+    double meshing = 0.;    ///< subdivision counts and TFI
+    double smoothing = 0.;  ///< Winslow
+    double finishing = 0.;  ///< corner-angle optimisation
+    double total = 0.;
+  };
+
+  double target_edge_length = 0.;                            ///< \f$ h \f$ in force
+  Domain_analysis<TriangleMesh> analysis;                   ///< the input domain
+  Cross_field_result cross_field;                            ///< the Ginzburg–Landau solve
+  std::vector<Singularity<TriangleMesh> > singularities;    ///< its singularities
+  Poincare_hopf_check poincare_hopf;                         ///< sum of their indices against \f$ \chi \f$ and the corners
+  Separatrix_set<TriangleMesh> separatrices;                 ///< the traced separatrices
+  Block_decomposition<TriangleMesh> decomposition;           ///< the blocks
+  Subdivision subdivision;                                   ///< segments per curve
+  Planar_quad_mesh mesh;                                     ///< the final quad mesh as arrays (same order as `out`)
+  std::vector<int> quad_block;                               ///< block of each quad (= `mesh.quad_block`)
+  std::vector<double> quality_tfi;                           ///< \f$ \eta \f$ of each quad after TFI
+  std::vector<double> quality_winslow;                       ///< ... after Winslow smoothing
+  std::vector<double> quality;                               ///< ... final (after the corner-angle optimisation)
+  Quality_summary summary_tfi, summary_winslow, summary;     ///< their summaries
+  Winslow_result winslow;                                    ///< what the Winslow iterations did
+  Angle_optimization_result finishing;                       ///< what the corner-angle optimisation did
+  std::vector<Irregular_vertex> irregular_vertices;          ///< interior vertices of valence not 4, boundary vertices of valence not ideal
+  std::size_t irregular_interior_vertices = 0;               ///< interior vertices of valence not 4
+  std::size_t irregular_boundary_vertices = 0;               ///< boundary vertices whose valence is not the ideal one
+  std::size_t interior_singularities = 0;                    ///< singularities not on the boundary
+  Timings timings;
+};
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingQuadMesh
+ * \brief lists the irregular vertices of a planar quad mesh: interior vertices of valence other than 4, and
+ * boundary vertices whose valence differs from `max(1, round(angle / 90 degrees))`, the angle being the sum of
+ * the corner angles of the incident quads.
+ */
+inline std::vector<Irregular_vertex> irregular_vertices(const Planar_quad_mesh& m)
+{
+  std::vector<int> val(m.points.size(), 0);
+  std::vector<double> angle(m.points.size(), 0.);
+  for(const auto& q : m.quads)
+    for(int k = 0; k < 4; ++k)
+    {
+      const auto& a = m.points[q[k]];
+      const auto& n = m.points[q[(k + 1) % 4]];
+      const auto& b = m.points[q[(k + 3) % 4]];
+      const double ux = n[0] - a[0], uy = n[1] - a[1], vx = b[0] - a[0], vy = b[1] - a[1];
+      angle[q[k]] += std::abs(std::atan2(ux * vy - uy * vx, ux * vx + uy * vy));
+      ++val[q[k]];
+    }
+  std::vector<Irregular_vertex> out;
+  for(std::size_t v = 0; v < m.points.size(); ++v)
+  {
+    if(val[v] == 0) continue;
+    Irregular_vertex iv;
+    iv.vertex = v;
+    iv.valence = val[v];
+    iv.on_boundary = v < m.fixed.size() && m.fixed[v];
+    iv.ideal_valence = iv.on_boundary ? (std::max)(1, int(std::lround(angle[v] / (0.5 * CGAL_PI)))) : 4;
+    iv.node = v < m.vertex_node.size() ? m.vertex_node[v] : -1;
+    if(iv.valence != iv.ideal_valence) out.push_back(iv);
+  }
+  return out;
+}
+
+namespace internal {
+namespace quad_mesh {
+
+class Stopwatch
+{
+  std::chrono::steady_clock::time_point t_ = std::chrono::steady_clock::now();
+public:
+  double lap()
+  {
+    const auto now = std::chrono::steady_clock::now();
+    const double s = std::chrono::duration<double>(now - t_).count();
+    t_ = now;
+    return s;
+  }
+};
+
+} // namespace quad_mesh
+} // namespace internal
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingQuadMesh
+ * \brief meshes a planar domain, given as a triangle mesh in a plane z = constant, with a conforming all-quad
+ * mesh following a Ginzburg–Landau cross field (paper §8).
+ *
+ * The stages, each callable alone: `analyze_domain()` → `compute_cross_field()` → `detect_singularities()` →
+ * `trace_separatrices()` → `build_block_decomposition()` → `compute_subdivision()` → `mesh_blocks()` (TFI) →
+ * `winslow_smoothing()` (boundary fixed) → `optimize_corner_angles()` (boundary vertices slide on the input
+ * boundary, corners stay) → `copy_to_quad_mesh()`. `np` is passed on to every stage,
+ * so their parameters (`coherence_length`, `feature_angle`, `tracing_step`, ...) can be given here.
+ *
+ * \tparam TriangleMesh a model of `FaceListGraph`, as for `compute_cross_field()`
+ * \tparam QuadMesh a model of `MutableFaceGraph` whose points are constructible from three doubles (e.g. `Surface_mesh<Point_3>`)
+ *
+ * \cgalNamedParamsBegin
+ *   \cgalParamNBegin{target_edge_length}
+ *     \cgalParamDescription{the target size \f$ h \f$ of the quads}
+ *     \cgalParamType{double}
+ *     \cgalParamDefault{the mean edge length of `tm`}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{smoothing_iterations}
+ *     \cgalParamDescription{maximal number of Winslow (Picard) iterations; 0 keeps the TFI mesh}
+ *     \cgalParamType{int}
+ *     \cgalParamDefault{30}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{smoothing_tolerance}
+ *     \cgalParamDescription{Winslow stops when no vertex moves by more than this times the mean edge length}
+ *     \cgalParamType{double}
+ *     \cgalParamDefault{1e-4}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{finishing_sweeps}
+ *     \cgalParamDescription{sweeps of `optimize_corner_angles()` after Winslow; 0 for none}
+ *     \cgalParamType{int}
+ *     \cgalParamDefault{20}
+ *   \cgalParamNEnd
+ * \cgalNamedParamsEnd
+ *
+ * \param tm the triangulated domain (z = constant), e.g. from `triangulate_planar_domain()`
+ * \param out receives the quad mesh (cleared first); face `i` is quad `i` of the result
+ * \throws Invalid_input if `tm` is empty, not planar, or `target_edge_length` is not positive and finite, or is
+ *         larger than the diagonal of the bounding box of `tm`
+ * \throws std::runtime_error if the block decomposition is not valid (a block is not four-sided, a singularity
+ *         lies inside a block) or the opposite-side equations have no positive integer solution
+ */
+template <class TriangleMesh, class QuadMesh, class NamedParameters = parameters::Default_named_parameters>
+Quad_mesh_result<TriangleMesh> quad_mesh_planar_domain(const TriangleMesh& tm, QuadMesh& out,
+                                                       const NamedParameters& np = parameters::default_values())
+{
+  using parameters::choose_parameter;
+  using parameters::get_parameter;
+  typedef typename GetVertexPointMap<TriangleMesh, NamedParameters>::const_type VPM;
+  const VPM vpm = choose_parameter(get_parameter(np, internal_np::vertex_point), get_const_property_map(CGAL::vertex_point, tm));
+
+  internal::quad_mesh::Stopwatch total, clock;
+  Quad_mesh_result<TriangleMesh> r;
+  if(faces(tm).empty()) throw Invalid_input("quad_mesh_planar_domain: the triangle mesh is empty");
+
+  // ---- the target size
+  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300, esum = 0.;
+  std::size_t ecount = 0;
+  for(auto v : vertices(tm))
+  {
+    const auto& p = get(vpm, v);
+    xmin = (std::min)(xmin, CGAL::to_double(p.x())); xmax = (std::max)(xmax, CGAL::to_double(p.x()));
+    ymin = (std::min)(ymin, CGAL::to_double(p.y())); ymax = (std::max)(ymax, CGAL::to_double(p.y()));
+  }
+  for(auto e : edges(tm))
+  {
+    esum += std::sqrt(CGAL::to_double(CGAL::squared_distance(get(vpm, source(e, tm)), get(vpm, target(e, tm)))));
+    ++ecount;
+  }
+  const double diagonal = std::hypot(xmax - xmin, ymax - ymin);
+  const double h = choose_parameter(get_parameter(np, internal_np::target_edge_length), ecount ? esum / double(ecount) : 0.);
+  if(!(h > 0.) || !std::isfinite(h))
+    throw Invalid_input("quad_mesh_planar_domain: the target edge length must be a positive number, got " + std::to_string(h));
+  if(h > diagonal)
+    throw Invalid_input("quad_mesh_planar_domain: target edge length " + std::to_string(h) +
+                        " larger than the domain (bounding-box diagonal " + std::to_string(diagonal) + ")");
+  r.target_edge_length = h;
+  const int iterations = choose_parameter(get_parameter(np, internal_np::smoothing_iterations), 30);
+  const int sweeps = choose_parameter(get_parameter(np, internal_np::finishing_sweeps), 20);
+  if(iterations < 0 || sweeps < 0)
+    throw Invalid_input("quad_mesh_planar_domain: smoothing_iterations and finishing_sweeps must be non-negative");
+
+  // ---- field, singularities, separatrices, blocks
+  r.analysis = analyze_domain(tm, np);
+  r.timings.analysis = clock.lap();
+  auto cross = get(CGAL::dynamic_edge_property_t<std::complex<double> >(), tm);
+  r.cross_field = compute_cross_field(tm, cross, np);
+  r.timings.cross_field = clock.lap();
+  r.singularities = detect_singularities(tm, cross, np);
+  r.poincare_hopf = check_poincare_hopf(r.singularities, r.analysis.euler_characteristic, r.analysis.corner_index_quarters());
+  for(const auto& s : r.singularities) if(!s.on_boundary) ++r.interior_singularities;
+  r.timings.singularities = clock.lap();
+  r.separatrices = trace_separatrices(tm, cross, r.singularities, r.analysis.corners, np);
+  r.timings.separatrices = clock.lap();
+  r.decomposition = build_block_decomposition(tm, r.separatrices, r.singularities, r.analysis.corners, np);
+  r.timings.blocks = clock.lap();
+  if(!r.decomposition.valid)
+    throw std::runtime_error("quad_mesh_planar_domain: invalid block decomposition: " + r.decomposition.message);
+
+  // ---- counts and TFI
+  r.subdivision = compute_subdivision(r.decomposition, h);
+  r.mesh = mesh_blocks(r.decomposition, r.subdivision);
+  r.quad_block = r.mesh.quad_block;
+  auto qualities = [](const Planar_quad_mesh& m) {
+    std::vector<double> e;
+    e.reserve(m.quads.size());
+    for(const auto& q : m.quads)
+      e.push_back(quad_quality({{m.points[q[0]], m.points[q[1]], m.points[q[2]], m.points[q[3]]}}));
+    return e;
+  };
+  r.quality_tfi = qualities(r.mesh);
+  r.summary_tfi = summarize_quality(r.quality_tfi);
+  r.timings.meshing = clock.lap();
+
+  // ---- smoothing
+  r.winslow = winslow_smoothing(r.mesh, np);
+  r.quality_winslow = qualities(r.mesh);
+  r.summary_winslow = summarize_quality(r.quality_winslow);
+  r.timings.smoothing = clock.lap();
+  if(sweeps > 0)
+  {
+    // the input boundary, for the boundary vertices to slide on, and the corners, which stay
+    std::vector<std::vector<std::array<double, 2> > > loops;
+    for(auto h0 : r.analysis.boundary_loop_halfedges)
+    {
+      std::vector<std::array<double, 2> > loop;
+      auto hh = h0;
+      do
+      {
+        const auto& p = get(vpm, source(hh, tm));
+        loop.push_back({{CGAL::to_double(p.x()), CGAL::to_double(p.y())}});
+        hh = next(hh, tm);
+      } while(hh != h0 && loop.size() <= num_halfedges(tm));
+      loops.push_back(loop);
+    }
+    std::vector<std::array<double, 2> > keep;
+    for(const auto& c : r.analysis.corners)
+    {
+      const auto& p = get(vpm, c.vertex);
+      keep.push_back({{CGAL::to_double(p.x()), CGAL::to_double(p.y())}});
+    }
+    r.finishing = optimize_corner_angles(r.mesh, sweeps, loops, keep);
+  }
+  r.quality = qualities(r.mesh);
+  r.summary = summarize_quality(r.quality);
+  r.timings.finishing = clock.lap();
+
+  // ---- irregular vertices and output
+  r.irregular_vertices = irregular_vertices(r.mesh);
+  for(auto& iv : r.irregular_vertices)
+  {
+    if(iv.node >= 0) iv.singularity = r.decomposition.nodes[std::size_t(iv.node)].singularity;
+    if(iv.on_boundary) ++r.irregular_boundary_vertices;
+    else ++r.irregular_interior_vertices;
+  }
+  copy_to_quad_mesh(r.mesh, out);
+  r.timings.total = total.lap();
+  return r;
+}
+
+} // namespace Cross_field_quad_meshing
+} // namespace CGAL
+
+#endif // CGAL_CROSS_FIELD_QUAD_MESHING_QUAD_MESH_H

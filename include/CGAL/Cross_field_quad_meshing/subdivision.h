@@ -1,0 +1,302 @@
+// Copyright (c) 2026  Cross_field_quad_meshing authors.
+// All rights reserved.
+//
+// This file is part of the Cross_field_quad_meshing package, an extension of CGAL (www.cgal.org).
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// Author(s)     : Cross_field_quad_meshing team
+
+#ifndef CGAL_CROSS_FIELD_QUAD_MESHING_SUBDIVISION_H
+#define CGAL_CROSS_FIELD_QUAD_MESHING_SUBDIVISION_H
+
+#include <CGAL/Cross_field_quad_meshing/errors.h>
+#include <CGAL/Cross_field_quad_meshing/block_decomposition.h>
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace CGAL {
+namespace Cross_field_quad_meshing {
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingQuadMesh
+ * \brief the number of segments of every curve of a block decomposition, as computed by `compute_subdivision()`.
+ */
+struct Subdivision
+{
+  std::vector<int> segments;       ///< \f$ n_c \ge 1 \f$ for every curve (indexed like `Block_decomposition::curves`)
+  std::vector<double> lengths;     ///< arc length \f$ L_c \f$ of every curve
+  std::vector<double> targets;     ///< \f$ L_c / h \f$
+  double target_edge_length = 0.;  ///< \f$ h \f$
+  std::size_t equations = 0;       ///< opposite-side equations (two per block, trivial ones included)
+  std::size_t free_variables = 0;  ///< integer unknowns left after eliminating the equations
+  double objective = 0.;           ///< \f$ \sum_c w_c (n_c - L_c/h)^2 \f$, \f$ w_c = 1/\max(L_c/h, 1) \f$
+  double continuous_objective = 0.;///< the same for the real-valued optimum (a lower bound)
+  double max_relative_deviation = 0.; ///< \f$ \max_c |n_c h / L_c - 1| \f$ over the curves with \f$ L_c \ge h \f$
+};
+
+namespace internal {
+namespace subdivision {
+
+typedef std::map<std::size_t, long> Row; // variable -> integer coefficient
+
+inline void add_to(Row& r, std::size_t v, long c)
+{
+  const long x = (r[v] += c);
+  if(x == 0) r.erase(v);
+}
+
+} // namespace subdivision
+} // namespace internal
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingQuadMesh
+ * \brief chooses an integer number of segments for every curve of `bd` so that the two opposite sides of
+ * every block have the same number of segments, each count as close as possible to its length over `h`.
+ *
+ * The constraints of all blocks are solved together (never block by block). For block \f$ b \f$ with sides
+ * \f$ S_0..S_3 \f$ (each a chain of curves, several at T-junctions), the equations are
+ * \f$ \sum_{c \in S_0} n_c = \sum_{c \in S_2} n_c \f$ and \f$ \sum_{c \in S_1} n_c = \sum_{c \in S_3} n_c \f$. They
+ * are integer-eliminated (pivots with coefficient \f$ \pm 1 \f$ only, so every integer value of the free
+ * unknowns gives an integer solution and every integer solution is reached). The quadratic
+ * \f$ \sum_c w_c (n_c - L_c/h)^2 \f$ is minimised over the free unknowns in real numbers (normal equations,
+ * Eigen LDLT), rounded, then improved by a deterministic local search (moves of \f$ \pm 1 \f$ on one or two
+ * free unknowns) that also enforces \f$ n_c \ge 1 \f$. Equations left without a unit pivot are enforced by a
+ * penalty. At the end every equation is checked exactly.
+ *
+ * \param bd a valid block decomposition (every block four-sided)
+ * \param h the target edge length
+ * \throws Invalid_input if `h` is not a positive finite number
+ * \throws std::runtime_error if a block is not four-sided or if no positive integer solution was found
+ */
+template <class TriangleMesh>
+Subdivision compute_subdivision(const Block_decomposition<TriangleMesh>& bd, double h)
+{
+  using internal::subdivision::Row;
+  using internal::subdivision::add_to;
+  if(!(h > 0.) || !std::isfinite(h))
+    throw Invalid_input("subdivision: the target edge length must be a positive number");
+  const std::size_t nc = bd.curves.size();
+  Subdivision sub;
+  sub.target_edge_length = h;
+  sub.lengths.assign(nc, 0.);
+  sub.targets.assign(nc, 0.);
+  std::vector<double> w(nc, 1.);
+  for(std::size_t c = 0; c < nc; ++c)
+  {
+    const auto& P = bd.curves[c].points;
+    double L = 0.;
+    for(std::size_t k = 0; k + 1 < P.size(); ++k)
+      L += std::sqrt(CGAL::to_double(CGAL::squared_distance(P[k], P[k + 1])));
+    sub.lengths[c] = L;
+    sub.targets[c] = L / h;
+    w[c] = 1. / (std::max)(sub.targets[c], 1.);
+  }
+
+  // ---- the equations
+  std::vector<Row> rows;
+  for(std::size_t b = 0; b < bd.blocks.size(); ++b)
+  {
+    const auto& B = bd.blocks[b];
+    if(!B.is_valid())
+      throw std::runtime_error("subdivision: block " + std::to_string(b) + " is not a four-sided disk");
+    for(int p = 0; p < 2; ++p)
+    {
+      Row r;
+      for(const auto& sc : B.sides[p]) add_to(r, sc.curve, 1);
+      for(const auto& sc : B.sides[p + 2]) add_to(r, sc.curve, -1);
+      ++sub.equations;
+      if(!r.empty()) rows.push_back(r);
+    }
+  }
+
+  // ---- integer elimination with unit pivots
+  std::vector<char> eliminated(nc, 0);
+  std::vector<Row> expr(nc);  // for an eliminated variable: its value in terms of free variables
+  auto substitute = [&](const Row& r) {
+    Row out;
+    for(const auto& t : r)
+    {
+      if(eliminated[t.first]) { for(const auto& u : expr[t.first]) add_to(out, u.first, t.second * u.second); }
+      else add_to(out, t.first, t.second);
+    }
+    return out;
+  };
+  std::vector<Row> pending = rows, residual;
+  for(bool progress = true; progress && !pending.empty();)
+  {
+    progress = false;
+    residual.clear();
+    for(const Row& row : pending)
+    {
+      const Row r = substitute(row);
+      if(r.empty()) continue;
+      std::size_t p = nc;
+      for(const auto& t : r) if(t.second == 1 || t.second == -1) { p = t.first; break; }
+      if(p == nc) { residual.push_back(row); continue; }
+      const long cp = r.at(p);
+      Row e;
+      for(const auto& t : r) if(t.first != p) e[t.first] = -cp * t.second;
+      for(std::size_t v = 0; v < nc; ++v)
+      {
+        if(!eliminated[v]) continue;
+        auto it = expr[v].find(p);
+        if(it == expr[v].end()) continue;
+        const long k = it->second;
+        expr[v].erase(it);
+        for(const auto& u : e) add_to(expr[v], u.first, k * u.second);
+      }
+      eliminated[p] = 1;
+      expr[p] = e;
+      progress = true;
+    }
+    pending = residual;
+  }
+  std::vector<Row> res_rows;
+  for(const Row& row : residual) { const Row r = substitute(row); if(!r.empty()) res_rows.push_back(r); }
+
+  // ---- free variables and the columns n_c = sum_f B(c, f) z_f
+  std::vector<std::size_t> free_vars;
+  std::vector<long> free_index(nc, -1);
+  for(std::size_t c = 0; c < nc; ++c)
+    if(!eliminated[c]) { free_index[c] = long(free_vars.size()); free_vars.push_back(c); }
+  const std::size_t k = free_vars.size();
+  sub.free_variables = k;
+  std::vector<std::vector<std::pair<std::size_t, long> > > Bc(nc);  // curve -> (free idx, coef)
+  for(std::size_t c = 0; c < nc; ++c)
+  {
+    if(!eliminated[c]) Bc[c].push_back(std::make_pair(std::size_t(free_index[c]), 1L));
+    else for(const auto& u : expr[c]) Bc[c].push_back(std::make_pair(std::size_t(free_index[u.first]), u.second));
+  }
+  std::vector<std::vector<std::pair<std::size_t, long> > > Rr(res_rows.size());
+  for(std::size_t i = 0; i < res_rows.size(); ++i)
+    for(const auto& u : res_rows[i]) Rr[i].push_back(std::make_pair(std::size_t(free_index[u.first]), u.second));
+
+  // ---- continuous optimum
+  const double penalty = 1e6;
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(long(k), long(k));
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(long(k));
+  for(std::size_t c = 0; c < nc; ++c)
+  {
+    for(const auto& a : Bc[c])
+    {
+      rhs[long(a.first)] += w[c] * sub.targets[c] * double(a.second);
+      for(const auto& b : Bc[c]) M(long(a.first), long(b.first)) += w[c] * double(a.second) * double(b.second);
+    }
+  }
+  for(const auto& r : Rr)
+    for(const auto& a : r)
+      for(const auto& b : r) M(long(a.first), long(b.first)) += penalty * double(a.second) * double(b.second);
+  std::vector<double> zc(k, 1.);
+  if(k > 0)
+  {
+    const Eigen::VectorXd z = M.ldlt().solve(rhs);
+    for(std::size_t i = 0; i < k; ++i) zc[i] = std::isfinite(z[long(i)]) ? z[long(i)] : 1.;
+  }
+  auto objective_of = [&](const std::vector<double>& n) {
+    double e = 0.;
+    for(std::size_t c = 0; c < nc; ++c) e += w[c] * (n[c] - sub.targets[c]) * (n[c] - sub.targets[c]);
+    return e;
+  };
+  {
+    std::vector<double> n(nc, 0.);
+    for(std::size_t c = 0; c < nc; ++c) for(const auto& a : Bc[c]) n[c] += double(a.second) * zc[a.first];
+    sub.continuous_objective = objective_of(n);
+  }
+
+  // ---- rounding and local search
+  std::vector<long> z(k);
+  for(std::size_t i = 0; i < k; ++i) z[i] = (std::max)(1L, long(std::lround(zc[i])));
+  std::vector<long> n(nc, 0);
+  for(std::size_t c = 0; c < nc; ++c) for(const auto& a : Bc[c]) n[c] += a.second * z[a.first];
+  std::vector<long> rv(Rr.size(), 0);
+  for(std::size_t i = 0; i < Rr.size(); ++i) for(const auto& a : Rr[i]) rv[i] += a.second * z[a.first];
+  std::vector<std::vector<std::pair<std::size_t, long> > > curves_of(k), rows_of(k);
+  for(std::size_t c = 0; c < nc; ++c) for(const auto& a : Bc[c]) curves_of[a.first].push_back(std::make_pair(c, a.second));
+  for(std::size_t i = 0; i < Rr.size(); ++i) for(const auto& a : Rr[i]) rows_of[a.first].push_back(std::make_pair(i, a.second));
+  auto curve_cost = [&](std::size_t c, long value) {
+    const double d = double(value) - sub.targets[c];
+    const double low = value < 1 ? double(1 - value) : 0.;
+    return w[c] * d * d + penalty * low * low;
+  };
+  // cost change of z[f] += df (and z[g] += dg when g != k)
+  std::map<std::size_t, long> dn, dr;
+  auto delta = [&](std::size_t f, long df, std::size_t g, long dg) {
+    dn.clear(); dr.clear();
+    for(const auto& a : curves_of[f]) dn[a.first] += a.second * df;
+    for(const auto& a : rows_of[f]) dr[a.first] += a.second * df;
+    if(g < k)
+    {
+      for(const auto& a : curves_of[g]) dn[a.first] += a.second * dg;
+      for(const auto& a : rows_of[g]) dr[a.first] += a.second * dg;
+    }
+    double d = 0.;
+    for(const auto& t : dn) d += curve_cost(t.first, n[t.first] + t.second) - curve_cost(t.first, n[t.first]);
+    for(const auto& t : dr)
+    {
+      const double a = double(rv[t.first] + t.second), b = double(rv[t.first]);
+      d += penalty * (a * a - b * b);
+    }
+    return d;
+  };
+  auto apply = [&]() {
+    for(const auto& t : dn) n[t.first] += t.second;
+    for(const auto& t : dr) rv[t.first] += t.second;
+  };
+  const double gain = 1e-12;
+  for(int pass = 0; pass < 1000; ++pass)
+  {
+    bool improved = false;
+    for(std::size_t f = 0; f < k; ++f)
+      for(long df : {1L, -1L})
+        if(delta(f, df, k, 0) < -gain) { z[f] += df; apply(); improved = true; }
+    if(!improved)
+    {
+      for(std::size_t f = 0; f < k && !improved; ++f)
+        for(std::size_t g = f + 1; g < k && !improved; ++g)
+          for(long df : {1L, -1L})
+            for(long dg : {1L, -1L})
+              if(!improved && delta(f, df, g, dg) < -gain) { z[f] += df; z[g] += dg; apply(); improved = true; }
+    }
+    if(!improved) break;
+  }
+
+  // ---- exact verification
+  sub.segments.assign(nc, 0);
+  for(std::size_t c = 0; c < nc; ++c)
+  {
+    long v = 0;
+    for(const auto& a : Bc[c]) v += a.second * z[a.first];
+    if(v < 1)
+      throw std::runtime_error("subdivision: no positive integer solution of the opposite-side equations (curve " +
+                               std::to_string(c) + " would get " + std::to_string(v) + " segments)");
+    sub.segments[c] = int(v);
+  }
+  for(const Row& r : rows)
+  {
+    long s = 0;
+    for(const auto& t : r) s += t.second * sub.segments[t.first];
+    if(s != 0) throw std::runtime_error("subdivision: the opposite-side equations have no integer solution here");
+  }
+  std::vector<double> nd(nc);
+  for(std::size_t c = 0; c < nc; ++c)
+  {
+    nd[c] = sub.segments[c];
+    if(sub.targets[c] >= 1.)
+      sub.max_relative_deviation = (std::max)(sub.max_relative_deviation, std::abs(nd[c] / sub.targets[c] - 1.));
+  }
+  sub.objective = objective_of(nd);
+  return sub;
+}
+
+} // namespace Cross_field_quad_meshing
+} // namespace CGAL
+
+#endif // CGAL_CROSS_FIELD_QUAD_MESHING_SUBDIVISION_H

@@ -1,0 +1,455 @@
+// Copyright (c) 2026  Cross_field_quad_meshing authors.
+// All rights reserved.
+//
+// This file is part of the Cross_field_quad_meshing package, an extension of CGAL (www.cgal.org).
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// Author(s)     : Cross_field_quad_meshing team
+
+#ifndef CGAL_CROSS_FIELD_QUAD_MESHING_WINSLOW_SMOOTHING_H
+#define CGAL_CROSS_FIELD_QUAD_MESHING_WINSLOW_SMOOTHING_H
+
+#include <CGAL/Cross_field_quad_meshing/parameters.h>
+#include <CGAL/Cross_field_quad_meshing/errors.h>
+#include <CGAL/Cross_field_quad_meshing/block_meshing.h>
+#include <CGAL/Cross_field_quad_meshing/quality.h>
+#include <CGAL/Cross_field_quad_meshing/internal/winslow_operator.h>
+
+#include <Eigen/Sparse>
+#include <Eigen/SparseLU>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+
+namespace CGAL {
+namespace Cross_field_quad_meshing {
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingQuadMesh
+ * \brief what `winslow_smoothing()` did.
+ */
+struct Winslow_result
+{
+  int iterations = 0;            ///< Picard iterations accepted
+  bool converged = false;        ///< the last accepted step moved no vertex by more than `tolerance * h`
+  int relaxed_steps = 0;         ///< accepted steps that had to be shortened (\f$ \alpha < 1 \f$) to keep every quad valid
+  bool stopped_by_validity = false; ///< stopped because even a short step made a quad invalid
+  double last_displacement = 0.; ///< largest vertex move of the last accepted step, relative to `h`
+  std::size_t invalid_before = 0, invalid_after = 0; ///< quads with a non-positive corner, before and after
+  std::size_t free_vertices = 0; ///< unknowns of the linear systems
+};
+
+namespace internal {
+namespace winslow {
+
+// number of quads with a corner whose cross product is not clearly positive
+inline std::size_t count_invalid(const std::vector<std::array<double, 2> >& x,
+                                 const std::vector<std::array<std::size_t, 4> >& quads)
+{
+  std::size_t bad = 0;
+  for(const auto& q : quads)
+    for(int k = 0; k < 4; ++k)
+    {
+      const auto& a = x[q[k]];
+      const auto& n = x[q[(k + 1) % 4]];
+      const auto& b = x[q[(k + 3) % 4]];
+      const double ux = n[0] - a[0], uy = n[1] - a[1], vx = b[0] - a[0], vy = b[1] - a[1];
+      if(!(ux * vy - uy * vx > 1e-12 * (ux * ux + uy * uy + vx * vx + vy * vy))) { ++bad; break; }
+    }
+  return bad;
+}
+
+inline bool quad_is_valid(const std::vector<std::array<double, 2> >& x, const std::array<std::size_t, 4>& q)
+{
+  for(int k = 0; k < 4; ++k)
+  {
+    const auto& a = x[q[k]];
+    const auto& n = x[q[(k + 1) % 4]];
+    const auto& b = x[q[(k + 3) % 4]];
+    const double ux = n[0] - a[0], uy = n[1] - a[1], vx = b[0] - a[0], vy = b[1] - a[1];
+    if(!(ux * vy - uy * vx > 1e-12 * (ux * ux + uy * uy + vx * vx + vy * vy))) return false;
+  }
+  return true;
+}
+
+inline double mean_edge_length(const Planar_quad_mesh& m)
+{
+  double s = 0.;
+  std::size_t n = 0;
+  for(const auto& q : m.quads)
+    for(int k = 0; k < 4; ++k)
+    {
+      const auto& a = m.points[q[k]];
+      const auto& b = m.points[q[(k + 1) % 4]];
+      s += std::hypot(a[0] - b[0], a[1] - b[1]);
+      ++n;
+    }
+  return n ? s / double(n) : 0.;
+}
+
+} // namespace winslow
+} // namespace internal
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingQuadMesh
+ * \brief smooths the interior vertices of a planar quad mesh with the Winslow equations
+ * (paper §8.2 and Appendix A, after Knupp 1999), by Picard iterations (Algorithm 3).
+ *
+ * At every iteration \f$ k \f$, the metric terms \f$ G_{11}, G_{12}, G_{22} \f$ of each interior vertex are
+ * frozen from the current positions (eq. 21), and the linear system \f$ D^k x^{k+1} = 0 \f$ (eq. 20) is
+ * solved for all interior vertices at once (Eigen `SparseLU`; the x and y systems share the matrix). The
+ * finite differences follow eq. 22 for valence 4 (edge neighbours for \f$ D_\xi, D_\eta, D_{\xi\xi},
+ * D_{\eta\eta} \f$, diagonal neighbours for \f$ D_{\xi\eta} \f$) and eq. 23 otherwise, with the 6 edge and
+ * diagonal neighbours of a valence-3 vertex (taken in ring order, alternating) and the edge neighbours of a
+ * vertex of valence 5 or more. Each row is scaled by \f$ 1/(G_{11} + G_{22}) \f$.
+ *
+ * <b>Boundary vertices are fixed</b> (the vertices marked `fixed`: on an edge of a single quad), so they stay
+ * on the input boundary.
+ *
+ * <b>Validity.</b> The step is \f$ x \leftarrow x + \alpha (x^{k+1} - x) \f$, with \f$ \alpha = 1 \f$ halved (down to
+ * 1/64) until no more quads have a non-positive corner than before the step; if no such \f$ \alpha \f$ exists the
+ * iterations stop and the mesh is left as it was. Hence a valid mesh stays valid, and an initially folded
+ * TFI mesh never gets more folded quads.
+ *
+ * \cgalNamedParamsBegin
+ *   \cgalParamNBegin{smoothing_iterations}
+ *     \cgalParamDescription{maximal number of Picard iterations}
+ *     \cgalParamType{int}
+ *     \cgalParamDefault{30}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{smoothing_tolerance}
+ *     \cgalParamDescription{the iterations stop when no vertex moved by more than this times the mean edge length}
+ *     \cgalParamType{double}
+ *     \cgalParamDefault{1e-4}
+ *   \cgalParamNEnd
+ * \cgalNamedParamsEnd
+ */
+template <class NamedParameters = parameters::Default_named_parameters>
+Winslow_result winslow_smoothing(Planar_quad_mesh& m, const NamedParameters& np = parameters::default_values())
+{
+  using parameters::choose_parameter;
+  using parameters::get_parameter;
+  namespace W = internal::winslow;
+  const int max_iterations = choose_parameter(get_parameter(np, internal_np::smoothing_iterations), 30);
+  const double tol = choose_parameter(get_parameter(np, internal_np::smoothing_tolerance), 1e-4);
+  if(max_iterations < 0 || !(tol >= 0.))
+    throw Invalid_input("winslow_smoothing: smoothing_iterations and smoothing_tolerance must be non-negative");
+
+  Winslow_result res;
+  const std::size_t nv = m.points.size();
+  if(m.fixed.size() != nv) internal::block_meshing::mark_boundary(m);
+  res.invalid_before = res.invalid_after = W::count_invalid(m.points, m.quads);
+  const double h = W::mean_edge_length(m);
+  if(nv == 0 || max_iterations == 0 || !(h > 0.)) return res;
+
+  const std::vector<std::vector<std::size_t> > R = W::rings(nv, m.quads);
+  std::vector<long> unknown(nv, -1);
+  std::vector<std::vector<W::Stencil_entry> > S(nv);
+  std::vector<std::size_t> free_list;
+  for(std::size_t v = 0; v < nv; ++v)
+  {
+    if(m.fixed[v] || R[v].size() < 6) continue; // boundary, or not a closed ring of 3+ quads
+    S[v] = W::stencil(R[v]);
+    unknown[v] = long(free_list.size());
+    free_list.push_back(v);
+  }
+  const long n = long(free_list.size());
+  res.free_vertices = std::size_t(n);
+  if(n == 0) return res;
+
+  typedef Eigen::SparseMatrix<double> SpMat;
+  Eigen::SparseLU<SpMat> solver;
+  bool analyzed = false;
+  for(int it = 0; it < max_iterations; ++it)
+  {
+    std::vector<Eigen::Triplet<double> > trip;
+    Eigen::VectorXd bx = Eigen::VectorXd::Zero(n), by = Eigen::VectorXd::Zero(n);
+    for(long i = 0; i < n; ++i)
+    {
+      const std::size_t v = free_list[std::size_t(i)];
+      const auto& xn = m.points[v];
+      double dxi[2] = {0., 0.}, deta[2] = {0., 0.};
+      for(const auto& e : S[v])
+        for(int c = 0; c < 2; ++c)
+        {
+          dxi[c] += e.xi * (m.points[e.vertex][c] - xn[c]);
+          deta[c] += e.eta * (m.points[e.vertex][c] - xn[c]);
+        }
+      const double g11 = dxi[0] * dxi[0] + dxi[1] * dxi[1];
+      const double g12 = dxi[0] * deta[0] + dxi[1] * deta[1];
+      const double g22 = deta[0] * deta[0] + deta[1] * deta[1];
+      const double scale = g11 + g22 > 0. ? 1. / (g11 + g22) : 1.;
+      double diag = 0.;
+      // every pattern entry is written (zeros included) so the sparsity pattern never changes
+      trip.push_back(Eigen::Triplet<double>(i, i, 0.));
+      for(const auto& e : S[v])
+      {
+        const double c = scale * (g22 * e.xixi - 2. * g12 * e.xieta + g11 * e.etaeta);
+        diag -= c;
+        const long j = unknown[e.vertex];
+        if(j >= 0) trip.push_back(Eigen::Triplet<double>(i, j, c));
+        else { bx[i] -= c * m.points[e.vertex][0]; by[i] -= c * m.points[e.vertex][1]; }
+      }
+      if(std::abs(diag) < 1e-14)
+      { // degenerate metric: keep the vertex where it is
+        diag = 1.;
+        for(auto& t : trip) if(t.row() == i && t.col() != i) t = Eigen::Triplet<double>(i, t.col(), 0.);
+        bx[i] = xn[0]; by[i] = xn[1];
+      }
+      trip.push_back(Eigen::Triplet<double>(i, i, diag));
+    }
+    SpMat A(n, n);
+    A.setFromTriplets(trip.begin(), trip.end());
+    A.makeCompressed();
+    if(!analyzed) { solver.analyzePattern(A); analyzed = true; }
+    solver.factorize(A);
+    if(solver.info() != Eigen::Success) break;
+    const Eigen::VectorXd X = solver.solve(bx), Y = solver.solve(by);
+    if(solver.info() != Eigen::Success || !X.allFinite() || !Y.allFinite()) break;
+
+    const std::size_t bad_before = W::count_invalid(m.points, m.quads);
+    std::vector<std::array<double, 2> > trial = m.points;
+    double alpha = 1.;
+    bool accepted = false;
+    for(; alpha >= 1. / 64.; alpha *= 0.5)
+    {
+      for(long i = 0; i < n; ++i)
+      {
+        const std::size_t v = free_list[std::size_t(i)];
+        trial[v][0] = m.points[v][0] + alpha * (X[i] - m.points[v][0]);
+        trial[v][1] = m.points[v][1] + alpha * (Y[i] - m.points[v][1]);
+      }
+      if(W::count_invalid(trial, m.quads) <= bad_before) { accepted = true; break; }
+    }
+    if(!accepted) { res.stopped_by_validity = true; break; }
+    double move = 0.;
+    for(long i = 0; i < n; ++i)
+    {
+      const std::size_t v = free_list[std::size_t(i)];
+      move = (std::max)(move, std::hypot(trial[v][0] - m.points[v][0], trial[v][1] - m.points[v][1]));
+    }
+    m.points.swap(trial);
+    ++res.iterations;
+    if(alpha < 1.) ++res.relaxed_steps;
+    res.last_displacement = move / h;
+    if(move <= tol * h) { res.converged = true; break; }
+  }
+  res.invalid_after = W::count_invalid(m.points, m.quads);
+  return res;
+}
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingQuadMesh
+ * \brief what `optimize_corner_angles()` did.
+ */
+struct Angle_optimization_result
+{
+  int sweeps = 0;          ///< sweeps over the vertices
+  std::size_t moves = 0;   ///< accepted vertex moves
+};
+
+namespace internal {
+namespace winslow {
+
+// min eta and sum of squared angle deviations over a set of quads; min = -1 if one is not valid
+inline std::pair<double, double> local_quality(const std::vector<std::array<double, 2> >& x,
+                                               const std::vector<std::array<std::size_t, 4> >& quads,
+                                               const std::vector<std::size_t>& set)
+{
+  double mn = 1., dev = 0.;
+  const double half_pi = 0.5 * CGAL_PI;
+  for(std::size_t q : set)
+  {
+    if(!quad_is_valid(x, quads[q])) return std::make_pair(-1., 0.);
+    double worst = 0.;
+    for(int k = 0; k < 4; ++k)
+    {
+      const auto& a = x[quads[q][k]];
+      const auto& n = x[quads[q][(k + 1) % 4]];
+      const auto& b = x[quads[q][(k + 3) % 4]];
+      const double ux = n[0] - a[0], uy = n[1] - a[1], vx = b[0] - a[0], vy = b[1] - a[1];
+      const double d = half_pi - std::atan2(ux * vy - uy * vx, ux * vx + uy * vy);
+      worst = (std::max)(worst, std::abs(d));
+      dev += d * d;
+    }
+    mn = (std::min)(mn, (std::max)(0., 1. - worst / half_pi));
+  }
+  return std::make_pair(mn, dev);
+}
+
+} // namespace winslow
+} // namespace internal
+
+namespace internal {
+namespace winslow {
+
+// closed polylines with arc-length positions: where a boundary vertex sits and where it can slide
+struct Boundary_slider
+{
+  std::vector<std::vector<std::array<double, 2> > > loops;
+  std::vector<std::vector<double> > cum; // cumulative length, cum[l].size() == loops[l].size() + 1
+
+  explicit Boundary_slider(const std::vector<std::vector<std::array<double, 2> > >& L) : loops(L)
+  {
+    for(const auto& l : loops)
+    {
+      std::vector<double> c(1, 0.);
+      for(std::size_t k = 0; k < l.size(); ++k)
+      {
+        const auto& a = l[k];
+        const auto& b = l[(k + 1) % l.size()];
+        c.push_back(c.back() + std::hypot(b[0] - a[0], b[1] - a[1]));
+      }
+      cum.push_back(c);
+    }
+  }
+  double length(std::size_t l) const { return cum[l].back(); }
+  // (loop, arc length, distance) of the closest point of the loops to p
+  void locate(const std::array<double, 2>& p, std::size_t& loop, double& s, double& dist) const
+  {
+    dist = 1e300; loop = 0; s = 0.;
+    for(std::size_t l = 0; l < loops.size(); ++l)
+      for(std::size_t k = 0; k < loops[l].size(); ++k)
+      {
+        const auto& a = loops[l][k];
+        const auto& b = loops[l][(k + 1) % loops[l].size()];
+        const double dx = b[0] - a[0], dy = b[1] - a[1], l2 = dx * dx + dy * dy;
+        double t = l2 > 0. ? ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2 : 0.;
+        t = (std::max)(0., (std::min)(1., t));
+        const double d = std::hypot(a[0] + t * dx - p[0], a[1] + t * dy - p[1]);
+        if(d < dist) { dist = d; loop = l; s = cum[l][k] + t * (cum[l][k + 1] - cum[l][k]); }
+      }
+  }
+  std::array<double, 2> point_at(std::size_t l, double s) const
+  {
+    const double L = length(l);
+    s = std::fmod(s, L);
+    if(s < 0.) s += L;
+    const std::vector<double>& c = cum[l];
+    std::size_t k = std::size_t(std::upper_bound(c.begin(), c.end(), s) - c.begin());
+    k = k == 0 ? 0 : k - 1;
+    if(k >= loops[l].size()) k = loops[l].size() - 1;
+    const auto& a = loops[l][k];
+    const auto& b = loops[l][(k + 1) % loops[l].size()];
+    const double len = c[k + 1] - c[k];
+    const double t = len > 0. ? (std::min)(1., (std::max)(0., (s - c[k]) / len)) : 0.;
+    return {{(1. - t) * a[0] + t * b[0], (1. - t) * a[1] + t * b[1]}};
+  }
+};
+
+} // namespace winslow
+} // namespace internal
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingQuadMesh
+ * \brief improves the corner angles of a valid planar quad mesh by local vertex moves, keeping its connectivity
+ * (hence its block structure).
+ *
+ * Each sweep visits the vertices in index order. For an interior vertex, a compass search (8 directions, steps
+ * from 0.2 down to 0.0125 times the mean length of its edges) looks for a position that raises the smallest
+ * \f$ \eta \f$ of its incident quads, or keeps it and lowers the sum of the squared deviations of their corner angles
+ * from \f$ \pi/2 \f$. A move that makes an incident quad invalid, or lowers that smallest \f$ \eta \f$, is never
+ * accepted, so neither the global minimum of \f$ \eta \f$ nor validity can get worse. Quads that are already
+ * invalid are left alone (their vertices are not moved).
+ *
+ * Boundary vertices stay fixed unless `boundary_loops` is given: then a boundary vertex with two incident quads
+ * that lies on one of these closed polylines (within \f$ 10^{-9} \f$ of the mean edge length) and is not within
+ * that distance of a point of `keep` (the domain corners) slides along its polyline (1D search, same rule), so it
+ * stays exactly on the input boundary.
+ *
+ * \param sweeps number of sweeps (named parameter `finishing_sweeps` of `quad_mesh_planar_domain()`)
+ * \param boundary_loops the input boundary as closed polylines (last point not repeated), or empty
+ * \param keep points whose boundary vertices never move (e.g. the domain corners)
+ */
+inline Angle_optimization_result
+optimize_corner_angles(Planar_quad_mesh& m, int sweeps = 10,
+                       const std::vector<std::vector<std::array<double, 2> > >& boundary_loops = {},
+                       const std::vector<std::array<double, 2> >& keep = {})
+{
+  namespace W = internal::winslow;
+  Angle_optimization_result res;
+  const std::size_t nv = m.points.size();
+  if(m.fixed.size() != nv) internal::block_meshing::mark_boundary(m);
+  std::vector<std::vector<std::size_t> > inc(nv);
+  for(std::size_t q = 0; q < m.quads.size(); ++q) for(std::size_t v : m.quads[q]) inc[v].push_back(q);
+  std::vector<std::vector<std::size_t> > nbr(nv);
+  for(const auto& q : m.quads)
+    for(int k = 0; k < 4; ++k) { nbr[q[k]].push_back(q[(k + 1) % 4]); nbr[q[(k + 1) % 4]].push_back(q[k]); }
+  const double h = W::mean_edge_length(m);
+  // sliding boundary vertices: loop and arc length
+  const W::Boundary_slider slider(boundary_loops);
+  std::vector<long> slide_loop(nv, -1);
+  std::vector<double> slide_s(nv, 0.);
+  if(!boundary_loops.empty())
+    for(std::size_t v = 0; v < nv; ++v)
+    {
+      if(!m.fixed[v] || inc[v].size() != 2) continue;
+      bool kept = false;
+      for(const auto& k : keep) if(std::hypot(k[0] - m.points[v][0], k[1] - m.points[v][1]) <= 1e-9 * h) kept = true;
+      if(kept) continue;
+      std::size_t l; double s, d;
+      slider.locate(m.points[v], l, s, d);
+      if(d <= 1e-9 * h) { slide_loop[v] = long(l); slide_s[v] = s; }
+    }
+  const double dirs[8][2] = {{1, 0}, {0.7071067811865476, 0.7071067811865476}, {0, 1}, {-0.7071067811865476, 0.7071067811865476},
+                             {-1, 0}, {-0.7071067811865476, -0.7071067811865476}, {0, -1}, {0.7071067811865476, -0.7071067811865476}};
+  for(int sw = 0; sw < sweeps; ++sw)
+  {
+    std::size_t moves = 0;
+    for(std::size_t v = 0; v < nv; ++v)
+    {
+      const bool sliding = slide_loop[v] >= 0;
+      if((m.fixed[v] && !sliding) || inc[v].empty()) continue;
+      std::pair<double, double> cur = W::local_quality(m.points, m.quads, inc[v]);
+      if(cur.first < 0.) continue;
+      double r = 0.;
+      for(std::size_t w : nbr[v]) r += std::hypot(m.points[w][0] - m.points[v][0], m.points[w][1] - m.points[v][1]);
+      r /= double(nbr[v].size());
+      const std::array<double, 2> start = m.points[v];
+      for(double step = 0.2 * r; step >= 0.0125 * r * 0.999; step *= 0.5)
+      {
+        for(int repeat = 0; repeat < 4; ++repeat)
+        {
+          const std::array<double, 2> base = m.points[v];
+          const double base_s = slide_s[v];
+          std::array<double, 2> best = base;
+          double best_s = base_s;
+          std::pair<double, double> best_q = cur;
+          const int ncand = sliding ? 2 : 8;
+          for(int c = 0; c < ncand; ++c)
+          {
+            double s_c = base_s;
+            if(sliding)
+            {
+              s_c = base_s + (c == 0 ? step : -step);
+              m.points[v] = slider.point_at(std::size_t(slide_loop[v]), s_c);
+            }
+            else m.points[v] = {{base[0] + step * dirs[c][0], base[1] + step * dirs[c][1]}};
+            const std::pair<double, double> q = W::local_quality(m.points, m.quads, inc[v]);
+            if(q.first < 0.) continue;
+            const bool better = q.first > best_q.first + 1e-12 ||
+                                (q.first >= best_q.first - 1e-15 && q.first >= cur.first && q.second < best_q.second - 1e-14);
+            if(better) { best = m.points[v]; best_s = s_c; best_q = q; }
+          }
+          m.points[v] = best;
+          slide_s[v] = best_s;
+          if(best == base) break;
+          cur = best_q;
+        }
+      }
+      if(m.points[v] != start) ++moves;
+    }
+    ++res.sweeps;
+    res.moves += moves;
+    if(moves == 0) break;
+  }
+  return res;
+}
+
+} // namespace Cross_field_quad_meshing
+} // namespace CGAL
+
+#endif // CGAL_CROSS_FIELD_QUAD_MESHING_WINSLOW_SMOOTHING_H
