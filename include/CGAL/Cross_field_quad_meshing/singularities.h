@@ -19,10 +19,12 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <complex>
 #include <cstdlib>
+#include <limits>
 #include <vector>
 
 namespace CGAL {
@@ -105,6 +107,12 @@ bool is_border_vertex(const TM& tm, typename boost::graph_traits<TM>::vertex_des
     if(is_border(h, tm) || is_border(opposite(h, tm), tm))
       return true;
   return false;
+}
+
+// arg(a / b) in (-pi, pi], computed without a division (0 rather than NaN when a value vanishes)
+inline double arg_ratio(const std::complex<double>& a, const std::complex<double>& b)
+{
+  return std::arg(a * std::conj(b));
 }
 
 // Barycentric coordinates (v0, v1, v2 order) of the zero of the CR interpolant of U in its face:
@@ -270,7 +278,7 @@ detect_singularities(const TriangleMesh& tm, const EdgeCrossMap& cross_field,
     const std::array<std::complex<double>, 3> U = get(field_of_face, f);
     double wind = 0.;
     for(int k = 0; k < 3; ++k)
-      wind += std::arg(U[(k + 1) % 3] / U[k]);
+      wind += internal::arg_ratio(U[(k + 1) % 3], U[k]);
     const int k = int(std::lround(wind / two_pi));
     if(k == 0) continue;
     std::array<double, 3> w = { 1. / 3., 1. / 3., 1. / 3. };
@@ -301,7 +309,7 @@ detect_singularities(const TriangleMesh& tm, const EdgeCrossMap& cross_field,
       for(halfedge_descriptor g = halfedge(f, tm); g != h; g = next(g, tm)) ++kh;
       const int k_in = kh, k_out = (kh + 1) % 3;
       // star segment inside f: from the midpoint of the outgoing edge to that of the incoming one
-      sum_delta += std::arg(U[k_in] / U[k_out]);
+      sum_delta += internal::arg_ratio(U[k_in], U[k_out]);
       const internal::Vec3 p = internal::to_vec3(get(vpm, v));
       const internal::Vec3 a = internal::to_vec3(get(vpm, source(h, tm))) - p;
       const internal::Vec3 b = internal::to_vec3(get(vpm, target(next(h, tm), tm))) - p;

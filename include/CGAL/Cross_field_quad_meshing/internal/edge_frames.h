@@ -68,16 +68,6 @@ Frame3 face_frame_3(const TM& tm, typename boost::graph_traits<TM>::face_descrip
   return fr;
 }
 
-// Wraps an angle into (-pi, pi].
-inline double wrap_angle(double a)
-{
-  const double two_pi = 2. * CGAL_PI;
-  a = std::fmod(a, two_pi);
-  if(a <= -CGAL_PI) a += two_pi;
-  else if(a > CGAL_PI) a -= two_pi;
-  return a;
-}
-
 // Everything the energy needs, in dense indices (edges 0..n_edges-1, faces 0..n_faces-1).
 // The unknown of edge e is handled internally in a *gauge* frame: w_e = u_e exp(4 i psi_e), psi_e
 // being the angle of the edge direction in that gauge frame. On a curved surface the gauge frame
