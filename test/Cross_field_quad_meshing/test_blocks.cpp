@@ -365,7 +365,8 @@ int main()
     std::vector<CFQM::Singularity<Mesh> > seeds(1, seed);
     const auto dom = CFQM::analyze_domain(ann);
     auto seps = CFQM::trace_separatrices(ann, f, seeds, dom.corners);
-    BD bd = CFQM::build_block_decomposition(ann, seps, seeds, dom.corners);
+    const CFQM::Separatrix_set<Mesh>& cseps = seps; // the overload that leaves the set unchanged
+    BD bd = CFQM::build_block_decomposition(ann, cseps, seeds, dom.corners);
     dump_svg("limit_cycle", bd, seeds);
     std::cout << "limit cycle fixture: " << seps.traced << " traced, " << seps.limit_cycles << " limit cycles, "
               << seps.limit_cycles_cut << " cut, " << seps.limit_cycles_removed << " removed, " << bd.blocks.size() << " blocks, "

@@ -262,6 +262,22 @@ build_block_decomposition(const TriangleMesh& tm, Separatrix_set<TriangleMesh>& 
   return bd;
 }
 
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingBlocks
+ * \brief same as above on a copy of `separatrices`, which is left unchanged (the repairs are only visible in
+ * the result: `stats`, `removed_for_repair`, `used_separatrices`).
+ */
+template <class TriangleMesh, class NamedParameters = parameters::Default_named_parameters>
+Block_decomposition<TriangleMesh>
+build_block_decomposition(const TriangleMesh& tm, const Separatrix_set<TriangleMesh>& separatrices,
+                          const std::vector<Singularity<TriangleMesh> >& singularities,
+                          const std::vector<Domain_corner<TriangleMesh> >& corners,
+                          const NamedParameters& np = parameters::default_values())
+{
+  Separatrix_set<TriangleMesh> copy = separatrices;
+  return build_block_decomposition(tm, copy, singularities, corners, np);
+}
+
 } // namespace Cross_field_quad_meshing
 } // namespace CGAL
 
