@@ -254,7 +254,8 @@ struct Angle_optimization_result
 namespace internal {
 namespace winslow {
 
-// min eta and sum of squared angle deviations over a set of quads; min = -1 if one is not valid
+// min eta over a set of quads, and the sum over them of (largest angle deviation)^2 + 0.025 (sum of the
+// squared deviations of the 4 corners); min = -1 if one is not valid
 inline std::pair<double, double> local_quality(const std::vector<std::array<double, 2> >& x,
                                                const std::vector<std::array<std::size_t, 4> >& quads,
                                                const std::vector<std::size_t>& set)
@@ -273,8 +274,9 @@ inline std::pair<double, double> local_quality(const std::vector<std::array<doub
       const double ux = n[0] - a[0], uy = n[1] - a[1], vx = b[0] - a[0], vy = b[1] - a[1];
       const double d = half_pi - std::atan2(ux * vy - uy * vx, ux * vx + uy * vy);
       worst = (std::max)(worst, std::abs(d));
-      dev += d * d;
+      dev += 0.025 * d * d;
     }
+    dev += worst * worst; // eta of the quad is 1 - worst / (pi / 2)
     mn = (std::min)(mn, (std::max)(0., 1. - worst / half_pi));
   }
   return std::make_pair(mn, dev);
@@ -350,8 +352,9 @@ struct Boundary_slider
  *
  * Each sweep visits the vertices in index order. For an interior vertex, a compass search (8 directions, steps
  * from 0.2 down to 0.0125 times the mean length of its edges) looks for a position that raises the smallest
- * \f$ \eta \f$ of its incident quads, or keeps it and lowers the sum of the squared deviations of their corner angles
- * from \f$ \pi/2 \f$. A move that makes an incident quad invalid, or lowers that smallest \f$ \eta \f$, is never
+ * \f$ \eta \f$ of its incident quads, or keeps it and lowers \f$ \sum_q (\delta_q^2 + 0.025 \sum_i \delta_{q,i}^2) \f$
+ * over them, where \f$ \delta_{q,i} \f$ is the deviation of corner \f$ i \f$ from \f$ \pi/2 \f$ and \f$ \delta_q \f$ the
+ * largest one (so \f$ \eta(q) = 1 - 2\delta_q/\pi \f$). A move that makes an incident quad invalid, or lowers that smallest \f$ \eta \f$, is never
  * accepted, so neither the global minimum of \f$ \eta \f$ nor validity can get worse. Quads that are already
  * invalid are left alone (their vertices are not moved).
  *
