@@ -77,7 +77,7 @@ int main(int argc, char** argv)
   if(argc < 3) { std::cerr << "usage: bench_quad_mesh DOMAIN H [--iterations N] [--sweeps S] [--msh FILE] [--svg FILE]\n"; return 2; }
   const std::string name = argv[1];
   const double h = std::atof(argv[2]);
-  int iterations = 30, sweeps = 10;
+  int iterations = 30, sweeps = 20; // the defaults of quad_mesh_planar_domain()
   std::string msh, svg;
   double tri = h;
   for(int i = 3; i + 1 < argc; i += 2)
