@@ -24,6 +24,7 @@
 #include <CGAL/Cross_field_quad_meshing/singularities.h>
 #include <CGAL/Cross_field_quad_meshing/separatrices.h>
 #include <CGAL/Cross_field_quad_meshing/block_decomposition.h>
+#include <CGAL/Cross_field_quad_meshing/quad_mesh.h>
 
 #include <CGAL/Polygon_mesh_processing/bbox.h>
 
@@ -81,6 +82,8 @@ struct Options
   double boundary_penalty = 0.0; // 0: the library's default
   bool quiet = false;
   bool allow_invalid_blocks = false;
+  int smoothing_iterations = 30;
+  int finishing_sweeps = 20;
 };
 
 const char* const usage_head =
@@ -90,7 +93,7 @@ const char* const usage_head =
   "  triangulate   planar input -> triangle mesh (CGAL Mesh_2)\n"
   "  field         + Ginzburg-Landau cross field and its singularities\n"
   "  blocks        + separatrices and multi-block decomposition (planar inputs)\n"
-  "  mesh          + conforming all-quad mesh (not available yet)\n"
+  "  mesh          + conforming all-quad mesh (planar inputs)\n"
   "\n"
   "INPUT: .poly (Triangle), .msh (Gmsh 2.2/4.1 ASCII), .off, .obj, .ply, .stl\n"
   "OUTPUT: .msh (Gmsh 4.1 ASCII), .vtk (legacy VTK), .off, .obj\n";
@@ -121,6 +124,10 @@ po::options_description make_option_descriptions(Options& o)
      "on surfaces, edges whose dihedral angle exceeds this (degrees) are aligned like boundaries")
     ("max-newton-iterations", po::value<int>(&o.max_newton_iterations)->default_value(50),
      "Newton iterations of the cross-field solve")
+    ("smoothing-iterations", po::value<int>(&o.smoothing_iterations)->default_value(30),
+     "mesh: Winslow (Picard) iterations; 0 keeps the transfinite-interpolation mesh")
+    ("finishing-sweeps", po::value<int>(&o.finishing_sweeps)->default_value(20),
+     "mesh: sweeps of the corner-angle optimisation after Winslow; 0 for none")
     ("newton-tolerance", po::value<double>(&o.newton_tolerance)->default_value(1e-8),
      "relative residual at which the Newton iterations stop");
   return d;
@@ -176,6 +183,8 @@ bool parse_command_line(int argc, char** argv, Options& o)
   if(!(o.minimum_angle > 0 && o.minimum_angle <= 20.7)) throw Usage_error("--min-angle must be in (0, 20.7]");
   if(o.max_newton_iterations < 0) throw Usage_error("--max-newton-iterations must be >= 0");
   if(!finite_positive(o.newton_tolerance)) throw Usage_error("--newton-tolerance must be a positive number");
+  if(o.smoothing_iterations < 0) throw Usage_error("--smoothing-iterations must be >= 0");
+  if(o.finishing_sweeps < 0) throw Usage_error("--finishing-sweeps must be >= 0");
   if(!(o.boundary_penalty >= 0) || !std::isfinite(o.boundary_penalty))
     throw Usage_error("--boundary-penalty must be a non-negative number");
   return true;
@@ -273,8 +282,14 @@ Domain load_domain(const Options& o, json& report, const Progress& progress, jso
       return std::hypot(b.xmax() - b.xmin(), b.ymax() - b.ymin());
     }();
     d.size = o.size ? *o.size : bbox_diag / 50.0;
+    // The quad stage needs a field resolved at least as finely as the default triangulation, even for
+    // coarse quads; for the other stages the triangulation is the output and has the asked size.
+    const double triangle_size = o.stage == Stage::MESH ? std::min(d.size, bbox_diag / 50.0) : d.size;
+    if(o.stage == Stage::MESH && d.size > bbox_diag)
+      throw CFQM::Invalid_input(o.input + ": size " + std::to_string(d.size) +
+                                " is larger than the domain's bounding box (diagonal " + std::to_string(bbox_diag) + ")");
     CFQM::triangulate_planar_domain(pslg, d.mesh,
-                                    QMP::target_edge_length(d.size).minimum_angle(o.minimum_angle));
+                                    QMP::target_edge_length(triangle_size).minimum_angle(o.minimum_angle));
     d.planar = true;
     d.from_polygon = true;
     timings["triangulate"] = tri_clock.seconds();
@@ -463,6 +478,134 @@ void write_outputs(const Options& o, Domain& d, const CFQM::Domain_analysis<Mesh
   written.files.push_back(o.output);
 }
 
+long long peak_memory_bytes()
+{
+  struct rusage usage;
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<long long>(usage.ru_maxrss) * 1024; // ru_maxrss is in KiB on Linux
+}
+
+json quality_json(const CFQM::Quality_summary& q)
+{
+  return {{"min", q.min}, {"mean", q.mean}, {"fraction_above_0_9", q.fraction_above_0_9}};
+}
+
+json cross_field_json(const CFQM::Cross_field_result& r)
+{
+  return {{"newton_iterations", r.newton_iterations}, {"energy", r.energy}, {"residual", r.residual},
+          {"converged", r.converged}};
+}
+
+// `cfqm mesh`: the whole planar pipeline in one call of the library, then the outputs.
+void run_quad_meshing(const Options& o, Domain& d, const CFQM::Domain_analysis<Mesh>& analysis, json& report,
+                      json& timings, const Progress& progress, Written_outputs& written)
+{
+  if(!d.planar)
+    throw Usage_error(o.input + ": 'mesh' works on planar domains only for now; this input is a surface");
+  const double eps = o.epsilon ? *o.epsilon : mean_edge_length(d.mesh);
+  const CFQM::Boundary_condition bc =
+    o.boundary == "weak" ? CFQM::Boundary_condition::WEAK : CFQM::Boundary_condition::STRONG;
+  report["parameters"]["epsilon"] = eps;
+  report["parameters"]["boundary_condition"] = o.boundary;
+  report["parameters"]["smoothing_iterations"] = o.smoothing_iterations;
+  report["parameters"]["finishing_sweeps"] = o.finishing_sweeps;
+
+  Mesh quads;
+  auto np = QMP::target_edge_length(d.size)
+              .coherence_length(eps)
+              .boundary_condition(bc)
+              .max_newton_iterations(o.max_newton_iterations)
+              .newton_tolerance(o.newton_tolerance)
+              .feature_angle(o.feature_angle)
+              .smoothing_iterations(o.smoothing_iterations)
+              .finishing_sweeps(o.finishing_sweeps);
+  const CFQM::Quad_mesh_result<Mesh> r = o.boundary_penalty > 0
+    ? CFQM::quad_mesh_planar_domain(d.mesh, quads, np.boundary_penalty(o.boundary_penalty))
+    : CFQM::quad_mesh_planar_domain(d.mesh, quads, np);
+  if(o.boundary_penalty > 0) report["parameters"]["boundary_penalty"] = o.boundary_penalty;
+
+  report["cross_field"] = cross_field_json(r.cross_field);
+  json sings = json::array();
+  for(const auto& s : r.singularities) {
+    const Point_3 p = d.frame ? d.frame->from_plane(s.position) : s.position;
+    sings.push_back({{"position", point_json(p)}, {"index", s.index()}, {"on_boundary", s.on_boundary}});
+  }
+  report["singularities"] = sings;
+  report["poincare_hopf"] = {{"sum_of_indices", r.poincare_hopf.sum_of_indices},
+                             {"expected", r.poincare_hopf.expected}, {"holds", r.poincare_hopf.holds}};
+  const auto& bd = r.decomposition;
+  report["separatrices"] = {{"traced", bd.stats.traced}, {"kept", bd.stats.kept},
+                            {"redundant_removed", bd.stats.redundant_removed}, {"limit_cycles", bd.stats.limit_cycles}};
+  report["blocks"] = {{"count", bd.blocks.size()}, {"nodes", bd.nodes.size()}, {"t_junctions", bd.stats.t_junctions},
+                      {"triangular_blocks_repaired", bd.stats.triangular_blocks_repaired}, {"valid", bd.valid}};
+  report["quad_mesh"] = {{"vertices", quads.number_of_vertices()},
+                         {"quads", quads.number_of_faces()},
+                         {"irregular_interior_vertices", r.irregular_interior_vertices},
+                         {"irregular_boundary_vertices", r.irregular_boundary_vertices},
+                         {"interior_singularities", r.interior_singularities},
+                         {"quality", quality_json(r.summary)},
+                         {"quality_before_smoothing", quality_json(r.summary_tfi)},
+                         {"quality_after_winslow", quality_json(r.summary_winslow)}};
+  timings["cross_field"] = r.timings.cross_field;
+  timings["singularities"] = r.timings.singularities;
+  timings["separatrices"] = r.timings.separatrices;
+  timings["blocks"] = r.timings.blocks;
+  timings["meshing"] = r.timings.meshing;
+  timings["smoothing"] = r.timings.smoothing + r.timings.finishing;
+  progress("cross field (" + std::to_string(r.cross_field.newton_iterations) + " Newton steps)", r.timings.cross_field);
+  progress("singularities (" + std::to_string(r.singularities.size()) + ")", r.timings.singularities);
+  progress("separatrices (" + std::to_string(bd.stats.kept) + " kept)", r.timings.separatrices);
+  progress("blocks (" + std::to_string(bd.blocks.size()) + ")", r.timings.blocks);
+  progress("quads (" + std::to_string(quads.number_of_faces()) + ")", r.timings.meshing);
+  progress("smoothing (eta min " + std::to_string(r.summary.min).substr(0, 5) + ", mean " +
+           std::to_string(r.summary.mean).substr(0, 5) + ")", r.timings.smoothing + r.timings.finishing);
+  if(!r.poincare_hopf.holds)
+    std::cerr << "cfqm: WARNING: Poincare-Hopf does not hold on " << o.input << ": the indices sum to "
+              << r.poincare_hopf.sum_of_indices << ", expected " << r.poincare_hopf.expected << "\n";
+
+  Stopwatch write_clock;
+  CFQM::IO::Mesh_attachments att;
+  att.face_entity = r.quad_block;
+  att.face_entity_name = "block";
+  att.face_scalars.push_back({"quality", r.quality});
+  att.face_scalars.push_back({"quality_tfi", r.quality_tfi});
+  att.face_scalars.push_back({"quality_winslow", r.quality_winslow});
+  std::vector<double> valence(quads.number_of_vertices(), 0.);
+  for(Face f : quads.faces())
+    for(Vertex v : CGAL::vertices_around_face(quads.halfedge(f), quads)) valence[v.idx()] += 1;
+  att.vertex_scalars.push_back({"valence", valence});
+  att.point_value_name = "singularity_index";
+  for(const auto& s : r.singularities) {
+    const Point_3 p = d.frame ? d.frame->from_plane(s.position) : s.position;
+    att.points.push_back({p.x(), p.y(), p.z()});
+    att.point_values.push_back(s.index());
+  }
+  if(!o.svg.empty()) {
+    CFQM::IO::Svg_picture svg;
+    std::size_t i = 0;
+    for(Face f : quads.faces()) {
+      std::vector<Point_3> corners;
+      for(Vertex v : CGAL::vertices_around_face(quads.halfedge(f), quads)) corners.push_back(quads.point(v));
+      svg.add_polygon(corners, r.quad_block[i++], "quads (shaded by block)");
+    }
+    svg.add_boundary(quads);
+    for(const auto& iv : r.irregular_vertices)
+      if(!iv.on_boundary) {
+        const Point_3& p = quads.point(Vertex(Mesh::size_type(iv.vertex)));
+        svg.add_marked_point(p.x(), p.y(), "irregular vertex, valence " + std::to_string(iv.valence),
+                             iv.valence < 4 ? "#d7301f" : "#2c7fb8");
+      }
+    svg.add_corners(d.mesh, analysis.corners);
+    svg.save(o.svg);
+    written.files.push_back(o.svg);
+  }
+  if(d.frame) CFQM::transform_from_plane(quads, *d.frame);
+  CFQM::IO::write_mesh(o.output, quads, att);
+  written.files.push_back(o.output);
+  timings["write"] = write_clock.seconds();
+  progress("write " + o.output, write_clock.seconds());
+}
+
 int run(const Options& o, json& report, Written_outputs& written)
 {
   const Progress progress(o.quiet);
@@ -472,9 +615,6 @@ int run(const Options& o, json& report, Written_outputs& written)
   const std::string out_ext = lowercase_extension(o.output);
   if(out_ext != "msh" && out_ext != "vtk" && out_ext != "off" && out_ext != "obj")
     throw Usage_error(o.output + ": unknown output extension '." + out_ext + "' (expected .msh, .vtk, .off or .obj)");
-  if(o.stage == Stage::MESH)
-    throw Usage_error("'mesh' is not available yet: the quad-meshing stage is not built; the deepest stage "
-                      "today is 'blocks'");
 
   report["parameters"]["feature_angle_degrees"] = o.feature_angle;
   Domain d = load_domain(o, report, progress, timings);
@@ -485,6 +625,14 @@ int run(const Options& o, json& report, Written_outputs& written)
   if(analysis.connected_components != 1)
     throw CFQM::Invalid_input(o.input + ": the mesh has " + std::to_string(analysis.connected_components) +
                               " connected components; give one component at a time");
+
+  if(o.stage == Stage::MESH) {
+    run_quad_meshing(o, d, analysis, report, timings, progress, written);
+    timings["total"] = total.seconds();
+    report["timings_seconds"] = timings;
+    report["peak_memory_bytes"] = peak_memory_bytes();
+    return 0;
+  }
 
   std::optional<Field_data> field;
   if(o.stage >= Stage::FIELD) {
@@ -579,9 +727,7 @@ int run(const Options& o, json& report, Written_outputs& written)
 
   timings["total"] = total.seconds();
   report["timings_seconds"] = timings;
-  struct rusage usage;
-  getrusage(RUSAGE_SELF, &usage);
-  report["peak_memory_bytes"] = static_cast<long long>(usage.ru_maxrss) * 1024;
+  report["peak_memory_bytes"] = peak_memory_bytes();
   return 0;
 }
 

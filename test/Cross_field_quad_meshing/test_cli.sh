@@ -55,7 +55,8 @@ expect_error "NaN size" "size" "$work/x.msh" triangulate "$examples/disk.poly" -
 expect_error "size larger than the domain" "larger" "$work/x.msh" triangulate "$examples/disk.poly" -o "$work/x.msh" --size 100
 expect_error "bad --boundary" "boundary" "$work/x.msh" field "$examples/disk.poly" -o "$work/x.msh" --boundary sideways
 expect_error "blocks on a surface" "planar domains only" "$work/x.msh" blocks "$data/bench/surfaces/sphere/small.off" -o "$work/x.msh"
-expect_error "mesh not available yet" "not available yet" "$work/x.msh" mesh "$examples/disk.poly" -o "$work/x.msh"
+expect_error "mesh on a surface" "planar domains only" "$work/x.msh" mesh "$data/bench/surfaces/sphere/small.off" -o "$work/x.msh"
+expect_error "mesh with a negative smoothing count" "smoothing" "$work/x.msh" mesh "$examples/disk.poly" -o "$work/x.msh" --smoothing-iterations -2
 
 # --- bad input files ----------------------------------------------------------------------------
 printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n' >"$work/bad/truncated.off"
@@ -119,6 +120,22 @@ if grep -q "separatrix" "$work/blshape.vtk" && grep -q "block" "$work/blshape.vt
 expect_success "blocks plate4holes" blocks "$examples/plate4holes.poly" -o "$work/bplate.msh" --report "$work/bplate.json" --quiet
 if [ "$(json_get "$work/bplate.json" "r['blocks']['count'] == r['blocks']['four_sided'] and r['blocks']['valid'] and r['blocks']['euler_relation_holds']")" = "True" ]; then
   ok "plate4holes: every block four-sided, Euler's relation holds"; else fail "plate4holes blocks: $(json_get "$work/bplate.json" "r.get('blocks')")"; fi
+
+# --- mesh: all quads, irregular vertices = singularities, quality at least the paper's Table 1 --------
+for dom in disk lshape plate4holes; do
+  expect_success "mesh $dom" mesh "$examples/$dom.poly" -o "$work/q_$dom.msh" --report "$work/q_$dom.json" --svg "$work/q_$dom.svg" --quiet
+  if [ "$(json_get "$work/q_$dom.json" "r['quad_mesh']['irregular_interior_vertices'] == sum(1 for s in r['singularities'] if not s['on_boundary']) and r['quad_mesh']['irregular_boundary_vertices'] == 0 and r['quad_mesh']['quality']['min'] >= 0.47 and r['quad_mesh']['quality']['mean'] >= 0.93 and r['quad_mesh']['quality']['fraction_above_0_9'] >= 0.8 and r['quad_mesh']['quality']['mean'] >= r['quad_mesh']['quality_before_smoothing']['mean'] - 1e-12")" = "True" ]; then
+    ok "$dom: irregular vertices are the singularities; quality above the paper's Table 1, better than TFI"
+  else fail "$dom quad mesh: $(json_get "$work/q_$dom.json" "r.get('quad_mesh')")"; fi
+  if [ -n "$shared" ] && [ -f "$shared/tools/quadcheck.py" ]; then
+    python3 "$shared/tools/quadcheck.py" "$work/q_$dom.msh" --json "$work/qc_$dom.json" >/dev/null 2>&1
+    if [ -f "$work/qc_$dom.json" ] &&
+       [ "$(json_get "$work/qc_$dom.json" "(r['counts']['all_quad'], r['topology']['valence_identity']['holds'], r['topology']['orientation_consistent'], r['topology']['components'], r['validity']['inverted_faces'], r['validity']['nonconvex_quads'])")" = "(True, True, True, 1, 0, 0)" ] &&
+       [ "$(json_get "$work/qc_$dom.json" "r['irregular']['interior_irregular']")" = "$(json_get "$work/q_$dom.json" "sum(1 for s in r['singularities'] if not s['on_boundary'])")" ]; then
+      ok "quadcheck.py: $dom quad mesh is all-quad, valid, consistent; its irregular interior vertices are the singularities"
+    else fail "quadcheck.py on the $dom quad mesh: $(head -c 300 "$work/qc_$dom.json")"; fi
+  fi
+done
 
 # --- a planar mesh in an oblique plane is processed as planar and written back in its plane ---------
 python3 - "$data/bench/planar/disk/small.msh" "$work/oblique.off" <<'EOF'
