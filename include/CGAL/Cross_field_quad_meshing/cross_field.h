@@ -254,7 +254,11 @@ void compute_face_cross_directions(const TriangleMesh& tm, const EdgeCrossMap& c
  * A step factorises one sparse matrix of fixed pattern (symbolic analysis done once) with CHOLMOD when
  * `CGAL_CFQM_USE_CHOLMOD` is defined, Eigen's `SimplicialLDLT` otherwise; after a full step, the next one
  * first tries conjugate gradients preconditioned by that factorisation (inexact Newton), and factorises
- * again only when they fail.
+ * again only when they fail. On a planar mesh (real operator) the Newton steps are truncated-Newton
+ * conjugate-gradient steps instead, without any 2n x 2n matrix: each edge's residual is rotated into the frame of
+ * its current value and preconditioned by two real n x n factorisations per \f$ \varepsilon \f$ (the CR Laplacian
+ * plus \f$ 2 m_e/\varepsilon^2 \f$ for the amplitude, plus \f$ 0.02\, m_e/\varepsilon^2 \f$ for the phase); the general
+ * path takes over if that fails.
  *
  * \tparam TriangleMesh a model of `FaceListGraph`, `EdgeListGraph` and `HalfedgeListGraph`
  * \tparam EdgeCrossMap a model of `ReadWritePropertyMap` with `boost::graph_traits<TriangleMesh>::%edge_descriptor`
@@ -424,7 +428,8 @@ Cross_field_result compute_cross_field(const TriangleMesh& tm, EdgeCrossMap cros
     std::cerr << "[cross field] " << d.n_edges << " edges, eps = " << eps << (d.planar ? ", planar" : ", surface")
               << ", " << internal::Sparse_spd_solver::backend_name() << ": " << rep.iterations
               << " Newton steps (" << rep.modified_hessian_steps << " shifted, " << rep.inexact_steps
-              << " by preconditioned CG), " << rep.factorizations << " factorisations, residual " << rep.residual << "\n";
+              << " by preconditioned CG, " << rep.cg_iterations << " CG iterations" << (rep.planar_path ? ", planar path" : "")
+              << "), " << rep.factorizations << " factorisations, residual " << rep.residual << "\n";
 
   // back from the gauge frame to the edge frames
   for(std::size_t i = 0; i < d.n_edges; ++i)

@@ -27,6 +27,7 @@
 #include <CGAL/boost/graph/properties.h>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry> // cross()
 
 #include <array>
 #include <cmath>

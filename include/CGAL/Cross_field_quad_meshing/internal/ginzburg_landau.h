@@ -32,6 +32,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <chrono>
 #include <complex>
 #include <cstddef>
 #include <iostream>
@@ -141,7 +142,20 @@ struct Gl_report
   int modified_hessian_steps = 0;
   int factorizations = 0;
   int inexact_steps = 0;
+  int cg_iterations = 0;
+  bool planar_path = false;
+  double factor_seconds = 0., cg_seconds = 0., line_search_seconds = 0.;
   std::vector<double> history;
+};
+
+// Tuning of the planar truncated-Newton path (see Ginzburg_landau_solver::newton_planar()).
+struct Gl_planar_options
+{
+  bool enabled = true;
+  int max_cg_iterations = 100;
+  double max_forcing = 0.3;       // eta_k = min(max_forcing, sqrt(|g_k| / g_0))
+  double radial_shift = 2.;       // amplitude block of the preconditioner: K + radial_shift m/eps^2
+  double tangential_shift = 0.02; // phase block: K + tangential_shift m/eps^2
 };
 
 class Ginzburg_landau_solver
@@ -168,6 +182,8 @@ public:
   }
 
   std::size_t number_of_free_edges() const { return m_free_edges.size(); }
+
+  void set_planar_options(const Gl_planar_options& o) { m_planar_options = o; }
 
   // the coherence length of the potential (continuation in eps changes it between solves)
   void set_epsilon(double epsilon) { m_inv_eps2 = 1. / (epsilon * epsilon); }
@@ -361,6 +377,19 @@ public:
       return rep;
     }
 
+    if(m_real && m_planar_options.enabled)
+    {
+      rep.planar_path = true;
+      if(newton_planar(x, E, g, g0, max_iterations, tolerance, verbose, rep))
+      {
+        rep.energy = E;
+        rep.residual = g.norm() / g0;
+        rep.converged = rep.residual <= tolerance;
+        return rep;
+      }
+      if(verbose) std::cerr << "[cross field] planar path gave up, general Newton from here\n";
+    }
+
     Sp_matrix H = free_block_of_A();
     add_penalty_to_diagonal(H, 1.);
     ensure_diagonal_blocks(H);
@@ -380,7 +409,8 @@ public:
     // solves instead of a factorisation). CG stops on negative curvature or when it does not reach
     // the forcing tolerance; the step then falls back to a fresh factorisation.
     bool stale_factor_usable = false;
-    for(int it = 0; it < max_iterations; ++it)
+    typedef std::chrono::steady_clock Clock;
+    for(int it = rep.iterations; it < max_iterations; ++it)
     {
       if(g.norm() <= tolerance * g0)
         break;
@@ -391,7 +421,9 @@ public:
       {
         set_hessian(H, base, slots, x, mu);
         const double eta = (std::min)(1e-2, std::sqrt(g.norm() / g0));
+        const auto tc = Clock::now();
         ok = preconditioned_cg(H, solver, g, d, eta, 30);
+        rep.cg_seconds += std::chrono::duration<double>(Clock::now() - tc).count();
         if(ok)
         {
           slope = g.dot(d);
@@ -402,7 +434,9 @@ public:
       while(!ok)
       {
         set_hessian(H, base, slots, x, mu);
+        const auto tf = Clock::now();
         ok = solver.factorize(H);
+        rep.factor_seconds += std::chrono::duration<double>(Clock::now() - tf).count();
         ++rep.factorizations;
         if(ok)
         {
@@ -466,6 +500,164 @@ public:
   }
 
 private:
+  // Planar truncated Newton. On a planar mesh the Hessian is H = K (x) I_2 + D, K the real CR
+  // Laplacian of the free edges (+ the weak penalty) shared by both components and D the potential's
+  // 2x2 blocks, (m/eps^2) [(|w|^2 - 1) I + 2 w w^T]: in the frame of w_e (radial, tangential) D_e is
+  // diag(3|w|^2 - 1, |w|^2 - 1) m/eps^2, i.e. about (2, 0) m/eps^2 away from the cores. Conjugate
+  // gradients on H d = -g are preconditioned by rotating each edge's residual into that frame and
+  // solving its radial part with K + 2 m/eps^2 and its tangential part with K: two real n x n
+  // factorisations per value of eps, none per Newton step (the 2n x 2n Hessian is never formed).
+  // Steihaug truncation: CG stops at the forcing tolerance, on negative curvature (returning the
+  // last iterate, or the preconditioned gradient at the first iteration) or after
+  // max_cg_iterations; every such d is a descent direction, and Armijo backtracking on E follows.
+  // Returns false when the preconditioner cannot be factorised or a step fails (the general path
+  // then continues from x); true when converged or out of iterations.
+  bool newton_planar(Vector& x, double& E, Vector& g, double g0, int max_iterations, double tolerance,
+                     bool verbose, Gl_report& rep) const
+  {
+    typedef std::chrono::steady_clock Clock;
+    const Gl_planar_options& o = m_planar_options;
+    const Eigen::Index nf = Eigen::Index(m_free_edges.size());
+    const Sp_matrix K = scalar_free_block();
+    Vector c(nf);
+    for(Eigen::Index k = 0; k < nf; ++k) c[k] = m_mass[m_free_edges[std::size_t(k)]] * m_inv_eps2;
+    Sparse_spd_solver radial, tangential;
+    {
+      const auto tf = Clock::now();
+      Sp_matrix S = K;
+      for(Eigen::Index k = 0; k < nf; ++k) S.coeffRef(int(k), int(k)) += o.radial_shift * c[k];
+      radial.analyze(S);
+      bool ok = radial.factorize(S);
+      if(ok)
+      {
+        for(Eigen::Index k = 0; k < nf; ++k) S.coeffRef(int(k), int(k)) += (o.tangential_shift - o.radial_shift) * c[k];
+        ok = tangential.solve_once_factor(S);
+      }
+      rep.factorizations += 2;
+      rep.factor_seconds += std::chrono::duration<double>(Clock::now() - tf).count();
+      if(!ok) return false;
+    }
+    Vector ua(nf), ub(nf), vr(nf), vi(nf);
+    // out = H v (H at the current x)
+    auto hessian_times = [&](const Vector& v, Vector& out) {
+      for(Eigen::Index k = 0; k < nf; ++k) { vr[k] = v[2 * k]; vi[k] = v[2 * k + 1]; }
+      const Vector yr = K * vr, yi = K * vi;
+      out.resize(2 * nf);
+      for(Eigen::Index k = 0; k < nf; ++k)
+      {
+        const std::size_t e = m_free_edges[std::size_t(k)];
+        const double a = x[2 * e], b = x[2 * e + 1];
+        const double s = a * a + b * b - 1., ab = 2. * a * b;
+        out[2 * k] = yr[k] + c[k] * ((s + 2. * a * a) * v[2 * k] + ab * v[2 * k + 1]);
+        out[2 * k + 1] = yi[k] + c[k] * (ab * v[2 * k] + (s + 2. * b * b) * v[2 * k + 1]);
+      }
+    };
+    auto precondition = [&](const Vector& r, Vector& z) {
+      for(Eigen::Index k = 0; k < nf; ++k)
+      {
+        vr[k] = ua[k] * r[2 * k] + ub[k] * r[2 * k + 1];
+        vi[k] = -ub[k] * r[2 * k] + ua[k] * r[2 * k + 1];
+      }
+      const Vector yr = radial.solve(vr), yt = tangential.solve(vi);
+      z.resize(2 * nf);
+      for(Eigen::Index k = 0; k < nf; ++k)
+      {
+        z[2 * k] = ua[k] * yr[k] - ub[k] * yt[k];
+        z[2 * k + 1] = ub[k] * yr[k] + ua[k] * yt[k];
+      }
+    };
+    Vector d, r, z, p, Hp, xt;
+    while(rep.iterations < max_iterations)
+    {
+      const double gn = g.norm();
+      if(gn <= tolerance * g0) return true;
+      for(Eigen::Index k = 0; k < nf; ++k)
+      {
+        const std::size_t e = m_free_edges[std::size_t(k)];
+        const double a = x[2 * e], b = x[2 * e + 1], n = std::hypot(a, b);
+        if(n > 1e-8) { ua[k] = a / n; ub[k] = b / n; }
+        else { ua[k] = 1.; ub[k] = 0.; }
+      }
+      const auto tc = Clock::now();
+      const double eta = (std::min)(o.max_forcing, std::sqrt(gn / g0));
+      d = Vector::Zero(2 * nf);
+      r = -g;
+      precondition(r, z);
+      p = z;
+      double rz = r.dot(z);
+      int k = 0;
+      while(k < o.max_cg_iterations)
+      {
+        hessian_times(p, Hp);
+        const double pHp = p.dot(Hp);
+        if(!(pHp > 0.))
+        {
+          if(k == 0) d = z;
+          break;
+        }
+        const double al = rz / pHp;
+        d += al * p;
+        r -= al * Hp;
+        ++k;
+        if(r.norm() <= eta * gn) break;
+        precondition(r, z);
+        const double rz_new = r.dot(z);
+        p = z + (rz_new / rz) * p;
+        rz = rz_new;
+      }
+      rep.cg_iterations += k;
+      rep.cg_seconds += std::chrono::duration<double>(Clock::now() - tc).count();
+      const double slope = g.dot(d);
+      if(!(std::isfinite(slope) && slope < 0.)) return false;
+      const auto tl = Clock::now();
+      double t = 1., Et = E;
+      bool accepted = false;
+      for(int ls = 0; ls < 40; ++ls)
+      {
+        xt = x;
+        add_free(xt, d, t);
+        Et = energy(xt);
+        if(Et <= E + 1e-4 * t * slope) { accepted = true; break; }
+        t *= 0.5;
+      }
+      rep.line_search_seconds += std::chrono::duration<double>(Clock::now() - tl).count();
+      if(!accepted || !(Et <= E)) return false;
+      x.swap(xt);
+      E = Et;
+      g = gradient(x);
+      ++rep.iterations;
+      ++rep.inexact_steps;
+      rep.history.push_back(E);
+      if(verbose)
+        std::cerr << "[cross field] planar Newton " << rep.iterations << ": E = " << E << ", |g|/|g0| = "
+                  << g.norm() / g0 << ", step " << t << ", CG " << k << "\n";
+    }
+    return true;
+  }
+
+  // the scalar block of A_ff (+ weak penalty): the operator of each component on planar meshes
+  Sp_matrix scalar_free_block() const
+  {
+    std::vector<Sp_triplet> t;
+    t.reserve(m_A.nonZeros() / 2 + m_free_edges.size());
+    for(int col = 0; col < m_A.outerSize(); col += 2)
+    {
+      const int fc = m_free_of_edge[col / 2];
+      if(fc < 0) continue;
+      for(Sp_matrix::InnerIterator itr(m_A, col); itr; ++itr)
+      {
+        if(itr.row() % 2 != 0) continue;
+        const int fr = m_free_of_edge[itr.row() / 2];
+        if(fr >= 0) t.emplace_back(fr, fc, itr.value());
+      }
+    }
+    for(std::size_t k = 0; k < m_free_edges.size(); ++k)
+      t.emplace_back(int(k), int(k), m_penalty[m_free_edges[k]]);
+    Sp_matrix S(int(m_free_edges.size()), int(m_free_edges.size()));
+    S.setFromTriplets(t.begin(), t.end());
+    return S;
+  }
+
   // conjugate gradients on H d = -g, preconditioned by a factorisation of a nearby Hessian;
   // false on negative curvature or when |H d + g| <= eta |g| is not reached in maxit iterations
   static bool preconditioned_cg(const Sp_matrix& H, const Sparse_spd_solver& P, const Vector& g, Vector& d,
@@ -630,6 +822,7 @@ private:
   double m_inv_eps2;
   std::size_t m_n;
   bool m_real; // A has no coupling between Re and Im (planar meshes)
+  Gl_planar_options m_planar_options;
   std::vector<int> m_free_of_edge;
   std::vector<std::size_t> m_free_edges;
 };
