@@ -258,7 +258,9 @@ void compute_face_cross_directions(const TriangleMesh& tm, const EdgeCrossMap& c
  * conjugate-gradient steps instead, without any 2n x 2n matrix: each edge's residual is rotated into the frame of
  * its current value and preconditioned by two real n x n factorisations per \f$ \varepsilon \f$ (the CR Laplacian
  * plus \f$ 2 m_e/\varepsilon^2 \f$ for the amplitude, plus \f$ 0.02\, m_e/\varepsilon^2 \f$ for the phase); the general
- * path takes over if that fails.
+ * path takes over if that fails. All the real n x n factorisations of a planar solve (start, smoothing,
+ * preconditioners) share one symbolic analysis, and with CHOLMOD their factors are made simplicial,
+ * whose single right-hand-side solves are faster.
  *
  * \tparam TriangleMesh a model of `FaceListGraph`, `EdgeListGraph` and `HalfedgeListGraph`
  * \tparam EdgeCrossMap a model of `ReadWritePropertyMap` with `boost::graph_traits<TriangleMesh>::%edge_descriptor`
@@ -396,7 +398,9 @@ Cross_field_result compute_cross_field(const TriangleMesh& tm, EdgeCrossMap cros
     else penalty[i] = beta * d.edge_length[i];
   }
 
-  const internal::Sp_matrix A = internal::real_connection_laplacian(d);
+  // planar: the real CR Laplacian K, the operator of each component (half the memory of the
+  // interleaved real form of A)
+  const internal::Sp_matrix A = d.planar ? internal::cr_laplacian(d) : internal::real_connection_laplacian(d);
   internal::Ginzburg_landau_solver solver(A, d.edge_mass, fixed, penalty, target, eps, d.planar);
   Eigen::VectorXd x = solver.initial_guess(verbose);
   // Continuation in eps: singularities travel about one core size per Newton step, so on fine

@@ -100,6 +100,16 @@ class Interleaved_spd_solver
 public:
   typedef Eigen::VectorXd Vector;
 
+  // shared: a solver whose symbolic analysis (of the scalar pattern) is reused, or null
+  explicit Interleaved_spd_solver(Sparse_spd_solver* shared = nullptr) : m_solver(shared ? *shared : m_own) {}
+
+  // the scalar n x n matrix of both components (planar meshes), with the shared pattern
+  bool factor_scalar(const Sp_matrix& S)
+  {
+    m_split = true;
+    return m_solver.factorize(S);
+  }
+
   bool factor(const Sp_matrix& Q, bool split_components)
   {
     m_split = split_components;
@@ -129,7 +139,8 @@ public:
   }
 
 private:
-  Sparse_spd_solver m_solver;
+  Sparse_spd_solver m_own;
+  Sparse_spd_solver& m_solver;
   bool m_split = false;
 };
 
@@ -163,14 +174,16 @@ class Ginzburg_landau_solver
 public:
   typedef Eigen::VectorXd Vector;
 
-  // A: real form of the connection Laplacian (2n x 2n); mass: m_e; fixed: eliminated edges
+  // A: real form of the connection Laplacian (2n x 2n), or, with real_operator, possibly the real
+  // CR Laplacian K itself (n x n: the operator of each component, half the memory); mass: m_e; fixed: eliminated edges
   // (strong alignment); penalty: p_e (weak alignment, 0 = none); target: t_e.
   Ginzburg_landau_solver(const Sp_matrix& A, const std::vector<double>& mass,
                          const std::vector<char>& fixed, const std::vector<double>& penalty,
                          const std::vector<std::complex<double> >& target, double epsilon,
                          bool real_operator = false)
     : m_A(A), m_mass(mass), m_fixed(fixed), m_penalty(penalty), m_target(target),
-      m_inv_eps2(1. / (epsilon * epsilon)), m_n(mass.size()), m_real(real_operator)
+      m_inv_eps2(1. / (epsilon * epsilon)), m_n(mass.size()), m_real(real_operator),
+      m_scalar_A(real_operator && std::size_t(A.rows()) == mass.size())
   {
     m_free_of_edge.assign(m_n, -1);
     for(std::size_t e = 0; e < m_n; ++e)
@@ -179,6 +192,14 @@ public:
         m_free_of_edge[e] = int(m_free_edges.size());
         m_free_edges.push_back(e);
       }
+    // planar meshes: the scalar operator of both components, whose pattern every n x n
+    // factorisation shares (one symbolic analysis per solver object for the whole solve)
+    if(m_real)
+    {
+      m_K = scalar_free_block();
+      m_scalar_a.set_many_solves(true);
+      m_scalar_b.set_many_solves(true);
+    }
   }
 
   std::size_t number_of_free_edges() const { return m_free_edges.size(); }
@@ -191,7 +212,7 @@ public:
   // E(x)
   double energy(const Vector& x) const
   {
-    const Vector Ax = m_A * x;
+    const Vector Ax = apply_A(x);
     double E = 0.5 * x.dot(Ax);
     for(std::size_t e = 0; e < m_n; ++e)
     {
@@ -210,7 +231,7 @@ public:
   // gradient with respect to the free variables (size 2 * number_of_free_edges())
   Vector gradient(const Vector& x) const
   {
-    const Vector Ax = m_A * x;
+    const Vector Ax = apply_A(x);
     Vector g(2 * m_free_edges.size());
     for(std::size_t k = 0; k < m_free_edges.size(); ++k)
     {
@@ -245,13 +266,13 @@ public:
     if(m_free_edges.empty())
       return x;
 
-    Sp_matrix Q = free_block_of_A();
-    Interleaved_spd_solver solver;
+    Sp_matrix Q = (m_real && any_constraint) ? Sp_matrix() : free_block_of_A();
+    Interleaved_spd_solver solver(m_real ? &m_scalar_a : nullptr);
     if(any_constraint)
     {
       // Q x_f = -(A x_c)_f + P t
-      add_penalty_to_diagonal(Q, 1.);
-      const Vector Axc = m_A * x;
+      if(!m_real) add_penalty_to_diagonal(Q, 1.);
+      const Vector Axc = apply_A(x);
       Vector rhs(2 * m_free_edges.size());
       for(std::size_t k = 0; k < m_free_edges.size(); ++k)
       {
@@ -259,7 +280,7 @@ public:
         rhs[2 * k] = -Axc[2 * e] + m_penalty[e] * m_target[e].real();
         rhs[2 * k + 1] = -Axc[2 * e + 1] + m_penalty[e] * m_target[e].imag();
       }
-      if(solver.factor(Q, m_real))
+      if(m_real ? solver.factor_scalar(m_K) : solver.factor(Q, false))
         scatter(solver.solve(rhs), x);
       else if(verbose)
         std::cerr << "[cross field] the constrained quadratic problem is singular\n";
@@ -312,25 +333,36 @@ public:
   void mbo_smoothing(Vector& x, int steps, double tau) const
   {
     if(steps <= 0 || m_free_edges.empty()) return;
-    Sp_matrix S = free_block_of_A();
-    S *= tau;
-    add_penalty_to_diagonal(S, tau);
-    std::vector<Sp_triplet> t;
-    for(std::size_t k = 0; k < m_free_edges.size(); ++k)
+    Interleaved_spd_solver solver(m_real ? &m_scalar_a : nullptr);
+    if(m_real)
     {
-      t.emplace_back(int(2 * k), int(2 * k), m_mass[m_free_edges[k]]);
-      t.emplace_back(int(2 * k + 1), int(2 * k + 1), m_mass[m_free_edges[k]]);
+      // tau (K + P) + M, scalar
+      Sp_matrix S = m_K;
+      S *= tau;
+      for(std::size_t k = 0; k < m_free_edges.size(); ++k) S.coeffRef(int(k), int(k)) += m_mass[m_free_edges[k]];
+      if(!solver.factor_scalar(S)) return;
     }
-    Sp_matrix Mf(S.rows(), S.cols());
-    Mf.setFromTriplets(t.begin(), t.end());
-    S += Mf;
-    Interleaved_spd_solver solver;
-    if(!solver.factor(S, m_real)) return;
+    else
+    {
+      Sp_matrix S = free_block_of_A();
+      S *= tau;
+      add_penalty_to_diagonal(S, tau);
+      std::vector<Sp_triplet> t;
+      for(std::size_t k = 0; k < m_free_edges.size(); ++k)
+      {
+        t.emplace_back(int(2 * k), int(2 * k), m_mass[m_free_edges[k]]);
+        t.emplace_back(int(2 * k + 1), int(2 * k + 1), m_mass[m_free_edges[k]]);
+      }
+      Sp_matrix Mf(S.rows(), S.cols());
+      Mf.setFromTriplets(t.begin(), t.end());
+      S += Mf;
+      if(!solver.factor(S, false)) return;
+    }
     // constant part of the right-hand side: -tau (A x_c)_f + tau P t
     Vector xc = x;
     for(std::size_t e : m_free_edges) { xc[2 * e] = 0.; xc[2 * e + 1] = 0.; }
-    const Vector Axc = m_A * xc;
-    Vector c(S.rows());
+    const Vector Axc = apply_A(xc);
+    Vector c(2 * m_free_edges.size());
     for(std::size_t k = 0; k < m_free_edges.size(); ++k)
     {
       const std::size_t e = m_free_edges[k];
@@ -518,20 +550,20 @@ private:
     typedef std::chrono::steady_clock Clock;
     const Gl_planar_options& o = m_planar_options;
     const Eigen::Index nf = Eigen::Index(m_free_edges.size());
-    const Sp_matrix K = scalar_free_block();
+    const Sp_matrix& K = m_K;
     Vector c(nf);
     for(Eigen::Index k = 0; k < nf; ++k) c[k] = m_mass[m_free_edges[std::size_t(k)]] * m_inv_eps2;
-    Sparse_spd_solver radial, tangential;
+    Sparse_spd_solver& radial = m_scalar_a;
+    Sparse_spd_solver& tangential = m_scalar_b;
     {
       const auto tf = Clock::now();
       Sp_matrix S = K;
       for(Eigen::Index k = 0; k < nf; ++k) S.coeffRef(int(k), int(k)) += o.radial_shift * c[k];
-      radial.analyze(S);
       bool ok = radial.factorize(S);
       if(ok)
       {
         for(Eigen::Index k = 0; k < nf; ++k) S.coeffRef(int(k), int(k)) += (o.tangential_shift - o.radial_shift) * c[k];
-        ok = tangential.solve_once_factor(S);
+        ok = tangential.factorize(S);
       }
       rep.factorizations += 2;
       rep.factor_seconds += std::chrono::duration<double>(Clock::now() - tf).count();
@@ -639,15 +671,16 @@ private:
   Sp_matrix scalar_free_block() const
   {
     std::vector<Sp_triplet> t;
-    t.reserve(m_A.nonZeros() / 2 + m_free_edges.size());
-    for(int col = 0; col < m_A.outerSize(); col += 2)
+    const int w = m_scalar_A ? 1 : 2; // the scalar block: every entry of K, or the even ones of A
+    t.reserve(m_A.nonZeros() / w + m_free_edges.size());
+    for(int col = 0; col < m_A.outerSize(); col += w)
     {
-      const int fc = m_free_of_edge[col / 2];
+      const int fc = m_free_of_edge[col / w];
       if(fc < 0) continue;
       for(Sp_matrix::InnerIterator itr(m_A, col); itr; ++itr)
       {
-        if(itr.row() % 2 != 0) continue;
-        const int fr = m_free_of_edge[itr.row() / 2];
+        if(itr.row() % w != 0) continue;
+        const int fr = m_free_of_edge[itr.row() / w];
         if(fr >= 0) t.emplace_back(fr, fc, itr.value());
       }
     }
@@ -686,6 +719,18 @@ private:
     return false;
   }
 
+  // A x in the interleaved real form
+  Vector apply_A(const Vector& x) const
+  {
+    if(!m_scalar_A) return m_A * x;
+    const Eigen::Index n = Eigen::Index(m_n);
+    Eigen::Map<const Vector, 0, Eigen::InnerStride<2> > re(x.data(), n), im(x.data() + 1, n);
+    const Vector yr = m_A * Vector(re), yi = m_A * Vector(im);
+    Vector y(2 * n);
+    for(Eigen::Index k = 0; k < n; ++k) { y[2 * k] = yr[k]; y[2 * k + 1] = yi[k]; }
+    return y;
+  }
+
   // shift schedule: first non-zero shift, growth on a failed factorisation (or a damped step),
   // decrease after a full step
   static double mu_first() { return 1e-3; }
@@ -695,7 +740,23 @@ private:
   Sp_matrix free_block_of_A() const
   {
     std::vector<Sp_triplet> t;
-    t.reserve(m_A.nonZeros());
+    if(m_scalar_A)
+    {
+      t.reserve(2 * m_A.nonZeros());
+      for(int c = 0; c < m_A.outerSize(); ++c)
+      {
+        const int fc = m_free_of_edge[c];
+        if(fc < 0) continue;
+        for(Sp_matrix::InnerIterator itr(m_A, c); itr; ++itr)
+        {
+          const int fr = m_free_of_edge[itr.row()];
+          if(fr < 0) continue;
+          t.emplace_back(2 * fr, 2 * fc, itr.value());
+          t.emplace_back(2 * fr + 1, 2 * fc + 1, itr.value());
+        }
+      }
+    }
+    else
     for(int c = 0; c < m_A.outerSize(); ++c)
     {
       const int fc = m_free_of_edge[c / 2];
@@ -822,7 +883,12 @@ private:
   double m_inv_eps2;
   std::size_t m_n;
   bool m_real; // A has no coupling between Re and Im (planar meshes)
+  bool m_scalar_A; // m_A is the n x n operator of each component
   Gl_planar_options m_planar_options;
+  Sp_matrix m_K; // planar: scalar block of A_ff + P (n_free x n_free)
+  // planar: n x n solvers analysed once (pattern of m_K), refactorised for the start, the MBO
+  // smoothing and the two preconditioner blocks
+  mutable Sparse_spd_solver m_scalar_a, m_scalar_b;
   std::vector<int> m_free_of_edge;
   std::vector<std::size_t> m_free_edges;
 };

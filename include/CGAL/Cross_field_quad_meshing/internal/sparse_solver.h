@@ -27,6 +27,23 @@ namespace CGAL {
 namespace Cross_field_quad_meshing {
 namespace internal {
 
+#ifdef CGAL_CFQM_USE_CHOLMOD
+// CHOLMOD's supernodal LL^T with one more operation: the conversion of the numeric factor to the
+// simplicial form, whose triangular solves with one right-hand side are about twice as fast (the
+// supernodal ones go through dense kernels sized for many right-hand sides). Later factorisations
+// with the same analysis are then simplicial too.
+class Cholmod_llt : public Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower>
+{
+public:
+  bool to_simplicial()
+  {
+    if(m_cholmodFactor == nullptr) return false;
+    if(!m_cholmodFactor->is_super) return true;
+    return cholmod_change_factor(CHOLMOD_REAL, 1, 0, 1, 1, m_cholmodFactor, &cholmod()) != 0;
+  }
+};
+#endif
+
 class Sparse_spd_solver
 {
 public:
@@ -61,6 +78,10 @@ public:
 
   bool is_analyzed() const { return m_analyzed; }
 
+  // for a factor that serves many solves (preconditioners): see Cholmod_llt::to_simplicial();
+  // the following factorisations with this analysis are simplicial as well
+  void set_many_solves(bool b) { m_many_solves = b; }
+
   // Numeric factorisation with the pattern of the last analyze(); returns false when the matrix is
   // not (numerically) positive definite.
   bool factorize(const Matrix& A)
@@ -70,6 +91,10 @@ public:
     m_solver.factorize(A);
     if(m_solver.info() != Eigen::Success)
       return false;
+#ifdef CGAL_CFQM_USE_CHOLMOD
+    if(m_many_solves && !m_solver.to_simplicial())
+      return false;
+#endif
 #ifndef CGAL_CFQM_USE_CHOLMOD
     // LDLT succeeds on indefinite matrices: positive definiteness is the sign of D.
     const Vector& d = m_solver.vectorD();
@@ -100,11 +125,12 @@ public:
 
 private:
 #ifdef CGAL_CFQM_USE_CHOLMOD
-  Eigen::CholmodSupernodalLLT<Matrix, Eigen::Lower> m_solver;
+  Cholmod_llt m_solver;
 #else
   Eigen::SimplicialLDLT<Matrix, Eigen::Lower> m_solver;
 #endif
   bool m_analyzed = false;
+  bool m_many_solves = false;
 };
 
 } // namespace internal
