@@ -5,7 +5,7 @@
 set -euo pipefail
 
 packages=(cmake make g++ libcgal-dev libeigen3-dev libboost-dev libboost-program-options-dev
-          nlohmann-json3-dev libsuitesparse-dev libgmp-dev libmpfr-dev python3)
+          nlohmann-json3-dev libsuitesparse-dev libopenblas0-serial libgmp-dev libmpfr-dev python3)
 if [ "${1:-}" = "--with-gmsh" ]; then packages+=(gmsh python3-gmsh); fi
 
 missing=()
