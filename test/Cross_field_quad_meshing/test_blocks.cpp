@@ -409,6 +409,43 @@ int main()
     check_structure("triangular block", square, bd, true);
   }
 
+  // ---------------------------------------------------------------- singularity on a block side
+  // A +1/4 singularity at the centre of the unit square with hand-made separatrices to (0, 0.5), (1, 0.5) and
+  // (0.5, 0): three four-sided blocks, but the singularity is a 180-degree point of the top block's side, not a
+  // corner (the quad mesh would have a regular vertex there). The decomposition must be reported invalid.
+  std::cout << "== singularity on a block side (hand-made separatrices)" << std::endl;
+  {
+    CFQM::Separatrix_set<Mesh> set;
+    const Point_3 ends[3] = { Point_3(0., 0.5, 0.), Point_3(1., 0.5, 0.), Point_3(0.5, 0., 0.) };
+    for(std::size_t k = 0; k < 3; ++k)
+    {
+      CFQM::Separatrix<Mesh> s;
+      s.id = k;
+      for(int i = 0; i <= 10; ++i)
+        s.points.push_back(Point_3(0.5 + 0.1 * i * (ends[k].x() - 0.5), 0.5 + 0.1 * i * (ends[k].y() - 0.5), 0.));
+      s.start_kind = CFQM::Separatrix_end_kind::SINGULARITY;
+      s.end_kind = CFQM::Separatrix_end_kind::BOUNDARY;
+      set.separatrices.push_back(s);
+    }
+    set.traced = 3;
+    set.update_counts();
+    CFQM::Singularity<Mesh> sg;
+    sg.position = Point_3(0.5, 0.5, 0.);
+    sg.index_quarters = 1;
+    sg.face = PMP::locate(sg.position, square).first;
+    sg.critical_faces.push_back(sg.face);
+    const std::vector<CFQM::Singularity<Mesh> > sgs(1, sg);
+    const auto dom = CFQM::analyze_domain(square);
+    BD bd = CFQM::build_block_decomposition(square, set, sgs, dom.corners,
+                                            CFQM::parameters::repair_triangular_blocks(false));
+    std::size_t four = 0;
+    for(const auto& b : bd.blocks) four += b.is_valid() ? 1 : 0;
+    std::cout << "side fixture: " << bd.blocks.size() << " blocks, " << four << " four-sided; " << bd.message << std::endl;
+    check(bd.blocks.size() == 3 && four == 3, "singularity on a side: three four-sided blocks");
+    check(!bd.valid && bd.message.find("on a side") != std::string::npos,
+          "singularity on a side: decomposition invalid (a singular node must be a corner of every block it touches)");
+  }
+
   // ---------------------------------------------------------------- bench domains
   // The small meshes of the team's bench (copied into data/bench/planar; the team folder CFQM_SHARED_DIR is used
   // when the copy is absent): every decomposition valid. plate7holes is also the natural triangular-block case:

@@ -92,6 +92,7 @@ struct Block_decomposition
     std::size_t triangular_blocks_repaired = 0;  ///< triangular blocks repaired (by a continuation or a removal)
     std::size_t separatrices_continued = 0;      ///< repairs that continued a separatrix past the singularity it ended at
     std::size_t separatrices_used = 0;           ///< separatrices in the final graph
+    std::size_t singularities_misplaced = 0;     ///< interior singularities that are not a corner of exactly 4 - k blocks (k/4 the index)
   };
 
   std::vector<Node> nodes;
@@ -109,7 +110,7 @@ struct Block_decomposition
   {
     return long(nodes.size()) - long(curves.size()) + long(blocks.size() + 1 + holes) == 1 + long(graph_components);
   }
-  bool valid = false;            ///< every block is a four-sided disk and no singularity is strictly inside a block
+  bool valid = false;            ///< every block is a four-sided disk, no singularity is strictly inside a block, and each interior singularity of index k/4 is a corner of the 4 - k blocks it touches
   std::string message;           ///< why it is not valid (empty if it is)
   std::vector<std::size_t> used_separatrices; ///< ids of the separatrices in the graph
   std::vector<std::size_t> removed_for_repair; ///< ids of the separatrices removed to repair triangular blocks, in order
@@ -141,7 +142,8 @@ namespace Cross_field_quad_meshing {
  * <b>Triangular blocks</b> (3 corners, paper §10) are repaired one at a time. For each separatrix on the block's
  * boundary, two repairs are tried: continuing its tracing past the singularity it ends at
  * (`Separatrix_set::continue_tracing`, the paper's re-propagation, Fig. 41), and removing it (Fig. 42). The graph
- * is rebuilt for each candidate and the one that leaves the fewest invalid blocks is applied (ties: continuations
+ * is rebuilt for each candidate and the one that leaves the fewest invalid blocks plus misplaced singularities
+ * (`stats.singularities_misplaced`) is applied (ties: continuations
  * first, then the highest id). Repairs are counted in `stats.triangular_blocks_repaired` (of which
  * `stats.separatrices_continued` continuations; the removed ids are in `removed_for_repair`).
  *
@@ -170,10 +172,12 @@ build_block_decomposition(const TriangleMesh& tm, Separatrix_set<TriangleMesh>& 
 
   std::vector<internal::V2> spos, cpos;
   std::vector<char> s_interior;
+  std::vector<int> s_quarters;
   for(const auto& s : singularities)
   {
     const internal::V2 c(CGAL::to_double(s.position.x()), CGAL::to_double(s.position.y()));
     spos.push_back(c);
+    s_quarters.push_back(s.index_quarters);
     s_interior.push_back(tr.distance_to_boundary(c) > 1e-3 * tr.local_size(c) && tr.distance_to_domain(c) == 0.);
   }
   for(const auto& c : corners)
@@ -198,7 +202,7 @@ build_block_decomposition(const TriangleMesh& tm, Separatrix_set<TriangleMesh>& 
     }
     bd = Block_decomposition<TriangleMesh>();
     std::vector<std::vector<std::size_t> > triangular; // separatrix ids around each triangular block
-    internal::build_block_graph(tr, polylines, ids, spos, s_interior, cpos, bd, triangular);
+    internal::build_block_graph(tr, polylines, ids, spos, s_interior, s_quarters, cpos, bd, triangular);
     if(!repair || triangular.empty() || round > separatrices.separatrices.size()) break;
     // candidate repairs of the first triangular block, for each separatrix on its boundary: continue tracing it
     // past the singularity it ends at (paper Fig. 41), or remove it (Fig. 42). The candidate that leaves the
@@ -206,10 +210,10 @@ build_block_decomposition(const TriangleMesh& tm, Separatrix_set<TriangleMesh>& 
     auto count_invalid = [&](const std::vector<std::vector<internal::V2> >& pl, const std::vector<std::size_t>& pid) {
       Block_decomposition<TriangleMesh> trial;
       std::vector<std::vector<std::size_t> > tri2;
-      internal::build_block_graph(tr, pl, pid, spos, s_interior, cpos, trial, tri2);
+      internal::build_block_graph(tr, pl, pid, spos, s_interior, s_quarters, cpos, trial, tri2);
       std::size_t invalid = 0;
       for(const auto& b : trial.blocks) if(!b.is_valid()) ++invalid;
-      return invalid;
+      return invalid + trial.stats.singularities_misplaced;
     };
     std::size_t victim = triangular.front().back();
     bool continue_victim = false;

@@ -62,6 +62,7 @@ void build_block_graph(const Tracer& tr,
                        std::vector<std::vector<V2> > polylines,      // kept separatrices
                        const std::vector<std::size_t>& ids,          // their ids
                        const std::vector<V2>& spos, const std::vector<char>& s_interior,
+                       const std::vector<int>& s_quarters,            // index of each singularity, in quarters
                        const std::vector<V2>& cpos,
                        BD& bd,
                        std::vector<std::vector<std::size_t> >& triangular)
@@ -521,7 +522,36 @@ void build_block_graph(const Tracer& tr,
     if(!s_interior[k]) continue;
     bool found = false;
     for(const auto& n : bd.nodes) if(n.singularity == int(k)) found = true;
-    if(!found) { bd.valid = false; bd.message += "singularity " + std::to_string(k) + " is strictly inside a block; "; }
+    if(!found) { bd.valid = false; ++bd.stats.singularities_misplaced; bd.message += "singularity " + std::to_string(k) + " is strictly inside a block; "; }
+  }
+  // a singular node must be a corner of every block it touches, and an interior singularity of index k/4 must
+  // touch exactly 4 - k blocks (3 for +1/4, 5 for -1/4): otherwise it lies on a block side, or an extra curve
+  // ends at it, and the quad mesh cannot have its irregular vertex there
+  for(std::size_t n = 0; n < bd.nodes.size(); ++n)
+  {
+    const int k = bd.nodes[n].singularity;
+    if(k < 0 || !s_interior[std::size_t(k)]) continue;
+    std::size_t touching = 0;
+    bool on_side = false;
+    for(std::size_t b = 0; b < bd.blocks.size(); ++b)
+    {
+      const auto& B = bd.blocks[b];
+      const std::size_t occ = std::size_t(std::count(B.boundary_nodes.begin(), B.boundary_nodes.end(), n));
+      if(occ == 0) continue;
+      touching += occ;
+      if(std::size_t(std::count(B.corners.begin(), B.corners.end(), n)) != occ)
+      {
+        on_side = true;
+        bd.message += "singularity " + std::to_string(k) + " is on a side of block " + std::to_string(b) + ", not at a corner; ";
+      }
+    }
+    const int expected = k < int(s_quarters.size()) ? 4 - s_quarters[std::size_t(k)] : -1;
+    if(on_side || (expected > 0 && int(touching) != expected)) { bd.valid = false; ++bd.stats.singularities_misplaced; }
+    if(expected > 0 && int(touching) != expected)
+    {
+      bd.message += "singularity " + std::to_string(k) + " of index " + std::to_string(s_quarters[std::size_t(k)]) + "/4 touches " +
+                    std::to_string(touching) + " blocks, expected " + std::to_string(expected) + "; ";
+    }
   }
   if(bd.blocks.empty()) { bd.valid = false; bd.message += "no block; "; }
 }
