@@ -496,17 +496,33 @@ json cross_field_json(const CFQM::Cross_field_result& r)
           {"converged", r.converged}};
 }
 
+// The cross-field settings shared by `field`, `blocks` and `mesh`, recorded in the report.
+struct Field_settings
+{
+  double epsilon;
+  CFQM::Boundary_condition boundary;
+};
+
+Field_settings field_settings(const Options& o, const Domain& d, json& report)
+{
+  const Field_settings fs = {o.epsilon ? *o.epsilon : mean_edge_length(d.mesh),
+                             o.boundary == "weak" ? CFQM::Boundary_condition::WEAK : CFQM::Boundary_condition::STRONG};
+  report["parameters"]["epsilon"] = fs.epsilon;
+  report["parameters"]["boundary_condition"] = o.boundary;
+  report["parameters"]["sharp_edge_angle_degrees"] = o.sharp_edge_angle;
+  if(o.boundary_penalty > 0) report["parameters"]["boundary_penalty"] = o.boundary_penalty;
+  return fs;
+}
+
 // `cfqm mesh`: the whole planar pipeline in one call of the library, then the outputs.
 void run_quad_meshing(const Options& o, Domain& d, const CFQM::Domain_analysis<Mesh>& analysis, json& report,
                       json& timings, const Progress& progress, Written_outputs& written)
 {
   if(!d.planar)
     throw Usage_error(o.input + ": 'mesh' works on planar domains only for now; this input is a surface");
-  const double eps = o.epsilon ? *o.epsilon : mean_edge_length(d.mesh);
-  const CFQM::Boundary_condition bc =
-    o.boundary == "weak" ? CFQM::Boundary_condition::WEAK : CFQM::Boundary_condition::STRONG;
-  report["parameters"]["epsilon"] = eps;
-  report["parameters"]["boundary_condition"] = o.boundary;
+  const Field_settings fs = field_settings(o, d, report);
+  const double eps = fs.epsilon;
+  const CFQM::Boundary_condition bc = fs.boundary;
   report["parameters"]["smoothing_iterations"] = o.smoothing_iterations;
   report["parameters"]["finishing_sweeps"] = o.finishing_sweeps;
 
@@ -522,7 +538,6 @@ void run_quad_meshing(const Options& o, Domain& d, const CFQM::Domain_analysis<M
   const CFQM::Quad_mesh_result<Mesh> r = o.boundary_penalty > 0
     ? CFQM::quad_mesh_planar_domain(d.mesh, quads, np.boundary_penalty(o.boundary_penalty))
     : CFQM::quad_mesh_planar_domain(d.mesh, quads, np);
-  if(o.boundary_penalty > 0) report["parameters"]["boundary_penalty"] = o.boundary_penalty;
 
   report["cross_field"] = cross_field_json(r.cross_field);
   json sings = json::array();
@@ -638,12 +653,9 @@ int run(const Options& o, json& report, Written_outputs& written)
   if(o.stage >= Stage::FIELD) {
     field.emplace();
     field->cross = d.mesh.add_property_map<Edge, std::complex<double> >("e:cross_field").first;
-    const double eps = o.epsilon ? *o.epsilon : mean_edge_length(d.mesh);
-    const CFQM::Boundary_condition bc =
-      o.boundary == "weak" ? CFQM::Boundary_condition::WEAK : CFQM::Boundary_condition::STRONG;
-    report["parameters"]["epsilon"] = eps;
-    report["parameters"]["boundary_condition"] = o.boundary;
-    report["parameters"]["sharp_edge_angle_degrees"] = o.sharp_edge_angle;
+    const Field_settings fs = field_settings(o, d, report);
+    const double eps = fs.epsilon;
+    const CFQM::Boundary_condition bc = fs.boundary;
 
     Stopwatch field_clock;
     auto np = QMP::coherence_length(eps)
@@ -654,8 +666,7 @@ int run(const Options& o, json& report, Written_outputs& written)
     const CFQM::Cross_field_result r = o.boundary_penalty > 0
       ? CFQM::compute_cross_field(d.mesh, field->cross, np.boundary_penalty(o.boundary_penalty))
       : CFQM::compute_cross_field(d.mesh, field->cross, np);
-    if(o.boundary_penalty > 0) report["parameters"]["boundary_penalty"] = o.boundary_penalty;
-    timings["cross_field"] = field_clock.seconds();
+      timings["cross_field"] = field_clock.seconds();
     report["cross_field"] = {{"newton_iterations", r.newton_iterations},
                              {"energy", r.energy},
                              {"residual", r.residual},
