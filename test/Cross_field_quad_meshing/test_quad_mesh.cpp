@@ -58,21 +58,17 @@ static std::string num(double x, int prec = 4)
   return os.str();
 }
 
+#include "test_domains.h"
+
 typedef std::vector<std::vector<Point_2> > Loops;
 
 static std::vector<Point_2> circle(double cx, double cy, double rx, double ry, int n, bool clockwise = false)
 {
-  std::vector<Point_2> p;
-  for(int i = 0; i < n; ++i)
-  {
-    const double t = (clockwise ? -1. : 1.) * 2. * CGAL_PI * i / n;
-    p.push_back(Point_2(cx + rx * std::cos(t), cy + ry * std::sin(t)));
-  }
-  return p;
+  return cfqm_test::circle<Point_2>(cx, cy, rx, ry, n, clockwise);
 }
 static std::vector<Point_2> rectangle(double x0, double y0, double x1, double y1)
 {
-  return { Point_2(x0, y0), Point_2(x1, y0), Point_2(x1, y1), Point_2(x0, y1) };
+  return cfqm_test::rectangle<Point_2>(x0, y0, x1, y1);
 }
 static Mesh make_mesh(const Loops& loops, double h)
 {
