@@ -10,9 +10,13 @@
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/boost/graph/helpers.h>
 #include <CGAL/Polygon_mesh_processing/border.h>
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
 
 #include <CGAL/Cross_field_quad_meshing/triangulate_domain.h>
 #include <CGAL/Cross_field_quad_meshing/quad_mesh.h>
+#include <CGAL/Cross_field_quad_meshing/surface_block_meshing.h>
 #include <CGAL/Cross_field_quad_meshing/IO/mesh_io.h>
 #include <CGAL/Cross_field_quad_meshing/IO/svg.h>
 
@@ -59,6 +63,7 @@ static std::string num(double x, int prec = 4)
 }
 
 #include "test_domains.h"
+#include "test_surface_fixtures.h"
 
 typedef std::vector<std::vector<Point_2> > Loops;
 
@@ -388,6 +393,314 @@ static void quadcheck(const std::string& name, const Mesh& tm, double h)
 #endif
 }
 
+// ---------------------------------------------------------------------------------------------------------------
+// Surfaces: mesh_surface_blocks() on decompositions filled from marked edges (test_surface_fixtures.h)
+
+typedef CFQM::Block_decomposition<Mesh> Decomposition;
+
+struct Surface_expect
+{
+  std::size_t quads = 0;              // 0: not checked
+  std::size_t valence3 = 0, valence5 = 0; // interior irregular vertices expected (and no other)
+  double eta_min = 0.3, eta_mean = 0.9;
+};
+
+// writes the quads to a .msh, runs quadcheck.py on it and checks what it says; skips without /work/shared
+static void surface_quadcheck(const std::string& name, const Mesh& qm, const CFQM::Surface_block_meshing_result& r,
+                              const CFQM::Quality_summary& q)
+{
+#ifdef CFQM_SHARED_DIR
+  const char* env = std::getenv("CFQM_SHARED_DIR");
+  const std::string shared = env ? env : CFQM_SHARED_DIR;
+  const std::string tool = shared + "/tools/quadcheck.py";
+  const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  if(!fs::exists(tool) || std::system((python + " -c pass > /dev/null 2>&1").c_str()) != 0)
+  {
+    std::cout << "  skip  quadcheck.py on " << name << " (no python3 or no " << tool << ")" << std::endl;
+    return;
+  }
+  const fs::path dir = fs::temp_directory_path() / ("cfqm_test_surface_quads_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::string base = name;
+  for(char& c : base) if(c == ' ') c = '_';
+  const std::string msh = (dir / (base + ".msh")).string(), js = (dir / (base + ".json")).string();
+  CFQM::IO::Mesh_attachments att;
+  att.face_entity = r.mesh.quad_block;
+  att.face_scalars.push_back({"quality", r.quality});
+  CFQM::IO::write_mesh(msh, qm, att);
+  const bool ran = std::system((python + " " + tool + " " + msh + " --json " + js + " > /dev/null 2>&1").c_str()) == 0;
+  check(ran, "quadcheck " + name + ": ran");
+  if(ran)
+  {
+    std::ifstream in(js);
+    const nlohmann::json j = nlohmann::json::parse(in);
+    std::function<const nlohmann::json*(const nlohmann::json&, const std::string&)> find =
+      [&](const nlohmann::json& o, const std::string& key) -> const nlohmann::json* {
+        if(!o.is_object()) return nullptr;
+        if(o.contains(key)) return &o.at(key);
+        for(const auto& it : o.items()) { const nlohmann::json* f = find(it.value(), key); if(f) return f; }
+        return nullptr;
+      };
+    auto get = [&](const std::string& key) { const nlohmann::json* p = find(j, key); return p ? *p : nlohmann::json(); };
+    const nlohmann::json eta = get("eta"), vi = get("valence_identity");
+    check(get("all_quad") == true, "quadcheck " + name + ": all_quad");
+    check(vi.is_object() && vi["holds"] == true, "quadcheck " + name + ": valence identity holds");
+    check(get("bad_quads") == 0 && get("normal_flips") == 0, "quadcheck " + name + ": 0 bad quads, 0 normal flips");
+    check(get("orientation_consistent") == true, "quadcheck " + name + ": orientation consistent");
+    check(get("components") == 1, "quadcheck " + name + ": one component");
+    const bool eta_ok = eta.is_object() && std::abs(eta["min"].get<double>() - q.min) < 1e-6 &&
+                        std::abs(eta["mean"].get<double>() - q.mean) < 1e-6 &&
+                        std::abs(eta["frac_gt_0_9"].get<double>() - q.fraction_above_0_9) < 1e-9;
+    check(eta_ok, "quadcheck " + name + ": its eta agrees with quad_quality_3 (" +
+          (eta.is_object() ? num(eta["min"].get<double>()) + " / " + num(eta["mean"].get<double>()) + " / " +
+                             num(eta["frac_gt_0_9"].get<double>()) : std::string("missing")) + ")");
+    const nlohmann::json irr = get("interior_irregular");
+    std::cout << "         quadcheck " << name << ": interior irregular " << (irr.is_number() ? irr.dump() : "?") << std::endl;
+  }
+  fs::remove_all(dir);
+#else
+  (void)name; (void)qm; (void)r; (void)q;
+#endif
+}
+
+static CFQM::Surface_block_meshing_result surface_run(const std::string& name, const Mesh& tm, const std::vector<char>& marked,
+                                                      double h, const Surface_expect& ex)
+{
+  std::cout << name << " (surface blocks)" << std::endl;
+  const Decomposition bd = cfqm_test::decomposition_from_marked_edges(tm, marked);
+  check(bd.valid, name + ": the fixture decomposition is valid (" + std::to_string(bd.blocks.size()) + " four-sided blocks)");
+  const CFQM::Subdivision sub = CFQM::compute_subdivision(bd, h);
+  const CFQM::Surface_block_meshing_result r = CFQM::mesh_surface_blocks(bd, sub);
+  const CFQM::Surface_quad_mesh& m = r.mesh;
+  Mesh qm;
+  bool manifold = true;
+  try { CFQM::copy_to_quad_mesh(m, qm); } catch(const std::runtime_error&) { manifold = false; }
+  check(manifold && qm.is_valid(false), name + ": " + std::to_string(m.quads.size()) + " quads form a valid manifold mesh");
+  if(ex.quads) check(m.quads.size() == ex.quads, name + ": " + std::to_string(ex.quads) + " quads expected");
+  // charts
+  std::size_t mvc = 0;
+  for(const auto& c : r.charts) if(c.method == "mean_value" && c.mvc_bad_triangles == 0) ++mvc;
+  check(mvc == bd.blocks.size(), name + ": every block's mean-value map is one-to-one");
+  // conforming and consistently oriented: every directed edge once, an undirected edge at most twice, boundary
+  // edges exactly on the input border
+  std::map<std::pair<std::size_t, std::size_t>, int> directed;
+  for(const auto& q : m.quads) for(int k = 0; k < 4; ++k) ++directed[std::make_pair(q[k], q[(k + 1) % 4])];
+  bool oriented = true;
+  std::size_t border_edges = 0;
+  for(const auto& e : directed)
+  {
+    if(e.second != 1) oriented = false;
+    if(!directed.count(std::make_pair(e.first.second, e.first.first))) ++border_edges;
+  }
+  check(oriented, name + ": conforming, consistently oriented (each directed edge used once)");
+  check((border_edges == 0) == (CGAL::is_closed(tm)), name + ": " + std::to_string(border_edges) + " border edges, " +
+        (CGAL::is_closed(tm) ? "closed input" : "open input"));
+  // no folded quad: Newell normals of adjacent quads never opposed
+  std::vector<std::array<double, 3> > nrm;
+  for(const auto& q : m.quads)
+  {
+    std::array<double, 3> n = {{0., 0., 0.}};
+    for(int k = 0; k < 4; ++k)
+    {
+      const auto& a = m.points[q[k]];
+      const auto& b = m.points[q[(k + 1) % 4]];
+      n[0] += (a[1] - b[1]) * (a[2] + b[2]); n[1] += (a[2] - b[2]) * (a[0] + b[0]); n[2] += (a[0] - b[0]) * (a[1] + b[1]);
+    }
+    nrm.push_back(n);
+  }
+  std::map<std::pair<std::size_t, std::size_t>, std::size_t> edge_quad;
+  std::size_t opposed = 0;
+  for(std::size_t qi = 0; qi < m.quads.size(); ++qi)
+    for(int k = 0; k < 4; ++k)
+    {
+      const auto key = std::make_pair(m.quads[qi][(k + 1) % 4], m.quads[qi][k]);
+      auto it = edge_quad.find(key);
+      if(it != edge_quad.end())
+      {
+        const auto& a = nrm[qi]; const auto& b = nrm[it->second];
+        if(a[0] * b[0] + a[1] * b[1] + a[2] * b[2] <= 0.) ++opposed;
+      }
+      edge_quad[std::make_pair(m.quads[qi][k], m.quads[qi][(k + 1) % 4])] = qi;
+    }
+  check(opposed == 0, name + ": no two adjacent quads with opposed normals");
+  // every node on the input surface (within h/10)
+  {
+    typedef CGAL::AABB_face_graph_triangle_primitive<Mesh> Primitive;
+    typedef CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive> > Tree;
+    Tree tree(faces(tm).first, faces(tm).second, tm);
+    double worst = 0.;
+    for(const auto& p : m.points) worst = std::max(worst, std::sqrt(tree.squared_distance(Point_3(p[0], p[1], p[2]))));
+    check(worst <= h / 10., name + ": every node within h/10 of the input (max distance " + num(worst) + ")");
+  }
+  // Euler characteristic
+  const long chi_in = long(tm.number_of_vertices()) - long(tm.number_of_edges()) + long(tm.number_of_faces());
+  const long chi_q = long(qm.number_of_vertices()) - long(qm.number_of_edges()) + long(qm.number_of_faces());
+  check(chi_q == chi_in, name + ": Euler characteristic " + std::to_string(chi_q) + " = input's " + std::to_string(chi_in));
+  // interior irregular vertices are exactly the expected ones, and at graph nodes
+  const std::vector<int> val = m.valences();
+  std::size_t v3 = 0, v5 = 0, other = 0, off_node = 0;
+  for(std::size_t v = 0; v < val.size(); ++v)
+  {
+    if(m.fixed[v] || val[v] == 4) continue;
+    if(val[v] == 3) ++v3; else if(val[v] == 5) ++v5; else ++other;
+    if(m.vertex_node[v] < 0) ++off_node;
+  }
+  check(v3 == ex.valence3 && v5 == ex.valence5 && other == 0 && off_node == 0,
+        name + ": interior irregular vertices " + std::to_string(v3) + " of valence 3, " + std::to_string(v5) + " of valence 5, " +
+        std::to_string(other) + " other, all at graph nodes (expected " + std::to_string(ex.valence3) + ", " + std::to_string(ex.valence5) + ")");
+  // quality (3D)
+  const CFQM::Quality_summary qt = CFQM::summarize_quality(r.quality_tfi), q = CFQM::summarize_quality(r.quality);
+  const CFQM::Quality_summary qw = CFQM::summarize_quality(r.quality_winslow_parameter);
+  std::cout << "         eta TFI min " << num(qt.min) << " mean " << num(qt.mean) << " >0.9 " << num(qt.fraction_above_0_9)
+            << " | Winslow (uv) min " << num(qw.min) << " mean " << num(qw.mean) << " >0.9 " << num(qw.fraction_above_0_9)
+            << " | final min " << num(q.min) << " mean " << num(q.mean) << " >0.9 " << num(q.fraction_above_0_9)
+            << " | Winslow iterations uv " << r.winslow_iterations << ", surface " << r.surface_winslow_iterations
+            << " | seconds: charts " << num(r.time_parameterization, 2) << ", TFI " << num(r.time_meshing, 2)
+            << ", smoothing " << num(r.time_smoothing, 2) << ", mapping " << num(r.time_mapping, 2) << std::endl;
+  check(q.min >= ex.eta_min && q.mean >= ex.eta_mean,
+        name + ": eta_min " + num(q.min) + " >= " + num(ex.eta_min) + ", eta_mean " + num(q.mean) + " >= " + num(ex.eta_mean));
+  check(CFQM::quad_qualities_3(m) == r.quality, name + ": quality is quad_quality_3 of the final quads");
+  surface_quadcheck(name, qm, r, q);
+  return r;
+}
+
+static void surface_tests()
+{
+  // cube-sphere: 6 blocks, 8 valence-3 corners, 12 great-circle arcs of 12 segments -> 6 x 12 x 12 quads
+  std::vector<char> cube_edges;
+  const Mesh sphere = cfqm_test::cube_sphere<Mesh>(24, cube_edges);
+  Surface_expect sx;
+  sx.quads = 6 * 12 * 12;
+  sx.valence3 = 8;
+  const auto rs = surface_run("cube-sphere", sphere, cube_edges, 2. * std::asin(1. / std::sqrt(3.)) / 12., sx);
+  {
+    // deterministic
+    const Decomposition bd = cfqm_test::decomposition_from_marked_edges(sphere, cube_edges);
+    const auto r2 = CFQM::mesh_surface_blocks(bd, CFQM::compute_subdivision(bd, 2. * std::asin(1. / std::sqrt(3.)) / 12.));
+    check(r2.mesh.points == rs.mesh.points && r2.mesh.quads == rs.mesh.quads, "cube-sphere: two runs give identical meshes");
+  }
+
+  // cube-sphere with one cube face cut in two by a line through the midpoints of two opposite edges: the two
+  // midpoints are corners of the two halves and T-junctions of the neighbouring blocks (a side of two curves)
+  {
+    std::vector<char> marked;
+    const Mesh sph = cfqm_test::cube_sphere<Mesh>(24, marked);
+    // the face z = +1: grid points with projected z = max; the cut is x = 0
+    std::size_t added = 0;
+    for(auto e : sph.edges())
+    {
+      const Point_3 a = sph.point(sph.vertex(e, 0)), b = sph.point(sph.vertex(e, 1));
+      if(std::abs(a.x()) < 1e-12 && std::abs(b.x()) < 1e-12 && a.z() > 0.5 && b.z() > 0.5 &&
+         a.z() * a.z() >= a.y() * a.y() - 1e-12 && b.z() * b.z() >= b.y() * b.y() - 1e-12)
+      { marked[e.idx()] = 1; ++added; }
+    }
+    Surface_expect tx;
+    tx.valence3 = 8;
+    const Decomposition bd = cfqm_test::decomposition_from_marked_edges(sph, marked);
+    std::size_t tj = 0;
+    for(const auto& B : bd.blocks) tj += B.t_junctions.size();
+    check(added == 24 && bd.blocks.size() == 7 && tj == 2, "cube-sphere with a split face: 7 blocks, 2 T-junctions (cut of " +
+          std::to_string(added) + " edges)");
+    surface_run("cube-sphere, split face", sph, marked, 0.12, tx);
+  }
+
+  // open cylinder r = 1, height 2, cut into 4 blocks by 4 vertical lines: no irregular vertex, chi = 0
+  const int nu = 64, nv = 20;
+  auto cyl = [](double u, double v) { return Point_3(std::cos(2. * CGAL_PI * u), std::sin(2. * CGAL_PI * u), 2. * v); };
+  const Mesh cylinder = cfqm_test::param_grid<Mesh>(nu, nv, true, false, cyl);
+  {
+    std::vector<char> marked;
+    for(int k = 0; k < 4; ++k) cfqm_test::mark_grid_line(cylinder, nu, nv, true, false, true, k * nu / 4, marked);
+    surface_run("open cylinder, 4 blocks", cylinder, marked, 0.1, Surface_expect());
+  }
+  // the same cylinder cut once: one block whose two vertical sides are the same curve, and whose two other
+  // sides are closed curves (the boundary loops)
+  {
+    std::vector<char> marked;
+    cfqm_test::mark_grid_line(cylinder, nu, nv, true, false, true, 0, marked);
+    Surface_expect cx;
+    cx.quads = std::size_t(std::lround(2. * CGAL_PI / 0.1)) * 20;
+    surface_run("open cylinder, 1 self-adjacent block", cylinder, marked, 0.1, cx);
+  }
+  // torus R = 2, r = 0.7, cut along one meridian and one parallel: one block, its 4 corners at one node
+  {
+    const int tu = 72, tv = 30;
+    const Mesh torus = cfqm_test::param_grid<Mesh>(tu, tv, true, true, [](double u, double v) {
+      const double a = 2. * CGAL_PI * u, b = 2. * CGAL_PI * v;
+      return Point_3((2. + 0.7 * std::cos(b)) * std::cos(a), (2. + 0.7 * std::cos(b)) * std::sin(a), 0.7 * std::sin(b));
+    });
+    std::vector<char> marked;
+    cfqm_test::mark_grid_line(torus, tu, tv, true, true, true, 0, marked);
+    cfqm_test::mark_grid_line(torus, tu, tv, true, true, false, 0, marked);
+    Surface_expect tx;
+    tx.eta_mean = 0.85; // one chart for the whole torus: the inner and outer equators have different lengths
+    surface_run("torus, 1 block", torus, marked, 0.15, tx);
+  }
+
+  // a block whose mean-value map is not one-to-one: a gently curved square whose bottom side bulges out at one
+  // vertex, with an interior edge (a chord) joining the two bottom vertices around it. In any map with the
+  // square border, the triangle between the chord and the side is flat. It must be detected, refined and meshed.
+  {
+    const int n = 8;
+    Mesh patch;
+    typedef Mesh::Vertex_index V;
+    for(int j = 0; j <= n; ++j)
+      for(int i = 0; i <= n; ++i)
+      {
+        const double u = double(i) / n, v = double(j) / n;
+        patch.add_vertex(i == 4 && j == 0 ? Point_3(0.5, -0.1, 0.) : Point_3(u, v, 0.15 * std::sin(CGAL_PI * u) * std::sin(CGAL_PI * v)));
+      }
+    auto at = [&](int i, int j) { return V(Mesh::size_type(j * (n + 1) + i)); };
+    for(int j = 0; j < n; ++j)
+      for(int i = 0; i < n; ++i)
+      {
+        if(j == 0 && (i == 3 || i == 4)) continue;
+        patch.add_face(at(i, j), at(i + 1, j), at(i + 1, j + 1));
+        patch.add_face(at(i, j), at(i + 1, j + 1), at(i, j + 1));
+      }
+    // vertex (4, 0) pushed out of the bottom side; the chord (3,0)-(5,0) and the ear (3,0),(4,0),(5,0) below it
+    patch.add_face(at(3, 0), at(4, 0), at(5, 0));
+    patch.add_face(at(3, 0), at(5, 0), at(4, 1));
+    patch.add_face(at(3, 0), at(4, 1), at(3, 1));
+    patch.add_face(at(5, 0), at(5, 1), at(4, 1));
+    check(CGAL::is_valid_polygon_mesh(patch) && CGAL::is_triangle_mesh(patch), "folding fixture: valid triangle patch");
+    const Decomposition bd = cfqm_test::decomposition_from_marked_edges(patch, std::vector<char>(),
+                                                                        {at(0, 0), at(n, 0), at(n, n), at(0, n)});
+    check(bd.valid && bd.blocks.size() == 1, "folding fixture: one four-sided block");
+    const auto r = CFQM::mesh_surface_blocks(bd, CFQM::compute_subdivision(bd, 0.1));
+    const auto& c = r.charts.at(0);
+    check(c.mvc_bad_triangles >= 1 && c.chords_split >= 1 && c.method != "mean_value" && r.blocks_refined == 1,
+          "folding fixture: the flat triangle is detected (" + std::to_string(c.mvc_bad_triangles) + " bad), " +
+          std::to_string(c.chords_split) + " chord(s) split, map used: " + c.method);
+    const CFQM::Quality_summary q = CFQM::summarize_quality(r.quality);
+    check(r.mesh.quads.size() == 100 && q.invalid == 0 && q.min > 0.3,
+          "folding fixture: meshed, 100 valid quads (eta_min " + num(q.min) + ")");
+  }
+  // a block that is no disk (an annulus declared four-sided) is reported, naming the block
+  {
+    Decomposition bd = cfqm_test::decomposition_from_marked_edges(cylinder, std::vector<char>());
+    check(bd.blocks.size() == 1 && !bd.valid, "annulus fixture: one block, not a disk");
+    // make the block claim four sides (the two loops, each between two copies of its loop point)
+    auto& B = bd.blocks[0];
+    B.is_disk = true;
+    B.corners = {0, 0, 1, 1};
+    B.sides[0] = {Decomposition::Side_curve{0, true}};
+    B.sides[1] = {};
+    B.sides[2] = {Decomposition::Side_curve{1, false}};
+    B.sides[3] = {};
+    bool named = false;
+    try
+    {
+      CFQM::Subdivision sub;
+      sub.segments.assign(bd.curves.size(), 8);
+      CFQM::mesh_surface_blocks(bd, sub);
+    }
+    catch(const CFQM::Invalid_input& e) { named = std::string(e.what()).find("block 0") != std::string::npos; std::cout << "         " << e.what() << std::endl; }
+    catch(const std::exception& e) { std::cout << "         other error: " << e.what() << std::endl; }
+    check(named, "annulus fixture: Invalid_input naming block 0");
+  }
+}
+
 int main()
 {
   std::cout << std::boolalpha;
@@ -457,6 +770,8 @@ int main()
 
   quadcheck("disk", disk, 0.06);
   quadcheck("plate4holes", plate, 0.05);
+
+  surface_tests();
 
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   std::cout << "total time " << secs << " s" << std::endl;

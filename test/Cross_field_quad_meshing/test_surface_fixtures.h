@@ -1,0 +1,258 @@
+// Surface fixtures for the tests of mesh_surface_blocks(): triangle meshes built in code (cube-sphere, open
+// cylinder, torus, a bumped square) and a Block_decomposition filled from a set of marked "curve" edges, so the
+// surface quad-meshing stage can be tested on decompositions whose answer is known (a cube-sphere has 6 blocks
+// and 8 valence-3 corners), independently of the separatrix tracing.
+
+#ifndef CFQM_TEST_SURFACE_FIXTURES_H
+#define CFQM_TEST_SURFACE_FIXTURES_H
+
+#include <CGAL/Cross_field_quad_meshing/block_decomposition.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/boost/graph/iterator.h>
+
+#include <array>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <stdexcept>
+#include <vector>
+
+namespace cfqm_test {
+
+// A decomposition of `tm` whose curves are the chains of marked edges (border edges are always marked).
+// Nodes: vertices with a number of marked edges other than 0 or 2, plus one LOOP_POINT per closed chain without
+// node, plus the `extra_nodes` (e.g. the corners of a square patch). Blocks: the face components across unmarked edges, their boundary walked counterclockwise (the faces'
+// orientation); a node on a block's boundary is a corner of it when the block's angle there (sum of its
+// triangle angles in that fan) is below 150 degrees, otherwise a T-junction of it.
+template <class Mesh>
+CGAL::Cross_field_quad_meshing::Block_decomposition<Mesh>
+decomposition_from_marked_edges(const Mesh& tm, std::vector<char> marked /* by edge idx */,
+                                const std::vector<typename Mesh::Vertex_index>& extra_nodes = {})
+{
+  typedef CGAL::Cross_field_quad_meshing::Block_decomposition<Mesh> BD;
+  typedef typename Mesh::Halfedge_index H;
+  typedef typename Mesh::Vertex_index V;
+  BD bd;
+  bd.triangulation = tm;
+  const Mesh& T = bd.triangulation;
+  marked.resize(T.number_of_edges(), 0);
+  for(auto e : T.edges()) if(T.is_border(e)) marked[e.idx()] = 1;
+  auto is_marked = [&](H h) { return marked[T.edge(h).idx()] != 0; };
+  std::vector<int> deg(T.number_of_vertices(), 0);
+  for(auto e : T.edges()) if(marked[e.idx()]) { ++deg[T.vertex(e, 0).idx()]; ++deg[T.vertex(e, 1).idx()]; }
+  std::vector<int> node_of(T.number_of_vertices(), -1);
+  auto add_node = [&](V v, CGAL::Cross_field_quad_meshing::Block_node_kind kind) {
+    typename BD::Node n;
+    n.position = T.point(v);
+    n.kind = kind;
+    n.degree = deg[v.idx()];
+    node_of[v.idx()] = int(bd.nodes.size());
+    bd.nodes.push_back(n);
+  };
+  for(auto v : extra_nodes) add_node(v, CGAL::Cross_field_quad_meshing::Block_node_kind::CORNER);
+  for(auto v : T.vertices())
+    if(deg[v.idx()] != 0 && deg[v.idx()] != 2 && node_of[v.idx()] < 0)
+      add_node(v, T.is_border(v) ? CGAL::Cross_field_quad_meshing::Block_node_kind::BOUNDARY_HIT
+                                 : CGAL::Cross_field_quad_meshing::Block_node_kind::SINGULARITY);
+  // curves
+  std::map<std::size_t, std::pair<std::size_t, bool> > he_curve; // halfedge idx -> (curve, forward)
+  std::vector<char> done(T.number_of_edges(), 0);
+  auto walk = [&](H h) {
+    typename BD::Curve c;
+    c.source = std::size_t(node_of[T.source(h).idx()]);
+    c.points.push_back(T.point(T.source(h)));
+    const std::size_t id = bd.curves.size();
+    for(;;)
+    {
+      done[T.edge(h).idx()] = 1;
+      he_curve[h.idx()] = std::make_pair(id, true);
+      he_curve[T.opposite(h).idx()] = std::make_pair(id, false);
+      c.points.push_back(T.point(T.target(h)));
+      if(node_of[T.target(h).idx()] >= 0) break;
+      H nh;
+      for(auto g : CGAL::halfedges_around_source(T.target(h), T))
+        if(is_marked(g) && g != T.opposite(h)) nh = g;
+      h = nh;
+    }
+    c.target = std::size_t(node_of[T.target(h).idx()]);
+    if(T.is_border(T.edge(h))) c.boundary_loop = 0;
+    bd.curves.push_back(c);
+  };
+  for(std::size_t n = 0; n < bd.nodes.size(); ++n)
+    for(auto v : T.vertices())
+      if(node_of[v.idx()] == int(n))
+        for(auto g : CGAL::halfedges_around_source(v, T))
+          if(is_marked(g) && !done[T.edge(g).idx()]) walk(g);
+  for(auto e : T.edges())
+    if(marked[e.idx()] && !done[e.idx()])
+    {
+      H h = T.halfedge(e);
+      add_node(T.source(h), CGAL::Cross_field_quad_meshing::Block_node_kind::LOOP_POINT);
+      walk(h);
+    }
+  // blocks
+  bd.face_block.assign(T.number_of_faces(), -1);
+  int nb = 0;
+  for(auto f0 : T.faces())
+  {
+    if(bd.face_block[f0.idx()] >= 0) continue;
+    std::vector<typename Mesh::Face_index> stack{f0};
+    bd.face_block[f0.idx()] = nb;
+    while(!stack.empty())
+    {
+      auto f = stack.back();
+      stack.pop_back();
+      for(auto h : T.halfedges_around_face(T.halfedge(f)))
+      {
+        if(is_marked(h)) continue;
+        auto g = T.face(T.opposite(h));
+        if(g != Mesh::null_face() && bd.face_block[g.idx()] < 0) { bd.face_block[g.idx()] = nb; stack.push_back(g); }
+      }
+    }
+    ++nb;
+  }
+  bd.blocks.resize(std::size_t(nb));
+  std::vector<char> seen(T.number_of_halfedges(), 0);
+  auto angle_at = [&](H h) { // angle at target(h) in face(h)
+    const auto& a = T.point(T.source(h)); const auto& p = T.point(T.target(h)); const auto& b = T.point(T.target(T.next(h)));
+    const auto u = a - p, w = b - p;
+    return std::atan2(std::sqrt(CGAL::cross_product(u, w).squared_length()), u * w);
+  };
+  for(auto h0 : T.halfedges())
+  {
+    if(T.is_border(h0) || !is_marked(h0) || seen[h0.idx()]) continue;
+    const std::size_t b = std::size_t(bd.face_block[T.face(h0).idx()]);
+    auto& B = bd.blocks[b];
+    ++B.boundary_cycles;
+    // the cycle, and the block's angle at the target of each of its halfedges
+    std::vector<H> cyc;
+    std::vector<double> ang;
+    for(H h = h0; !seen[h.idx()];)
+    {
+      seen[h.idx()] = 1;
+      cyc.push_back(h);
+      double a = angle_at(h);
+      H g = T.next(h);
+      while(!is_marked(g)) { g = T.next(T.opposite(g)); a += angle_at(T.prev(g)); }
+      ang.push_back(a);
+      h = g;
+    }
+    // start at a corner
+    std::vector<std::size_t> corner_pos;
+    for(std::size_t i = 0; i < cyc.size(); ++i)
+    {
+      const int n = node_of[T.target(cyc[i]).idx()];
+      if(n < 0) continue;
+      B.boundary_nodes.push_back(std::size_t(n));
+      B.node_angles_degrees.push_back(ang[i] * 180. / CGAL_PI);
+      if(ang[i] * 180. / CGAL_PI < 150.) { B.corners.push_back(std::size_t(n)); corner_pos.push_back(i); }
+      else B.t_junctions.push_back(std::size_t(n));
+    }
+    if(B.corners.size() == 4)
+      for(int s = 0; s < 4; ++s)
+      {
+        std::size_t i = (corner_pos[std::size_t(s)] + 1) % cyc.size();
+        for(;;)
+        {
+          const auto cf = he_curve.at(cyc[i].idx());
+          B.sides[std::size_t(s)].push_back(typename BD::Side_curve{cf.first, cf.second});
+          // skip to the curve's last halfedge
+          while(node_of[T.target(cyc[i]).idx()] < 0) i = (i + 1) % cyc.size();
+          if(i == corner_pos[std::size_t((s + 1) % 4)]) break;
+          i = (i + 1) % cyc.size();
+        }
+      }
+  }
+  bd.valid = true;
+  for(auto& B : bd.blocks)
+  {
+    B.is_disk = B.boundary_cycles == 1;
+    if(!B.is_valid()) bd.valid = false;
+  }
+  return bd;
+}
+
+// the unit sphere as a projected cube of 6 N x N grids (each square cut in two); `cube_edge` marks the 12 arcs
+// of the cube's edges
+template <class Mesh>
+Mesh cube_sphere(int N, std::vector<char>& cube_edge)
+{
+  typedef typename Mesh::Point Point;
+  typedef typename Mesh::Vertex_index V;
+  Mesh m;
+  std::map<std::array<int, 3>, V> vid;
+  auto vert = [&](std::array<int, 3> g) {
+    auto it = vid.find(g);
+    if(it != vid.end()) return it->second;
+    const double x = 2. * g[0] / N - 1., y = 2. * g[1] / N - 1., z = 2. * g[2] / N - 1., r = std::sqrt(x * x + y * y + z * z);
+    V v = m.add_vertex(Point(x / r, y / r, z / r));
+    vid[g] = v;
+    return v;
+  };
+  for(int axis = 0; axis < 3; ++axis)
+    for(int side = 0; side < 2; ++side)
+      for(int i = 0; i < N; ++i)
+        for(int j = 0; j < N; ++j)
+        {
+          const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+          auto g = [&](int di, int dj) { std::array<int, 3> c; c[axis] = side * N; c[a1] = i + di; c[a2] = j + dj; return vert(c); };
+          // (a1, a2, axis) is right-handed: counterclockwise seen from +axis
+          std::array<V, 4> q = {{g(0, 0), g(1, 0), g(1, 1), g(0, 1)}};
+          if(side == 0) std::swap(q[1], q[3]);
+          if((i + j) % 2 == 0) { m.add_face(q[0], q[1], q[2]); m.add_face(q[0], q[2], q[3]); }
+          else { m.add_face(q[0], q[1], q[3]); m.add_face(q[1], q[2], q[3]); }
+        }
+  std::map<V, std::array<int, 3> > grid;
+  for(const auto& e : vid) grid[e.second] = e.first;
+  cube_edge.assign(m.number_of_edges(), 0);
+  for(auto e : m.edges())
+  {
+    const auto a = grid[m.vertex(e, 0)], b = grid[m.vertex(e, 1)];
+    int same_extreme = 0;
+    for(int d = 0; d < 3; ++d) if(a[d] == b[d] && (a[d] == 0 || a[d] == N)) ++same_extreme;
+    if(same_extreme >= 2) cube_edge[e.idx()] = 1;
+  }
+  return m;
+}
+
+// a (nu x nv) periodic-or-not grid mapped by `f(u, v)`, u in [0,1) periodic if `pu`, v likewise
+template <class Mesh>
+Mesh param_grid(int nu, int nv, bool pu, bool pv, const std::function<typename Mesh::Point(double, double)>& f)
+{
+  typedef typename Mesh::Vertex_index V;
+  Mesh m;
+  const int cu = pu ? nu : nu + 1, cv = pv ? nv : nv + 1;
+  std::vector<V> vs;
+  for(int j = 0; j < cv; ++j)
+    for(int i = 0; i < cu; ++i) vs.push_back(m.add_vertex(f(double(i) / nu, double(j) / nv)));
+  auto at = [&](int i, int j) { return vs[std::size_t((j % cv) * cu + (i % cu))]; };
+  for(int j = 0; j < nv; ++j)
+    for(int i = 0; i < nu; ++i)
+    {
+      const V a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1), d = at(i, j + 1);
+      if((i + j) % 2 == 0) { m.add_face(a, b, c); m.add_face(a, c, d); }
+      else { m.add_face(a, b, d); m.add_face(b, c, d); }
+    }
+  return m;
+}
+
+// marks the grid edges of param_grid() along u = i0 / nu (all j) or v = j0 / nv (all i)
+template <class Mesh>
+void mark_grid_line(const Mesh& m, int nu, int nv, bool pu, bool pv, bool along_v, int index, std::vector<char>& marked)
+{
+  const int cu = pu ? nu : nu + 1, cv = pv ? nv : nv + 1;
+  marked.resize(m.number_of_edges(), 0);
+  auto at = [&](int i, int j) { return typename Mesh::Vertex_index(typename Mesh::size_type((j % cv) * cu + (i % cu))); };
+  const int n = along_v ? nv : nu;
+  for(int k = 0; k < n; ++k)
+  {
+    const auto a = along_v ? at(index, k) : at(k, index), b = along_v ? at(index, k + 1) : at(k + 1, index);
+    const auto h = m.halfedge(a, b);
+    if(h == Mesh::null_halfedge()) throw std::logic_error("mark_grid_line: not an edge");
+    marked[m.edge(h).idx()] = 1;
+  }
+}
+
+} // namespace cfqm_test
+
+#endif // CFQM_TEST_SURFACE_FIXTURES_H
