@@ -676,6 +676,20 @@ static void surface_tests()
     check(r.mesh.quads.size() == 100 && q.invalid == 0 && q.min > 0.3,
           "folding fixture: meshed, 100 valid quads (eta_min " + num(q.min) + ")");
   }
+  // quad_mesh_surface(): bad requests
+  {
+    auto invalid = [&](const Mesh& m, double h) {
+      Mesh qm;
+      try { CFQM::quad_mesh_surface(m, qm, CFQMP::target_edge_length(h)); }
+      catch(const CFQM::Invalid_input&) { return true; }
+      catch(...) { return false; }
+      return false;
+    };
+    check(invalid(Mesh(), 0.1), "quad_mesh_surface on an empty mesh: Invalid_input");
+    check(invalid(cylinder, 0.) && invalid(cylinder, -1.) && invalid(cylinder, std::numeric_limits<double>::quiet_NaN()),
+          "quad_mesh_surface with h <= 0 or NaN: Invalid_input");
+    check(invalid(cylinder, 10.), "quad_mesh_surface with h larger than the surface: Invalid_input");
+  }
   // a block that is no disk (an annulus declared four-sided) is reported, naming the block
   {
     Decomposition bd = cfqm_test::decomposition_from_marked_edges(cylinder, std::vector<char>());

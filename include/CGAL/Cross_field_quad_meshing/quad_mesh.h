@@ -21,6 +21,7 @@
 #include <CGAL/Cross_field_quad_meshing/block_meshing.h>
 #include <CGAL/Cross_field_quad_meshing/winslow_smoothing.h>
 #include <CGAL/Cross_field_quad_meshing/quality.h>
+#include <CGAL/Cross_field_quad_meshing/surface_block_meshing.h>
 
 #include <CGAL/boost/graph/helpers.h>
 #include <CGAL/boost/graph/properties.h>
@@ -301,6 +302,153 @@ Quad_mesh_result<TriangleMesh> quad_mesh_planar_domain(const TriangleMesh& tm, Q
     else ++r.irregular_interior_vertices;
   }
   copy_to_quad_mesh(r.mesh, out);
+  r.timings.total = total.lap();
+  return r;
+}
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingQuadMesh
+ * \brief lists the irregular vertices of a surface quad mesh: interior vertices of valence other than 4, and
+ * boundary vertices whose valence differs from `max(1, round(angle / 90 degrees))`, the angle being the sum of
+ * the 3D corner angles of the incident quads (as `quadcheck.py` classifies them).
+ */
+inline std::vector<Irregular_vertex> irregular_vertices(const Surface_quad_mesh& m)
+{
+  std::vector<int> val(m.points.size(), 0);
+  std::vector<double> angle(m.points.size(), 0.);
+  for(const auto& q : m.quads)
+    for(int k = 0; k < 4; ++k)
+    {
+      const auto& a = m.points[q[k]];
+      const auto& n = m.points[q[(k + 1) % 4]];
+      const auto& b = m.points[q[(k + 3) % 4]];
+      const double u[3] = {n[0] - a[0], n[1] - a[1], n[2] - a[2]}, w[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+      const double c[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+      angle[q[k]] += std::atan2(std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]), u[0] * w[0] + u[1] * w[1] + u[2] * w[2]);
+      ++val[q[k]];
+    }
+  std::vector<Irregular_vertex> out;
+  for(std::size_t v = 0; v < m.points.size(); ++v)
+  {
+    if(val[v] == 0) continue;
+    Irregular_vertex iv;
+    iv.vertex = v;
+    iv.valence = val[v];
+    iv.on_boundary = v < m.fixed.size() && m.fixed[v];
+    iv.ideal_valence = iv.on_boundary ? (std::max)(1, int(std::lround(angle[v] / (0.5 * CGAL_PI)))) : 4;
+    iv.node = v < m.vertex_node.size() ? m.vertex_node[v] : -1;
+    if(iv.valence != iv.ideal_valence) out.push_back(iv);
+  }
+  return out;
+}
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingQuadMesh
+ * \brief everything `quad_mesh_surface()` computed, stage by stage.
+ */
+template <class TriangleMesh>
+struct Surface_quad_mesh_result
+{
+  typedef typename Quad_mesh_result<TriangleMesh>::Timings Timings; ///< `meshing`: charts and TFI; `smoothing`: Winslow (square and surface)
+
+  double target_edge_length = 0.;                            ///< \f$ h \f$ in force
+  Domain_analysis<TriangleMesh> analysis;                   ///< the input surface
+  Cross_field_result cross_field;                            ///< the Ginzburg–Landau solve
+  std::vector<Singularity<TriangleMesh> > singularities;    ///< its singularities
+  Poincare_hopf_check poincare_hopf;                         ///< sum of their indices against \f$ \chi \f$ and the corners
+  Separatrix_set<TriangleMesh> separatrices;                 ///< the traced separatrices
+  Block_decomposition<TriangleMesh> decomposition;           ///< the blocks
+  Subdivision subdivision;                                   ///< segments per curve
+  Surface_block_meshing_result blocks;                       ///< charts, the quad mesh as arrays (`blocks.mesh`, same order as `out`), per-stage qualities
+  Quality_summary summary_tfi, summary_winslow, summary;     ///< \f$ \eta \f$ after TFI, after Winslow in the squares, final
+  std::vector<Irregular_vertex> irregular_vertices;          ///< interior vertices of valence not 4, boundary vertices of valence not ideal
+  std::size_t irregular_interior_vertices = 0;
+  std::size_t irregular_boundary_vertices = 0;
+  std::size_t interior_singularities = 0;                    ///< singularities not on the boundary
+  Timings timings;
+};
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingQuadMesh
+ * \brief meshes a triangulated surface with a conforming all-quad mesh following a Ginzburg–Landau cross field.
+ *
+ * The stages: `analyze_domain()` → `compute_cross_field()` → `detect_singularities()` → `trace_separatrices()` →
+ * `build_block_decomposition()` (on a surface: the surface re-triangulated with the separatrices as edges) →
+ * `compute_subdivision()` (3D curve lengths) → `mesh_surface_blocks()` (a mean-value chart per block, TFI and
+ * Winslow in its square, mapped back, Winslow on the surface) → `copy_to_quad_mesh()`. `np` is passed on to
+ * every stage; `target_edge_length` defaults to the mean edge length of `tm`.
+ *
+ * \throws Invalid_input if `tm` is empty, or `target_edge_length` is not positive and finite or larger than the
+ *         bounding-box diagonal, or a block has no one-to-one parameterisation
+ * \throws std::runtime_error if the block decomposition is not valid or the opposite-side equations have no
+ *         positive integer solution
+ */
+template <class TriangleMesh, class QuadMesh, class NamedParameters = parameters::Default_named_parameters>
+Surface_quad_mesh_result<TriangleMesh> quad_mesh_surface(const TriangleMesh& tm, QuadMesh& out,
+                                                         const NamedParameters& np = parameters::default_values())
+{
+  using parameters::choose_parameter;
+  using parameters::get_parameter;
+  typedef typename GetVertexPointMap<TriangleMesh, NamedParameters>::const_type VPM;
+  const VPM vpm = choose_parameter(get_parameter(np, internal_np::vertex_point), get_const_property_map(CGAL::vertex_point, tm));
+
+  internal::quad_mesh::Stopwatch total, clock;
+  Surface_quad_mesh_result<TriangleMesh> r;
+  if(faces(tm).empty()) throw Invalid_input("quad_mesh_surface: the triangle mesh is empty");
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300}, esum = 0.;
+  std::size_t ecount = 0;
+  for(auto v : vertices(tm))
+  {
+    const auto& p = get(vpm, v);
+    const double c[3] = {CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())};
+    for(int d = 0; d < 3; ++d) { lo[d] = (std::min)(lo[d], c[d]); hi[d] = (std::max)(hi[d], c[d]); }
+  }
+  for(auto e : edges(tm))
+  {
+    esum += std::sqrt(CGAL::to_double(CGAL::squared_distance(get(vpm, source(e, tm)), get(vpm, target(e, tm)))));
+    ++ecount;
+  }
+  const double diagonal = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) + (hi[2] - lo[2]) * (hi[2] - lo[2]));
+  const double h = choose_parameter(get_parameter(np, internal_np::target_edge_length), ecount ? esum / double(ecount) : 0.);
+  if(!(h > 0.) || !std::isfinite(h))
+    throw Invalid_input("quad_mesh_surface: the target edge length must be a positive number, got " + std::to_string(h));
+  if(h > diagonal)
+    throw Invalid_input("quad_mesh_surface: target edge length " + std::to_string(h) +
+                        " larger than the surface (bounding-box diagonal " + std::to_string(diagonal) + ")");
+  r.target_edge_length = h;
+
+  r.analysis = analyze_domain(tm, np);
+  r.timings.analysis = clock.lap();
+  auto cross = get(CGAL::dynamic_edge_property_t<std::complex<double> >(), tm);
+  r.cross_field = compute_cross_field(tm, cross, np);
+  r.timings.cross_field = clock.lap();
+  r.singularities = detect_singularities(tm, cross, np);
+  r.poincare_hopf = check_poincare_hopf(r.singularities, r.analysis.euler_characteristic, r.analysis.corner_index_quarters());
+  for(const auto& s : r.singularities) if(!s.on_boundary) ++r.interior_singularities;
+  r.timings.singularities = clock.lap();
+  r.separatrices = trace_separatrices(tm, cross, r.singularities, r.analysis.corners, np);
+  r.timings.separatrices = clock.lap();
+  r.decomposition = build_block_decomposition(tm, r.separatrices, r.singularities, r.analysis.corners, np);
+  r.timings.blocks = clock.lap();
+  if(!r.decomposition.valid)
+    throw std::runtime_error("quad_mesh_surface: invalid block decomposition: " + r.decomposition.message);
+
+  r.subdivision = compute_subdivision(r.decomposition, h);
+  r.blocks = mesh_surface_blocks(r.decomposition, r.subdivision, np);
+  const double counts_and_blocks = clock.lap();
+  r.timings.smoothing = r.blocks.time_smoothing;
+  r.timings.meshing = counts_and_blocks - r.blocks.time_smoothing; // counts, charts, TFI, mapping
+  r.summary_tfi = summarize_quality(r.blocks.quality_tfi);
+  r.summary_winslow = summarize_quality(r.blocks.quality_winslow_parameter);
+  r.summary = summarize_quality(r.blocks.quality);
+  r.irregular_vertices = irregular_vertices(r.blocks.mesh);
+  for(auto& iv : r.irregular_vertices)
+  {
+    if(iv.node >= 0) iv.singularity = r.decomposition.nodes[std::size_t(iv.node)].singularity;
+    if(iv.on_boundary) ++r.irregular_boundary_vertices;
+    else ++r.irregular_interior_vertices;
+  }
+  copy_to_quad_mesh(r.blocks.mesh, out);
   r.timings.total = total.lap();
   return r;
 }

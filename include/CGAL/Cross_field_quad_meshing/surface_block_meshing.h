@@ -311,13 +311,10 @@ struct Chart
 
 template <class BD>
 void build_chart(const BD& bd, const Indexed_triangulation<typename BD::Mesh>& it, std::size_t b,
-                 Chart<typename BD::Point_3>& ch)
+                 const std::vector<typename BD::Mesh::Face_index>& F, Chart<typename BD::Point_3>& ch)
 {
   typedef typename BD::Mesh Mesh;
   const Mesh& tm = bd.triangulation;
-  std::vector<typename Mesh::Face_index> F;
-  for(auto f : faces(tm))
-    if(f.idx() < bd.face_block.size() && bd.face_block[f.idx()] == int(b)) F.push_back(f);
   if(F.empty()) throw std::runtime_error("surface block meshing: block " + std::to_string(b) + " has no triangle");
   for(std::size_t i = 0; i < F.size(); ++i) ch.local_face[F[i].idx()] = i;
   ch.face_corner_vertex.resize(F.size());
@@ -721,6 +718,10 @@ Surface_block_meshing_result mesh_surface_blocks(const Block_decomposition<Trian
   m.blocks.resize(bd.blocks.size());
   std::vector<std::vector<SB::P2> > block_uv(bd.blocks.size()); // uv of each grid vertex of the block
   std::vector<Chart> charts(bd.blocks.size());
+  std::vector<std::vector<typename BD::Mesh::Face_index> > block_faces(bd.blocks.size());
+  for(auto f : faces(tm))
+    if(f.idx() < bd.face_block.size() && bd.face_block[f.idx()] >= 0 && std::size_t(bd.face_block[f.idx()]) < bd.blocks.size())
+      block_faces[std::size_t(bd.face_block[f.idx()])].push_back(f);
   std::vector<int> orientation(bd.blocks.size(), 1);
   for(std::size_t b = 0; b < bd.blocks.size(); ++b)
   {
@@ -729,7 +730,7 @@ Surface_block_meshing_result mesh_surface_blocks(const Block_decomposition<Trian
       throw std::runtime_error("surface block meshing: block " + std::to_string(b) + " is not a four-sided disk");
     auto t0 = Clock::now();
     Chart& ch = charts[b];
-    SB::build_chart(bd, it, b, ch);
+    SB::build_chart(bd, it, b, block_faces[b], ch);
     // the halfedge of segment k of curve c that lies in block b, walked in the side's direction
     auto block_halfedge = [&](std::size_t c, std::size_t k, bool forward) {
       const auto h = it.curve_halfedges[c][k];
