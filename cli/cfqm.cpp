@@ -92,7 +92,7 @@ const char* const usage_head =
   "commands:\n"
   "  triangulate   planar input -> triangle mesh (CGAL Mesh_2)\n"
   "  field         + Ginzburg-Landau cross field and its singularities\n"
-  "  blocks        + separatrices and multi-block decomposition (planar inputs)\n"
+  "  blocks        + separatrices and multi-block decomposition (planar inputs and surfaces)\n"
   "  mesh          + conforming all-quad mesh (planar inputs)\n"
   "\n"
   "INPUT: .poly (Triangle), .msh (Gmsh 2.2/4.1 ASCII), .off, .obj, .ply, .stl\n"
@@ -696,8 +696,6 @@ int run(const Options& o, json& report, Written_outputs& written)
 
   std::optional<Blocks_data> blocks;
   if(o.stage >= Stage::BLOCKS) {
-    if(!d.planar)
-      throw Usage_error(o.input + ": 'blocks' works on planar domains only for now; this input is a surface");
     blocks.emplace();
     Stopwatch sep_clock;
     blocks->separatrices = CFQM::trace_separatrices(d.mesh, field->cross, field->singularities, analysis.corners);

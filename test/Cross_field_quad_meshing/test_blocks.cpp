@@ -92,6 +92,19 @@ static void check_structure(const std::string& name, const Mesh& mesh, const BD&
   for(const auto& b : bd.blocks) tri_area += b.area;
   check(tiled && !bd.triangulation.is_empty(), name + ": every triangle of the block triangulation (" +
         std::to_string(bd.triangulation.number_of_faces()) + ") is in exactly one block");
+  bool chains = true;
+  for(const auto& c : bd.curves)
+  {
+    if(c.vertices.size() != c.points.size() || c.vertices.size() < 2) { chains = false; continue; }
+    for(std::size_t i = 0; i < c.vertices.size(); ++i)
+    {
+      const Mesh::Vertex_index v(std::uint32_t(c.vertices[i]));
+      if(bd.triangulation.point(v) != c.points[i]) chains = false;
+      if(i + 1 < c.vertices.size() && bd.triangulation.halfedge(v, Mesh::Vertex_index(std::uint32_t(c.vertices[i + 1]))) == Mesh::null_halfedge()) chains = false;
+    }
+    if(c.vertices.front() != bd.nodes[c.source].vertex || c.vertices.back() != bd.nodes[c.target].vertex) chains = false;
+  }
+  check(chains, name + ": every curve is a chain of triangulation edges through its recorded vertices, node to node");
   check(bd.euler_relation_holds(), name + ": Euler V - E + (B + 1 + holes) = 1 + c: " + std::to_string(bd.nodes.size()) + " - " +
         std::to_string(bd.curves.size()) + " + (" + std::to_string(bd.blocks.size()) + " + 1 + " + std::to_string(bd.holes) +
         ") = 1 + " + std::to_string(bd.graph_components));
@@ -271,6 +284,164 @@ static Mesh transformed(const Mesh& m, double angle, double scale, double tx, do
   {
     const Point_3 p = r.point(v);
     r.point(v) = Point_3(scale * (c * p.x() - s * p.y()) + tx, scale * (s * p.x() + c * p.y()) + ty, 0.);
+  }
+  return r;
+}
+
+
+// ---------------------------------------------------------------- surfaces
+static double surface_area(const Mesh& m)
+{
+  double a = 0.;
+  for(auto f : m.faces())
+  {
+    auto h = m.halfedge(f);
+    a += std::sqrt(CGAL::squared_area(m.point(m.source(h)), m.point(m.target(h)), m.point(m.target(m.next(h)))));
+  }
+  return a;
+}
+
+struct Surface_summary
+{
+  std::size_t singularities = 0, blocks = 0, nodes = 0, curves = 0, limit_cycles = 0, kept = 0;
+  bool valid = false;
+};
+
+// The checks that hold for every decomposition of a surface, and the ones of a valid one.
+static Surface_summary run_surface(const std::string& name, const Mesh& mesh, bool expect_valid)
+{
+  const auto t0 = std::chrono::steady_clock::now();
+  Mesh m = mesh;
+  Field_map field = m.add_property_map<Edge_index, std::complex<double> >("e:cross", std::complex<double>(0., 0.)).first;
+  CFQM::compute_cross_field(m, field);
+  const auto sings = CFQM::detect_singularities(m, field);
+  const auto dom = CFQM::analyze_domain(m);
+  auto seps = CFQM::trace_separatrices(m, field, sings, dom.corners);
+  // every polyline lies on the surface: consecutive points are in the face of their segment
+  bool on_surface = true;
+  for(const auto& s : seps.separatrices)
+  {
+    if(s.barycentric.size() != s.points.size() || s.segment_faces.size() + 1 != s.points.size()) { on_surface = false; continue; }
+    for(std::size_t i = 0; i < s.points.size(); ++i)
+    {
+      auto loc = PMP::locate_in_face(s.points[i], s.faces[i], m);
+      for(int k = 0; k < 3; ++k) if(std::abs(loc.second[k] - s.barycentric[i][k]) > 1e-6) on_surface = false;
+    }
+  }
+  check(on_surface, name + ": every separatrix point is on the surface at its recorded barycentric coordinates");
+  std::size_t lc_ok = 0;
+  for(const auto& s : seps.separatrices)
+    if(s.limit_cycle && s.end_kind == CFQM::Separatrix_end_kind::T_JUNCTION)
+    {
+      // a cut limit cycle ends exactly on the separatrix it was cut at
+      const auto& o = seps.separatrices[s.end_index];
+      bool found = false;
+      for(const auto& q : o.points) if(q == s.points.back()) found = true;
+      if(found) ++lc_ok;
+    }
+  check(seps.limit_cycles == seps.limit_cycles_cut + seps.limit_cycles_removed && lc_ok == seps.limit_cycles_cut,
+        name + ": " + std::to_string(seps.limit_cycles) + " limit cycles, " + std::to_string(seps.limit_cycles_cut) +
+        " cut at a T-junction that lies on the other separatrix, " + std::to_string(seps.limit_cycles_removed) + " removed");
+  BD bd = CFQM::build_block_decomposition(m, seps, sings, dom.corners);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::cout << "  " << name << ": " << sings.size() << " singularities, " << seps.traced << " traced, " << seps.kept << " kept, "
+            << seps.limit_cycles << " limit cycles, " << bd.blocks.size() << " blocks, " << bd.nodes.size() << " nodes, "
+            << bd.curves.size() << " curves, valid " << bd.valid << (bd.valid ? "" : " (" + bd.message + ")") << ", " << secs << " s" << std::endl;
+  const double area = surface_area(m);
+  check(bd.surface && std::abs(bd.area - area) <= 1e-9 * area && std::abs(surface_area(bd.triangulation) - area) <= 1e-9 * area,
+        name + ": block areas sum to the surface area " + std::to_string(area));
+  bool tiled = bd.face_block.size() == bd.triangulation.number_of_faces() && bd.triangulation.is_valid(false);
+  for(auto f : bd.triangulation.faces()) if(bd.face_block[f.idx()] < 0 || bd.face_block[f.idx()] >= int(bd.blocks.size())) tiled = false;
+  check(tiled && !bd.triangulation.is_empty(), name + ": every triangle of the cut surface (" + std::to_string(bd.triangulation.number_of_faces()) + ") is in exactly one block");
+  const int chi = int(m.number_of_vertices()) - int(m.number_of_edges()) + int(m.number_of_faces());
+  bool disks = true;
+  for(const auto& b : bd.blocks) if(!b.is_disk) disks = false;
+  // the relation of a cell decomposition: it holds when every block is a disk (an annulus block has chi = 0)
+  check(bd.euler_characteristic == chi && (!disks || bd.euler_relation_holds()) && (disks || !bd.valid),
+        name + ": Euler nodes - curves + blocks = chi when the blocks are disks: " + std::to_string(bd.nodes.size()) + " - " +
+        std::to_string(bd.curves.size()) + " + " + std::to_string(bd.blocks.size()) + " = " + std::to_string(chi) + (disks ? "" : " (not all disks)"));
+  // curves are chains of edges of the triangulation, through the vertices they record; block faces adjacent
+  // across a curve edge belong to different blocks or to the same block only through a curve
+  bool chains = true;
+  for(const auto& c : bd.curves)
+  {
+    if(c.vertices.size() != c.points.size() || c.vertices.size() < 2) { chains = false; continue; }
+    for(std::size_t i = 0; i < c.vertices.size(); ++i)
+    {
+      const Mesh::Vertex_index v(std::uint32_t(c.vertices[i]));
+      if(bd.triangulation.point(v) != c.points[i]) chains = false;
+      if(i + 1 < c.vertices.size() && bd.triangulation.halfedge(v, Mesh::Vertex_index(std::uint32_t(c.vertices[i + 1]))) == Mesh::null_halfedge()) chains = false;
+    }
+    if(c.vertices.front() != bd.nodes[c.source].vertex || c.vertices.back() != bd.nodes[c.target].vertex) chains = false;
+  }
+  check(chains, name + ": every curve is a chain of triangulation edges from its source node to its target node");
+  bool separated = true;
+  std::set<std::pair<std::size_t, std::size_t> > curve_edges;
+  for(const auto& c : bd.curves) for(std::size_t i = 0; i + 1 < c.vertices.size(); ++i)
+    curve_edges.insert(std::minmax(c.vertices[i], c.vertices[i + 1]));
+  for(auto e : bd.triangulation.edges())
+  {
+    if(bd.triangulation.is_border(e)) continue;
+    const auto h = bd.triangulation.halfedge(e);
+    const bool on_curve = curve_edges.count(std::minmax(std::size_t(bd.triangulation.source(h).idx()), std::size_t(bd.triangulation.target(h).idx()))) > 0;
+    if(!on_curve && bd.face_block[bd.triangulation.face(h).idx()] != bd.face_block[bd.triangulation.face(bd.triangulation.opposite(h)).idx()]) separated = false;
+  }
+  check(separated, name + ": blocks meet only along curves");
+  // validity is what the blocks say
+  bool all_four = !bd.blocks.empty();
+  for(const auto& b : bd.blocks) if(!b.is_valid()) all_four = false;
+  std::size_t corner_count_ok = 0, interior = 0;
+  for(std::size_t k = 0; k < sings.size(); ++k)
+  {
+    std::size_t corners_of = 0, node = bd.nodes.size();
+    for(std::size_t n = 0; n < bd.nodes.size(); ++n) if(bd.nodes[n].singularity == int(k)) node = n;
+    if(node == bd.nodes.size()) continue;
+    ++interior;
+    for(const auto& b : bd.blocks) corners_of += std::size_t(std::count(b.corners.begin(), b.corners.end(), node));
+    if(int(corners_of) == 4 - sings[k].index_quarters) ++corner_count_ok;
+  }
+  check(bd.valid == (all_four && corner_count_ok == sings.size() && interior == sings.size() && bd.euler_relation_holds()) && (bd.valid || !bd.message.empty()),
+        name + ": valid (" + std::to_string(bd.valid) + ") exactly when every block is a four-sided disk and each k/4 singularity is a corner of 4 - k blocks; otherwise a message");
+  if(expect_valid)
+  {
+    check(bd.valid, name + ": decomposition valid" + (bd.valid ? std::string() : " (" + bd.message + ")"));
+    bool sides = bd.valid;
+    for(const auto& b : bd.blocks)
+      for(int s = 0; s < 4 && bd.valid; ++s)
+      {
+        if(b.sides[s].empty()) { sides = false; continue; }
+        // a side is a walkable vertex chain from corner s to corner s+1
+        std::size_t at = bd.nodes[b.corners[s]].vertex;
+        for(const auto& sc : b.sides[s])
+        {
+          const auto& c = bd.curves[sc.curve];
+          const std::size_t from = sc.forward ? c.vertices.front() : c.vertices.back();
+          if(from != at) sides = false;
+          at = sc.forward ? c.vertices.back() : c.vertices.front();
+        }
+        if(at != bd.nodes[b.corners[(s + 1) % 4]].vertex) sides = false;
+      }
+    check(sides, name + ": block sides are vertex chains from corner to corner");
+  }
+  Surface_summary out;
+  out.singularities = sings.size(); out.blocks = bd.blocks.size(); out.nodes = bd.nodes.size(); out.curves = bd.curves.size();
+  out.limit_cycles = seps.limit_cycles; out.kept = seps.kept; out.valid = bd.valid;
+  return out;
+}
+
+static Mesh moved(const Mesh& m)
+{
+  // a rotation about (1, 2, 2)/3 by 0.7 rad, scaling by 2.5 and a translation
+  Mesh r = m;
+  const double ang = 0.7, c = std::cos(ang), s = std::sin(ang);
+  const double ux = 1. / 3., uy = 2. / 3., uz = 2. / 3.;
+  for(auto v : r.vertices())
+  {
+    const Point_3 p = r.point(v);
+    const double d = ux * p.x() + uy * p.y() + uz * p.z();
+    const double cx = uy * p.z() - uz * p.y(), cy = uz * p.x() - ux * p.z(), cz = ux * p.y() - uy * p.x();
+    const double x = p.x() * c + cx * s + ux * d * (1 - c), y = p.y() * c + cy * s + uy * d * (1 - c), z = p.z() * c + cz * s + uz * d * (1 - c);
+    r.point(v) = Point_3(2.5 * x + 3., 2.5 * y - 1., 2.5 * z + 0.5);
   }
   return r;
 }
@@ -476,6 +647,41 @@ int main()
       }
     }
     else std::cout << "(no bench folder: skipped)" << std::endl;
+  }
+
+
+  // ---------------------------------------------------------------- surfaces
+  // The small surfaces of the team's bench (copied into data/bench/surfaces). The separatrices are cut into the
+  // surface mesh; the structural checks hold whatever the decomposition. Hemisphere, sphere (8 x +1/4, its
+  // separatrices spiral: limit cycles cut at T-junctions) and torus (6 + 6 singularities, separatrices winding
+  // around the handles) decompose into valid blocks; the cylinder has no singularity and no separatrix, its one
+  // block is an annulus, reported invalid.
+  {
+    std::filesystem::path bench = "data/bench/surfaces";
+#ifdef CFQM_SHARED_DIR
+    if(!std::filesystem::is_directory(bench)) bench = std::filesystem::path(CFQM_SHARED_DIR) / "data" / "bench" / "surfaces";
+#endif
+    for(const std::string dn : { "hemisphere", "sphere", "torus", "cylinder" })
+    {
+      Mesh m;
+      if(!CGAL::IO::read_polygon_mesh((bench / dn / "small.off").string(), m) || m.is_empty()) { check(false, "surface " + dn + ": read"); continue; }
+      std::cout << "== surface " << dn << "/small.off" << std::endl;
+      const Surface_summary a = run_surface("surface " + dn, m, dn != "cylinder");
+      if(dn == "sphere") check(a.singularities == 8, "sphere: 8 singularities");
+      if(dn == "torus")
+      {
+        check(a.singularities == 12, "torus: 12 singularities (6 + 6 pairs)");
+        check(a.limit_cycles > 0, "torus: limit cycles are detected (" + std::to_string(a.limit_cycles) + "), cut, and the decomposition is valid");
+      }
+      if(dn == "cylinder")
+        check(a.singularities == 0 && !a.valid, "cylinder: no singularity, no separatrix: the one block is an annulus, reported invalid");
+      if(dn == "hemisphere" || dn == "sphere")
+      {
+        const Surface_summary b = run_surface("surface " + dn + " moved", moved(m), true);
+        check(a.singularities == b.singularities && a.blocks == b.blocks && a.nodes == b.nodes && a.curves == b.curves && a.valid == b.valid,
+              "surface " + dn + ": same counts after rotation, scaling and translation (" + std::to_string(b.blocks) + " blocks)");
+      }
+    }
   }
 
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();

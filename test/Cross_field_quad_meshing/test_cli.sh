@@ -54,7 +54,6 @@ expect_error "negative size" "size" "$work/x.msh" triangulate "$examples/disk.po
 expect_error "NaN size" "size" "$work/x.msh" triangulate "$examples/disk.poly" -o "$work/x.msh" --size nan
 expect_error "size larger than the domain" "larger" "$work/x.msh" triangulate "$examples/disk.poly" -o "$work/x.msh" --size 100
 expect_error "bad --boundary" "boundary" "$work/x.msh" field "$examples/disk.poly" -o "$work/x.msh" --boundary sideways
-expect_error "blocks on a surface" "planar domains only" "$work/x.msh" blocks "$data/bench/surfaces/sphere/small.off" -o "$work/x.msh"
 expect_error "mesh on a surface" "planar domains only" "$work/x.msh" mesh "$data/bench/surfaces/sphere/small.off" -o "$work/x.msh"
 expect_error "mesh with a negative smoothing count" "smoothing" "$work/x.msh" mesh "$examples/disk.poly" -o "$work/x.msh" --smoothing-iterations -2
 
@@ -104,6 +103,19 @@ expect_success "field plate4holes" field "$examples/plate4holes.poly" -o "$work/
 if [ "$(json_get "$work/plate4.json" "sum(1 for s in r['singularities'] if s['index'] == -0.25)")" = "16" ] &&
    [ "$(json_get "$work/plate4.json" "r['poincare_hopf']['expected']")" = "-4.0" ]; then
   ok "plate4holes: sixteen of -1/4"; else fail "plate4holes: $(json_get "$work/plate4.json" "[s['index'] for s in r['singularities']]")"; fi
+# --- blocks on surfaces: the hemisphere decomposes into valid blocks; an invalid decomposition (the cylinder:
+# no singularity, its one block is an annulus) is an error unless --allow-invalid-blocks
+expect_success "blocks hemisphere (surface)" blocks "$data/bench/surfaces/hemisphere/small.off" -o "$work/hemi.vtk" --report "$work/hemi.json" --quiet
+if [ -s "$work/hemi.vtk" ] && [ "$(json_get "$work/hemi.json" "r['blocks']['valid'] and r['blocks']['euler_relation_holds'] and r['blocks']['count'] == r['blocks']['four_sided'] > 0")" = "True" ] &&
+   [ "$(json_get "$work/hemi.json" "'limit_cycles' in r['separatrices'] and r['input']['kind']")" = "surface" ]; then
+  ok "blocks hemisphere: output written, report says valid"; else fail "blocks hemisphere: $(json_get "$work/hemi.json" "r.get('blocks')")"; fi
+expect_success "blocks hemisphere to .msh" blocks "$data/bench/surfaces/hemisphere/small.off" -o "$work/hemi.msh" --quiet
+if grep -q '\$Entities' "$work/hemi.msh"; then ok "blocks hemisphere: .msh written"; else fail "blocks hemisphere: no .msh"; fi
+expect_error "blocks on a cylinder without singularities" "invalid block decomposition" "$work/cyl.vtk" blocks "$data/bench/surfaces/cylinder/small.off" -o "$work/cyl.vtk"
+expect_success "blocks cylinder, invalid allowed" blocks "$data/bench/surfaces/cylinder/small.off" -o "$work/cyl.vtk" --report "$work/cyl.json" --allow-invalid-blocks --quiet
+if [ -s "$work/cyl.vtk" ] && [ "$(json_get "$work/cyl.json" "r['blocks']['valid']")" = "False" ]; then
+  ok "blocks cylinder: written with --allow-invalid-blocks, report says invalid"; else fail "blocks cylinder: $(json_get "$work/cyl.json" "r.get('blocks')")"; fi
+
 expect_success "field sphere (surface)" field "$data/bench/surfaces/sphere/small.off" -o "$work/sphere.vtk" --report "$work/sphere.json" --quiet
 if [ "$(json_get "$work/sphere.json" "r['input']['kind']")" = "surface" ] &&
    [ "$(json_get "$work/sphere.json" "sorted(s['index'] for s in r['singularities'])")" = "[0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25]" ]; then

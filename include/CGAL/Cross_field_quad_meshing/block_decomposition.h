@@ -40,7 +40,7 @@ enum class Block_node_kind
 
 /*!
  * \ingroup PkgCrossFieldQuadMeshingBlocks
- * \brief a multi-block decomposition of a planar domain, as computed by `build_block_decomposition()`.
+ * \brief a multi-block decomposition of a planar domain or of a surface, as computed by `build_block_decomposition()`.
  */
 template <class TriangleMesh>
 struct Block_decomposition
@@ -56,6 +56,7 @@ struct Block_decomposition
     int singularity = -1;   ///< index into the singularities, or -1
     int corner = -1;        ///< index into the corners, or -1
     int degree = 0;         ///< number of curve ends at the node
+    std::size_t vertex = 0; ///< index of its vertex in `triangulation` (`Mesh::Vertex_index(vertex)`)
   };
   /// a piece of separatrix or of boundary between two nodes (the two are equal for a closed curve)
   struct Curve
@@ -64,6 +65,10 @@ struct Block_decomposition
     std::size_t source = 0, target = 0; ///< node indices
     int separatrix = -1;           ///< id of the separatrix it comes from, or -1
     int boundary_loop = -1;        ///< index of the boundary loop it comes from, or -1
+    /// the vertices of `triangulation` along the curve: `Mesh::Vertex_index(vertices[i])` is at `points[i]`
+    /// (planar domains: in the plane z of the input), consecutive ones are joined by an edge of `triangulation`, the
+    /// first and the last are the `vertex` of the source and target nodes
+    std::vector<std::size_t> vertices;
   };
   /// a curve on a block side, with its orientation
   struct Side_curve
@@ -98,16 +103,21 @@ struct Block_decomposition
   std::vector<Node> nodes;
   std::vector<Curve> curves;
   std::vector<Block> blocks;
-  Mesh triangulation;            ///< the domain triangulated with the boundary and separatrices as constraints (z of the input plane)
+  Mesh triangulation;            ///< the domain triangulated with the boundary and separatrices as constraints (z of the input plane); on a surface, the input triangles split along the separatrices
   std::vector<int> face_block;   ///< block of each face of `triangulation`, indexed by `Face_index::idx()`
   Stats stats;
   double area = 0.;              ///< sum of the block areas
   std::size_t holes = 0;         ///< boundary loops minus one (the domain is assumed connected)
   std::size_t graph_components = 0; ///< connected components of the graph of nodes and curves
-  /// Euler's relation of the planar graph with the outer face and the holes as faces:
-  /// `nodes - curves + (blocks + 1 + holes) == 1 + graph_components`
+  bool surface = false;          ///< computed on a curved surface (see `build_block_decomposition()`)
+  int euler_characteristic = 0;  ///< surfaces: \f$ \chi = V - E + F \f$ of the input mesh
+  /// Euler's relation. Planar domains: of the planar graph with the outer face and the holes as faces,
+  /// `nodes - curves + (blocks + 1 + holes) == 1 + graph_components`. Surfaces (the boundary loops are curves of
+  /// the graph, so the blocks are the faces of a cell decomposition when they are disks):
+  /// `nodes - curves + blocks == euler_characteristic`
   bool euler_relation_holds() const
   {
+    if(surface) return long(nodes.size()) - long(curves.size()) + long(blocks.size()) == long(euler_characteristic);
     return long(nodes.size()) - long(curves.size()) + long(blocks.size() + 1 + holes) == 1 + long(graph_components);
   }
   bool valid = false;            ///< every block is a four-sided disk, no singularity is strictly inside a block, and each interior singularity of index k/4 is a corner of the 4 - k blocks it touches
@@ -121,6 +131,7 @@ struct Block_decomposition
 
 // the construction, which needs the types above
 #include <CGAL/Cross_field_quad_meshing/internal/block_graph.h>
+#include <CGAL/Cross_field_quad_meshing/internal/surface_block_graph.h>
 
 namespace CGAL {
 namespace Cross_field_quad_meshing {
@@ -147,15 +158,36 @@ namespace Cross_field_quad_meshing {
  * first, then the highest id). Repairs are counted in `stats.triangular_blocks_repaired` (of which
  * `stats.separatrices_continued` continuations; the removed ids are in `removed_for_repair`).
  *
+ * <b>Surfaces</b> (internal/surface_block_graph.h). The kept separatrix polylines are cut into the input mesh:
+ * each face they meet is re-triangulated in its plane by a constrained Delaunay triangulation (exact predicates) of
+ * its corners, the points where polylines cross its edges (shared with the neighbour face through the edge and its
+ * parameter, so the pieces glue into one conforming mesh; a point closer than 1% of the edge to a vertex is that
+ * vertex) and the segments inside it; crossings become vertices. `triangulation` is that mesh (every point on the
+ * input surface), the boundary loops and the separatrices are chains of its edges, and blocks are the connected
+ * components of faces across the other edges. Nodes are the vertices where the number of curve edges is not 2, the
+ * singularities and the corners. A block's interior angle at a node is the sum of the angles of its triangles at
+ * that vertex; a node is a corner of the block below 150 degrees, and a singularity of index \f$ k/4 \f$ reached by
+ * exactly \f$ 4 - k \f$ curves is a corner of each of its blocks (below 179 degrees). A block is a disk when its
+ * boundary is one cycle without a repeated vertex and \f$ V - E + F = 1 \f$ over its triangles. Euler's relation is
+ * `nodes - curves + blocks == euler_characteristic` (\f$ \chi \f$ of `tm`). Triangular blocks are repaired as above.
+ *
+ * What the surface path fills: every field of `Node` (with `vertex`, the node's vertex of `triangulation`), of
+ * `Curve` (with `vertices`: `Mesh::Vertex_index(c.vertices[i])` is at `c.points[i]`, consecutive ones joined by an
+ * edge of `triangulation`, the first and last the source and target nodes' `vertex`), of `Block` (corners
+ * counterclockwise around the surface normal, sides as curve chains from corner to corner, so a side is walked as the
+ * vertex chain of its curves, each reversed when not `forward`), `face_block` for every face of `triangulation`,
+ * `area`, `stats`, `valid`, `message`, `used_separatrices`, `removed_for_repair`, `surface == true`,
+ * `euler_characteristic`, `graph_components`, `holes` (boundary loops minus one).
+ *
  * The function does not throw on an invalid decomposition: it returns it with `valid == false` and a `message`.
  *
- * \param tm the planar triangle mesh the separatrices were traced on
+ * \param tm the triangle mesh (planar or surface) the separatrices were traced on
  * \param separatrices the result of `trace_separatrices()` (its `removed` flags are updated by the repairs)
  * \param singularities, corners the ones given to `trace_separatrices()` (a singularity strictly inside the domain,
  *        see `trace_separatrices()`, that is not a node makes the decomposition invalid)
  * \param np `vertex_point_map`, and `repair_triangular_blocks` (bool, default `true`: repair them; `false`:
  *        leave them, e.g. to look at them)
- * \throws Invalid_input if `tm` is empty, not a triangle mesh or not in a plane z = constant
+ * \throws Invalid_input if `tm` is empty or not a triangle mesh
  */
 template <class TriangleMesh, class NamedParameters = parameters::Default_named_parameters>
 Block_decomposition<TriangleMesh>
@@ -168,6 +200,13 @@ build_block_decomposition(const TriangleMesh& tm, Separatrix_set<TriangleMesh>& 
   using parameters::get_parameter;
   typedef typename GetVertexPointMap<TriangleMesh, NamedParameters>::const_type VPM;
   const VPM vpm = choose_parameter(get_parameter(np, internal_np::vertex_point), get_const_property_map(CGAL::vertex_point, tm));
+  if(!internal::is_z_constant_mesh(tm, vpm)) // a curved surface: internal/surface_block_graph.h
+  {
+    Block_decomposition<TriangleMesh> sbd;
+    internal::build_surface_block_decomposition(tm, vpm, separatrices, singularities, corners,
+      choose_parameter(get_parameter(np, internal_np::repair_triangular_blocks), true), sbd);
+    return sbd;
+  }
   const internal::Streamline_tracer<TriangleMesh, int, VPM> tr(tm, 0, vpm);
 
   std::vector<internal::V2> spos, cpos;

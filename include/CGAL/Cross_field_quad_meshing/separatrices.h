@@ -18,6 +18,7 @@
 #include <CGAL/Cross_field_quad_meshing/internal/streamline.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -67,6 +68,12 @@ struct Separatrix
   bool redundant = false;                ///< removed by the cleaning (Algorithm 1): another separatrix has the same ends and crossings
   bool removed = false;                  ///< removed for another reason (an uncuttable limit cycle, or a triangular-block repair)
   std::vector<std::size_t> crossed;      ///< ids of the separatrices it crosses (computed for the cleaning)
+  /// surfaces only (empty on planar meshes): barycentric coordinates of `points[i]` in `faces[i]`, ordered like
+  /// `PMP::locate()`; a point where the polyline crosses an edge has the coordinate of the opposite corner exactly 0
+  std::vector<std::array<double, 3> > barycentric;
+  /// surfaces only: the segment from `points[i]` to `points[i+1]` is a straight segment of face `segment_faces[i]`
+  /// (so the polyline lies on the surface)
+  std::vector<face_descriptor> segment_faces;
   bool kept() const { return !redundant && !removed; } ///< part of the decomposition
 };
 
@@ -270,6 +277,15 @@ void fill_separatrix_geometry(const Tracer& tr, Sep& s, const std::vector<V2>& p
 
 } // namespace internal
 
+} // namespace Cross_field_quad_meshing
+} // namespace CGAL
+
+// the surface tracer, which needs the types above
+#include <CGAL/Cross_field_quad_meshing/internal/surface_streamline.h>
+
+namespace CGAL {
+namespace Cross_field_quad_meshing {
+
 /*!
  * \ingroup PkgCrossFieldQuadMeshingBlocks
  * \brief traces the separatrices of a cross field on a planar triangulated domain and removes the
@@ -307,7 +323,21 @@ void fill_separatrix_geometry(const Tracer& tr, Sep& s, const std::vector<V2>& p
  * tenth of the shorter length: two connections of the same singularities on either side of a hole are not copies),
  * are redundant copies: the one with the lowest id is kept, the others get `redundant`.
  *
- * \tparam TriangleMesh a model of `FaceListGraph`, `HalfedgeListGraph`, `EdgeListGraph`; planar, all points at one z
+ * <b>Surfaces.</b> A mesh whose points are not all at one z is a curved surface (open or closed, any genus);
+ * everything above holds with these changes (internal/surface_streamline.h). Points are faces and barycentric
+ * coordinates (`Separatrix::barycentric`); a step walks on the surface, straight in a face and unfolded across
+ * edges (the direction keeps its angle with the edge, the transport of the Crouzeix–Raviart field), so the previous
+ * direction is compared with the branches in the current face's plane, and every edge crossing is a polyline point
+ * (`Separatrix::segment_faces`: each segment lies in one face). The start circle is a geodesic one (walks of length
+ * \f$ r \f$ from the singularity). A streamline entering a critical patch is captured only if it comes in along one of the
+ * singularity's start directions (within 25 degrees and a quarter of their spacing, heading for it within 35
+ * degrees); otherwise it passes by. Cleaning runs before the limit cycles are cut (no cut ends on a redundant
+ * separatrix) and also removes: a separatrix traced from both ends (each leaves along the direction the other
+ * arrives along), a limit cycle that leaves along a direction another separatrix arrives along, and, where two
+ * separatrices use one start direction of a singularity, the longest one whose two directions are both used twice.
+ * Default length bound: the larger of 3 boundary lengths and 4 square roots of the area.
+ *
+ * \tparam TriangleMesh a model of `FaceListGraph`, `HalfedgeListGraph`, `EdgeListGraph`; a planar mesh at one z, or a surface
  * \tparam EdgeCrossMap the cross field map of `compute_cross_field()`
  *
  * \cgalNamedParamsBegin
@@ -333,7 +363,7 @@ void fill_separatrix_geometry(const Tracer& tr, Sep& s, const std::vector<V2>& p
  *   \cgalParamNEnd
  * \cgalNamedParamsEnd
  *
- * \throws Invalid_input if the mesh is empty, not a triangle mesh, or not in a plane z = constant
+ * \throws Invalid_input if the mesh is empty or not a triangle mesh
  */
 template <class TriangleMesh, class EdgeCrossMap, class NamedParameters = parameters::Default_named_parameters>
 Separatrix_set<TriangleMesh>
@@ -351,6 +381,11 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   typedef typename Sep::Point_3 Point_3;
 
   const VPM vpm = choose_parameter(get_parameter(np, internal_np::vertex_point), get_const_property_map(CGAL::vertex_point, tm));
+  if(!is_z_constant_mesh(tm, vpm)) // a curved surface: internal/surface_streamline.h
+    return trace_surface_separatrices(tm, field, singularities, corners, vpm,
+                                      choose_parameter(get_parameter(np, internal_np::tracing_step), 0.),
+                                      choose_parameter(get_parameter(np, internal_np::patch_radius), 0.),
+                                      choose_parameter(get_parameter(np, internal_np::max_separatrix_length), 0.));
   auto ctx = std::make_shared<Tracing_context<Tracer> >(tm, field, vpm);
   const Tracer& tr = ctx->tr;
 

@@ -256,8 +256,8 @@ void build_block_graph(const Tracer& tr,
   }
 
   // --- output triangulation
+  std::vector<typename BD::Mesh::Vertex_index> mv(vh.size());
   {
-    std::vector<typename BD::Mesh::Vertex_index> mv(vh.size());
     std::vector<char> used(vh.size(), 0);
     for(Face_handle f : ct.finite_face_handles())
       if(in_domain(f)) for(int i = 0; i < 3; ++i) used[f->vertex(i)->info()] = 1;
@@ -292,6 +292,7 @@ void build_block_graph(const Tracer& tr,
     n.position = Point_3(vpos[v].x, vpos[v].y, tr.z0);
     n.kind = kind;
     n.degree = degree[v];
+    n.vertex = std::size_t(mv[v].idx());
     auto s = sing_at.find(std::make_pair(vpos[v].x, vpos[v].y));
     if(s != sing_at.end()) n.singularity = s->second;
     auto c = corner_at.find(std::make_pair(vpos[v].x, vpos[v].y));
@@ -340,7 +341,7 @@ void build_block_graph(const Tracer& tr,
       prev = cur; cur = nxt;
     }
     typename BD::Curve c;
-    for(int v : seq) c.points.push_back(Point_3(vpos[v].x, vpos[v].y, tr.z0));
+    for(int v : seq) { c.points.push_back(Point_3(vpos[v].x, vpos[v].y, tr.z0)); c.vertices.push_back(std::size_t(mv[v].idx())); }
     c.source = std::size_t(node_of[seq.front()]);
     c.target = std::size_t(node_of[seq.back()] >= 0 ? node_of[seq.back()] : node_of[seq.front()]);
     const std::pair<int, int> k0 = bg_key(seq[0], seq[1]);

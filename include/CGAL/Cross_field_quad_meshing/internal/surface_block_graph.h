@@ -1,0 +1,733 @@
+// Copyright (c) 2026  Cross_field_quad_meshing authors.
+// All rights reserved.
+//
+// This file is part of the Cross_field_quad_meshing package, an extension of CGAL (www.cgal.org).
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// Author(s)     : Cross_field_quad_meshing team
+
+#ifndef CGAL_CROSS_FIELD_QUAD_MESHING_INTERNAL_SURFACE_BLOCK_GRAPH_H
+#define CGAL_CROSS_FIELD_QUAD_MESHING_INTERNAL_SURFACE_BLOCK_GRAPH_H
+
+// Block graph of `build_block_decomposition()` on a curved surface. Included by block_decomposition.h
+// after the definition of `Block_decomposition`: do not include it directly.
+//
+// The separatrix polylines are cut into the input mesh: every segment of a polyline lies in one face
+// (`Separatrix::segment_faces`), so each face that meets a polyline is re-triangulated on its own, in its
+// plane, by a constrained Delaunay triangulation (exact predicates) of its corners, of the points where
+// polylines cross its edges and of the polyline segments inside it; crossings of separatrices inside the
+// face become vertices there. Points on an edge are identified by the edge and the parameter along it, so
+// the two faces of an edge see the same points and the pieces glue into one conforming mesh. An edge
+// point closer than 1% of the edge to a vertex is snapped to that vertex (no slivers; the polyline then
+// runs through the vertex, which both faces of the edge contain). Blocks are the connected components of
+// faces across edges that are neither separatrix nor border edges.
+
+#include <CGAL/Cross_field_quad_meshing/internal/surface_streamline.h>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Constrained_triangulation_plus_2.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+
+#include <algorithm>
+#include <deque>
+#include <functional>
+#include <map>
+#include <set>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+namespace CGAL {
+namespace Cross_field_quad_meshing {
+namespace internal {
+
+typedef CGAL::Exact_predicates_inexact_constructions_kernel Sbg_kernel;
+typedef CGAL::Triangulation_vertex_base_with_info_2<long, Sbg_kernel> Sbg_vb;
+typedef CGAL::Constrained_triangulation_face_base_2<Sbg_kernel> Sbg_cfb;
+typedef CGAL::Triangulation_face_base_with_info_2<int, Sbg_kernel, Sbg_cfb> Sbg_fb;
+typedef CGAL::Triangulation_data_structure_2<Sbg_vb, Sbg_fb> Sbg_tds;
+typedef CGAL::Constrained_Delaunay_triangulation_2<Sbg_kernel, Sbg_tds, CGAL::Exact_predicates_tag> Sbg_cdt;
+typedef CGAL::Constrained_triangulation_plus_2<Sbg_cdt> Sbg_ctp;
+
+// where a polyline point is, once edge points near a vertex are snapped
+struct Surface_location
+{
+  int kind = 2;             // 0 vertex, 1 edge, 2 face
+  std::size_t id = 0;       // dense vertex, edge or face index
+  double t = 0.;            // edge: parameter from source(halfedge(e)) to its target
+  std::array<double, 3> w = {{ 0., 0., 0. }}; // face: barycentric coordinates
+};
+
+template <class Tracer>
+Surface_location surface_location(const Tracer& tr, std::size_t f, const std::array<double, 3>& w, double snap)
+{
+  const auto& F = tr.fd[f];
+  Surface_location L;
+  int zeros = 0, nz = 0;
+  for(int k = 0; k < 3; ++k) { if(w[k] == 0.) ++zeros; else nz = k; }
+  if(zeros >= 2) { L.kind = 0; L.id = F.v[nz]; return L; }
+  if(zeros == 1)
+  {
+    int k = 0;
+    for(int j = 0; j < 3; ++j) if(w[j] == 0.) k = j;
+    const int a = (k + 1) % 3, b = (k + 2) % 3; // side a: corner a -> corner b
+    const std::size_t e = F.e[a];
+    const bool same = tr.vertex_index(source(halfedge(tr.edge_of[e], tr.tm), tr.tm)) == F.v[a];
+    const double t = (same ? w[b] : w[a]) / (w[a] + w[b]);
+    const std::size_t va = same ? F.v[a] : F.v[b], vb = same ? F.v[b] : F.v[a];
+    if(t < snap) { L.kind = 0; L.id = va; return L; }
+    if(t > 1. - snap) { L.kind = 0; L.id = vb; return L; }
+    L.kind = 1; L.id = e; L.t = t;
+    return L;
+  }
+  L.kind = 2; L.id = f; L.w = w;
+  return L;
+}
+
+// the nudged location of a singularity, as the tracer uses it
+template <class Tracer, class Sing>
+Surface_point surface_singularity_point(const Tracer& tr, const Sing& s)
+{
+  const std::size_t f = tr.face_index(s.face);
+  Surface_point sp;
+  sp.f = f;
+  sp.w = tr.bary(f, tr.to_face(f, to_vec3(s.position)));
+  for(int k = 0; k < 3; ++k) sp.w[k] = (std::max)(1e-3, sp.w[k]);
+  Tracer::normalise(sp.w);
+  return sp;
+}
+
+template <class Tracer, class Sep, class BD>
+void build_surface_block_graph(const Tracer& tr, const std::vector<const Sep*>& seps,
+                               const std::vector<Surface_point>& spos, const std::vector<char>& s_interior,
+                               const std::vector<int>& s_quarters, const std::vector<std::size_t>& corner_vertices,
+                               int euler_characteristic, BD& bd, std::vector<std::vector<std::size_t> >& triangular)
+{
+  typedef typename BD::Point_3 Point_3;
+  typedef typename BD::Mesh Mesh;
+  typedef typename Mesh::Vertex_index VI;
+  typedef typename Mesh::Halfedge_index HI;
+  typedef typename Mesh::Face_index FI;
+  typedef Sbg_kernel::Point_2 P2;
+  const double snap = 1e-2;
+  bd.surface = true;
+  bd.euler_characteristic = euler_characteristic;
+
+  // ---- global points: mesh vertices first, then edge points, face points, crossings (in order of creation)
+  std::vector<Vec3> gpos(tr.vpos);
+  std::map<std::pair<std::size_t, double>, long> edge_pt;
+  std::map<std::tuple<std::size_t, double, double, double>, long> face_pt;
+  std::vector<std::vector<std::pair<double, long> > > on_edge(tr.edge_of.size());
+  std::vector<std::vector<long> > in_face(tr.fd.size());
+  auto gid_of = [&](const Surface_location& L) -> long {
+    if(L.kind == 0) return long(L.id);
+    if(L.kind == 1)
+    {
+      auto it = edge_pt.find(std::make_pair(L.id, L.t));
+      if(it != edge_pt.end()) return it->second;
+      const auto h = halfedge(tr.edge_of[L.id], tr.tm);
+      const Vec3 A = tr.vpos[tr.vertex_index(source(h, tr.tm))], B = tr.vpos[tr.vertex_index(target(h, tr.tm))];
+      const long g = long(gpos.size());
+      gpos.push_back(A + L.t * (B - A));
+      edge_pt[std::make_pair(L.id, L.t)] = g;
+      on_edge[L.id].push_back(std::make_pair(L.t, g));
+      return g;
+    }
+    const auto key = std::make_tuple(L.id, L.w[0], L.w[1], L.w[2]);
+    auto it = face_pt.find(key);
+    if(it != face_pt.end()) return it->second;
+    const long g = long(gpos.size());
+    gpos.push_back(tr.point3(L.id, L.w));
+    face_pt[key] = g;
+    in_face[L.id].push_back(g);
+    return g;
+  };
+  std::map<long, std::size_t> face_point_face; // face point gid -> face
+  std::map<long, std::array<double, 3> > face_point_w;
+  auto record_face_point = [&](const Surface_location& L, long g) {
+    if(L.kind == 2) { face_point_face[g] = L.id; face_point_w[g] = L.w; }
+  };
+  // singularities: always points of the triangulation (so a singularity no separatrix reaches is found inside a block)
+  std::vector<long> sing_gid(spos.size(), -1);
+  for(std::size_t k = 0; k < spos.size(); ++k)
+  {
+    Surface_location L; L.kind = 2; L.id = spos[k].f; L.w = spos[k].w;
+    sing_gid[k] = gid_of(L);
+    record_face_point(L, sing_gid[k]);
+  }
+  // segments inside faces, and segments along an edge
+  struct Seg { long a, b; int sep; };
+  std::vector<std::vector<Seg> > face_segs(tr.fd.size());
+  struct Along { std::size_t e; double ta, tb; int sep; };
+  std::vector<Along> along;
+  std::size_t defects = 0;
+  auto on_side = [&](const Surface_location& L, std::size_t f, int side) {
+    const auto& F = tr.fd[f];
+    if(L.kind == 1) return L.id == F.e[side];
+    if(L.kind == 0) return L.id == F.v[side] || L.id == F.v[(side + 1) % 3];
+    return false;
+  };
+  auto param_on_edge = [&](const Surface_location& L, std::size_t e) {
+    if(L.kind == 1) return L.t;
+    return tr.vertex_index(source(halfedge(tr.edge_of[e], tr.tm), tr.tm)) == L.id ? 0. : 1.;
+  };
+  auto in_face_ok = [&](const Surface_location& L, std::size_t f) {
+    if(L.kind == 2) return L.id == f;
+    for(int k = 0; k < 3; ++k) if(on_side(L, f, k)) return true;
+    return false;
+  };
+  for(const Sep* sp : seps)
+  {
+    const Sep& s = *sp;
+    std::vector<Surface_location> locs;
+    std::vector<long> g;
+    for(std::size_t i = 0; i < s.points.size(); ++i)
+    {
+      locs.push_back(surface_location(tr, tr.face_index(s.faces[i]), s.barycentric[i], snap));
+      g.push_back(gid_of(locs.back()));
+      record_face_point(locs.back(), g.back());
+    }
+    for(std::size_t i = 0; i + 1 < s.points.size(); ++i)
+    {
+      if(g[i] == g[i + 1]) continue;
+      const std::size_t f = tr.face_index(s.segment_faces[i]);
+      if(!in_face_ok(locs[i], f) || !in_face_ok(locs[i + 1], f)) { ++defects; continue; }
+      int common = -1;
+      for(int k = 0; k < 3; ++k) if(on_side(locs[i], f, k) && on_side(locs[i + 1], f, k)) common = k;
+      if(common >= 0)
+      {
+        const std::size_t e = tr.fd[f].e[common];
+        along.push_back(Along{ e, param_on_edge(locs[i], e), param_on_edge(locs[i + 1], e), int(s.id) });
+        continue;
+      }
+      face_segs[f].push_back(Seg{ g[i], g[i + 1], int(s.id) });
+    }
+  }
+
+  // ---- re-triangulate the faces that meet a polyline
+  std::vector<std::array<long, 3> > tris;
+  std::map<std::pair<long, long>, int> sep_edge; // (min gid, max gid) -> separatrix id
+  auto ekey = [](long a, long b) { return a < b ? std::make_pair(a, b) : std::make_pair(b, a); };
+  for(auto& oe : on_edge) std::sort(oe.begin(), oe.end());
+  for(std::size_t f = 0; f < tr.fd.size(); ++f)
+  {
+    const auto& F = tr.fd[f];
+    bool busy = !face_segs[f].empty() || !in_face[f].empty();
+    for(int k = 0; k < 3; ++k) if(!on_edge[F.e[k]].empty()) busy = true;
+    if(!busy) { tris.push_back({{ long(F.v[0]), long(F.v[1]), long(F.v[2]) }}); continue; }
+    Sbg_ctp ct;
+    std::map<long, typename Sbg_ctp::Vertex_handle> vh;
+    auto insert_point = [&](long g, const V2& p) {
+      auto it = vh.find(g);
+      if(it != vh.end()) return it->second;
+      auto v = ct.insert(P2(p.x, p.y));
+      v->info() = g;
+      vh[g] = v;
+      return v;
+    };
+    std::vector<typename Sbg_ctp::Vertex_handle> chain;
+    for(int k = 0; k < 3; ++k)
+    {
+      chain.push_back(insert_point(long(F.v[k]), F.q[k]));
+      const std::size_t e = F.e[k];
+      const bool same = tr.vertex_index(source(halfedge(tr.edge_of[e], tr.tm), tr.tm)) == F.v[k];
+      std::vector<std::pair<double, long> > pts = on_edge[e];
+      if(!same) { for(auto& p : pts) p.first = 1. - p.first; std::reverse(pts.begin(), pts.end()); }
+      for(const auto& p : pts)
+        chain.push_back(insert_point(p.second, F.q[k] + (F.q[(k + 1) % 3] - F.q[k]) * p.first));
+    }
+    for(long g : in_face[f]) insert_point(g, tr.point2(f, face_point_w[g]));
+    // new vertices get info -1 (the CDT default-constructs info as 0: reset everything not inserted by us)
+    std::set<typename Sbg_ctp::Vertex_handle> ours;
+    for(const auto& x : vh) ours.insert(x.second);
+    std::set<std::pair<typename Sbg_ctp::Vertex_handle, typename Sbg_ctp::Vertex_handle> > chain_edges;
+    for(std::size_t i = 0; i < chain.size(); ++i)
+    {
+      const auto a = chain[i], b = chain[(i + 1) % chain.size()];
+      ct.insert_constraint(a, b);
+    }
+    std::vector<std::pair<typename Sbg_ctp::Constraint_id, int> > cids;
+    for(const Seg& s : face_segs[f])
+    {
+      auto ia = vh.find(s.a), ib = vh.find(s.b);
+      if(ia == vh.end() || ib == vh.end()) { ++defects; continue; }
+      const auto cid = ct.insert_constraint(ia->second, ib->second);
+      if(cid != typename Sbg_ctp::Constraint_id(nullptr)) cids.push_back(std::make_pair(cid, s.sep));
+    }
+    // crossings created by the triangulation
+    for(auto v : ct.finite_vertex_handles())
+    {
+      if(ours.count(v)) continue;
+      const V2 p(v->point().x(), v->point().y());
+      v->info() = long(gpos.size());
+      gpos.push_back(F.p[0] + p.x * F.frame.x + p.y * F.frame.y);
+    }
+    // the boundary chain must have stayed as it was (a crossing on it would not be seen by the neighbour face)
+    for(std::size_t i = 0; i < chain.size(); ++i)
+    {
+      const auto a = chain[i], b = chain[(i + 1) % chain.size()];
+      typename Sbg_ctp::Face_handle fh; int idx;
+      if(!ct.is_edge(a, b, fh, idx)) ++defects;
+      chain_edges.insert(std::make_pair(a, b)); chain_edges.insert(std::make_pair(b, a));
+    }
+    for(const auto& c : cids)
+    {
+      long prev = -2;
+      for(auto it = ct.vertices_in_constraint_begin(c.first); it != ct.vertices_in_constraint_end(c.first); ++it)
+      {
+        const long cur = (*it)->info();
+        if(prev >= -1 && prev != cur) sep_edge.insert(std::make_pair(ekey(prev, cur), c.second));
+        prev = cur;
+      }
+    }
+    // faces inside the chain: flood from the infinite face without crossing it
+    for(auto fh : ct.all_face_handles()) fh->info() = 0;
+    std::deque<typename Sbg_ctp::Face_handle> q(1, ct.infinite_face());
+    ct.infinite_face()->info() = 1;
+    while(!q.empty())
+    {
+      const auto fh = q.front(); q.pop_front();
+      for(int i = 0; i < 3; ++i)
+      {
+        const auto n = fh->neighbor(i);
+        if(n->info()) continue;
+        const auto a = fh->vertex(Sbg_ctp::ccw(i)), b = fh->vertex(Sbg_ctp::cw(i));
+        if(chain_edges.count(std::make_pair(a, b))) continue;
+        n->info() = 1;
+        q.push_back(n);
+      }
+    }
+    for(auto fh : ct.finite_face_handles())
+      if(!fh->info()) tris.push_back({{ fh->vertex(0)->info(), fh->vertex(1)->info(), fh->vertex(2)->info() }});
+  }
+
+  // ---- the triangulation
+  Mesh& M = bd.triangulation;
+  for(const Vec3& p : gpos) M.add_vertex(Point_3(p.x(), p.y(), p.z()));
+  for(const auto& t : tris)
+  {
+    if(t[0] < 0 || t[1] < 0 || t[2] < 0 || t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) { ++defects; continue; }
+    if(M.add_face(VI(std::uint32_t(t[0])), VI(std::uint32_t(t[1])), VI(std::uint32_t(t[2]))) == Mesh::null_face()) ++defects;
+  }
+  // along-edge pieces
+  for(const Along& a : along)
+  {
+    std::vector<std::pair<double, long> > pts = on_edge[a.e];
+    const auto h = halfedge(tr.edge_of[a.e], tr.tm);
+    pts.insert(pts.begin(), std::make_pair(0., long(tr.vertex_index(source(h, tr.tm)))));
+    pts.push_back(std::make_pair(1., long(tr.vertex_index(target(h, tr.tm)))));
+    const double lo = (std::min)(a.ta, a.tb), hi = (std::max)(a.ta, a.tb);
+    for(std::size_t i = 0; i + 1 < pts.size(); ++i)
+      if(pts[i].first >= lo && pts[i + 1].first <= hi) sep_edge.insert(std::make_pair(ekey(pts[i].second, pts[i + 1].second), a.sep));
+  }
+  const std::size_t nv = M.number_of_vertices();
+  auto vpt = [&](VI v) { return gpos[v.idx()]; };
+  std::vector<int> edge_sep(M.number_of_edges(), -1);
+  std::vector<char> constrained(M.number_of_edges(), 0);
+  for(auto e : M.edges())
+  {
+    const HI h = M.halfedge(e);
+    if(M.is_border(e)) constrained[e.idx()] = 1;
+    auto it = sep_edge.find(ekey(long(M.source(h).idx()), long(M.target(h).idx())));
+    if(it != sep_edge.end()) { constrained[e.idx()] = 1; edge_sep[e.idx()] = it->second; }
+  }
+  // border loops of the triangulation
+  std::vector<int> edge_loop(M.number_of_edges(), -1);
+  int nloops = 0;
+  for(auto h0 : M.halfedges())
+  {
+    if(!M.is_border(h0) || edge_loop[M.edge(h0).idx()] >= 0) continue;
+    HI h = h0;
+    do { edge_loop[M.edge(h).idx()] = nloops; h = M.next(h); } while(h != h0);
+    ++nloops;
+  }
+
+  // ---- nodes
+  std::vector<int> degree(nv, 0);
+  std::vector<char> on_border(nv, 0);
+  for(auto e : M.edges())
+    if(constrained[e.idx()])
+    {
+      const HI h = M.halfedge(e);
+      ++degree[M.source(h).idx()]; ++degree[M.target(h).idx()];
+      if(M.is_border(e)) on_border[M.source(h).idx()] = on_border[M.target(h).idx()] = 1;
+    }
+  std::map<long, int> sing_at, corner_at;
+  for(std::size_t k = 0; k < spos.size(); ++k) if(s_interior[k] || degree[std::size_t(sing_gid[k])] > 0) sing_at[sing_gid[k]] = int(k);
+  for(std::size_t k = 0; k < corner_vertices.size(); ++k) corner_at[long(corner_vertices[k])] = int(k);
+  std::vector<int> node_of(nv, -1);
+  std::vector<std::size_t> node_vertex;
+  auto make_node = [&](std::size_t v, Block_node_kind kind) {
+    typename BD::Node n;
+    const Vec3 p = gpos[v];
+    n.position = Point_3(p.x(), p.y(), p.z());
+    n.kind = kind;
+    n.degree = degree[v];
+    auto s = sing_at.find(long(v)); if(s != sing_at.end()) n.singularity = s->second;
+    auto c = corner_at.find(long(v)); if(c != corner_at.end()) n.corner = c->second;
+    n.vertex = v;
+    node_of[v] = int(bd.nodes.size());
+    node_vertex.push_back(v);
+    bd.nodes.push_back(n);
+  };
+  for(std::size_t v = 0; v < nv; ++v)
+  {
+    const bool sing = sing_at.count(long(v)) > 0, corner = corner_at.count(long(v)) > 0;
+    if(degree[v] == 0 && !sing) continue;
+    if(degree[v] == 2 && !sing && !corner) continue;
+    Block_node_kind kind;
+    if(sing) kind = Block_node_kind::SINGULARITY;
+    else if(corner) kind = Block_node_kind::CORNER;
+    else if(on_border[v]) kind = Block_node_kind::BOUNDARY_HIT;
+    else if(degree[v] == 1) kind = Block_node_kind::END;
+    else if(degree[v] == 3) kind = Block_node_kind::T_JUNCTION;
+    else kind = Block_node_kind::INTERSECTION;
+    make_node(v, kind);
+  }
+
+  // ---- curves: chains of constrained edges between nodes
+  std::vector<std::vector<std::size_t> > adj(nv);
+  for(auto e : M.edges())
+    if(constrained[e.idx()])
+    {
+      const HI h = M.halfedge(e);
+      adj[M.source(h).idx()].push_back(M.target(h).idx());
+      adj[M.target(h).idx()].push_back(M.source(h).idx());
+    }
+  for(auto& a : adj) std::sort(a.begin(), a.end());
+  std::set<std::pair<long, long> > visited;
+  std::map<std::pair<std::size_t, std::size_t>, std::pair<int, bool> > dir_curve;
+  auto edge_index = [&](std::size_t a, std::size_t b) {
+    return M.edge(M.halfedge(VI(std::uint32_t(a)), VI(std::uint32_t(b)))).idx();
+  };
+  auto walk = [&](std::size_t start, std::size_t first) {
+    std::vector<std::size_t> seq = { start, first };
+    visited.insert(ekey(long(start), long(first)));
+    std::size_t prev = start, cur = first;
+    while(node_of[cur] < 0)
+    {
+      long nxt = -1;
+      for(std::size_t w : adj[cur]) if(w != prev && !visited.count(ekey(long(cur), long(w)))) { nxt = long(w); break; }
+      if(nxt < 0) break;
+      visited.insert(ekey(long(cur), nxt));
+      seq.push_back(std::size_t(nxt));
+      prev = cur; cur = std::size_t(nxt);
+    }
+    typename BD::Curve c;
+    for(std::size_t v : seq) { const Vec3 p = gpos[v]; c.points.push_back(Point_3(p.x(), p.y(), p.z())); c.vertices.push_back(v); }
+    c.source = std::size_t(node_of[seq.front()]);
+    c.target = std::size_t(node_of[seq.back()] >= 0 ? node_of[seq.back()] : node_of[seq.front()]);
+    const std::size_t e0 = edge_index(seq[0], seq[1]);
+    c.separatrix = edge_sep[e0];
+    c.boundary_loop = edge_loop[e0];
+    const int cid = int(bd.curves.size());
+    for(std::size_t k = 0; k + 1 < seq.size(); ++k)
+    {
+      dir_curve[std::make_pair(seq[k], seq[k + 1])] = std::make_pair(cid, true);
+      dir_curve[std::make_pair(seq[k + 1], seq[k])] = std::make_pair(cid, false);
+    }
+    bd.curves.push_back(c);
+  };
+  for(std::size_t n = 0; n < bd.nodes.size(); ++n)
+  {
+    const std::size_t v = node_vertex[n];
+    for(std::size_t w : adj[v]) if(!visited.count(ekey(long(v), long(w)))) walk(v, w);
+  }
+  for(std::size_t v = 0; v < nv; ++v)
+    for(std::size_t w : adj[v])
+      if(!visited.count(ekey(long(v), long(w))))
+      {
+        make_node(v, Block_node_kind::LOOP_POINT);
+        walk(v, w);
+      }
+  {
+    std::vector<std::size_t> parent(bd.nodes.size());
+    for(std::size_t i = 0; i < parent.size(); ++i) parent[i] = i;
+    std::function<std::size_t(std::size_t)> find = [&](std::size_t i) { return parent[i] == i ? i : parent[i] = find(parent[i]); };
+    for(const auto& c : bd.curves) parent[find(c.source)] = find(c.target);
+    bd.graph_components = 0;
+    for(std::size_t i = 0; i < parent.size(); ++i) if(find(i) == i) ++bd.graph_components;
+  }
+  bd.holes = tr.number_of_loops > 0 ? tr.number_of_loops - 1 : 0;
+
+  // ---- blocks: faces connected across unconstrained edges
+  bd.face_block.assign(M.number_of_faces(), -1);
+  int nblocks = 0;
+  for(FI f : M.faces())
+  {
+    if(bd.face_block[f.idx()] >= 0) continue;
+    std::deque<FI> q(1, f);
+    bd.face_block[f.idx()] = nblocks;
+    while(!q.empty())
+    {
+      const FI g = q.front(); q.pop_front();
+      for(HI h : halfedges_around_face(M.halfedge(g), M))
+      {
+        if(constrained[M.edge(h).idx()]) continue;
+        const FI n = M.face(M.opposite(h));
+        if(bd.face_block[n.idx()] >= 0) continue;
+        bd.face_block[n.idx()] = nblocks;
+        q.push_back(n);
+      }
+    }
+    ++nblocks;
+  }
+  bd.blocks.resize(std::size_t(nblocks));
+  auto corner_angle = [&](HI h) { // angle of face(h) at target(h)
+    const Vec3 v = vpt(M.target(h)), a = vpt(M.source(h)), b = vpt(M.target(M.next(h)));
+    const Vec3 x = a - v, y = b - v;
+    return std::atan2(x.cross(y).norm(), x.dot(y));
+  };
+  std::vector<std::vector<HI> > bhalf(static_cast<std::size_t>(nblocks));
+  std::vector<std::set<std::size_t> > bverts(static_cast<std::size_t>(nblocks)), bedges(static_cast<std::size_t>(nblocks));
+  std::vector<std::size_t> bfaces(static_cast<std::size_t>(nblocks), 0);
+  for(FI f : M.faces())
+  {
+    const int b = bd.face_block[f.idx()];
+    const HI h0 = M.halfedge(f);
+    const Vec3 p0 = vpt(M.source(h0)), p1 = vpt(M.target(h0)), p2 = vpt(M.target(M.next(h0)));
+    bd.blocks[std::size_t(b)].area += 0.5 * (p1 - p0).cross(p2 - p0).norm();
+    ++bfaces[std::size_t(b)];
+    for(HI h : halfedges_around_face(h0, M))
+    {
+      bverts[std::size_t(b)].insert(M.target(h).idx());
+      bedges[std::size_t(b)].insert(M.edge(h).idx());
+      if(constrained[M.edge(h).idx()]) bhalf[std::size_t(b)].push_back(h);
+    }
+  }
+  std::set<std::size_t> tj_nodes;
+  triangular.clear();
+  for(int b = 0; b < nblocks; ++b)
+  {
+    typename BD::Block& B = bd.blocks[std::size_t(b)];
+    bd.area += B.area;
+    const long chi = long(bverts[std::size_t(b)].size()) - long(bedges[std::size_t(b)].size()) + long(bfaces[std::size_t(b)]);
+    std::set<HI> used;
+    std::vector<std::pair<HI, double> > cycle; // boundary halfedge, angle at its target up to the next one
+    std::map<std::size_t, int> seen;
+    bool pinch = false;
+    for(HI h0 : bhalf[std::size_t(b)])
+    {
+      if(used.count(h0)) continue;
+      ++B.boundary_cycles;
+      std::vector<std::pair<HI, double> > cyc;
+      HI h = h0;
+      for(std::size_t guard = 0; guard < 10 * M.number_of_halfedges() && !used.count(h); ++guard)
+      {
+        used.insert(h);
+        if(seen[M.target(h).idx()]++) pinch = true;
+        double ang = corner_angle(h);
+        HI g = M.next(h);
+        while(!constrained[M.edge(g).idx()]) { g = M.opposite(g); ang += corner_angle(g); g = M.next(g); }
+        cyc.push_back(std::make_pair(h, ang));
+        h = g;
+      }
+      if(cyc.size() > cycle.size()) cycle = cyc;
+    }
+    B.is_disk = B.boundary_cycles == 1 && !pinch && chi == 1;
+    const std::size_t m = cycle.size();
+    if(m < 2) continue;
+    // the cycle as vertices: cycle[k] ends at vertex target(cycle[k].first); start at a node
+    std::size_t first_node = m;
+    for(std::size_t k = 0; k < m; ++k) if(node_of[M.target(cycle[k].first).idx()] >= 0) { first_node = k; break; }
+    if(first_node == m) continue;
+    std::rotate(cycle.begin(), cycle.begin() + long(first_node), cycle.end());
+    std::vector<std::size_t> corner_pos;
+    for(std::size_t k = 0; k < m; ++k)
+    {
+      const std::size_t v = M.target(cycle[k].first).idx();
+      if(node_of[v] < 0) continue;
+      const double ang = cycle[k].second * 180. / CGAL_PI;
+      B.boundary_nodes.push_back(std::size_t(node_of[v]));
+      B.node_angles_degrees.push_back(ang);
+      // a singularity of index k/4 reached by exactly 4 - k curves is a corner of each block around it: its
+      // measured angles deviate from 360/(4 - k) degrees by the distortion of the field near the core
+      const int sk = bd.nodes[std::size_t(node_of[v])].singularity;
+      const bool full_singularity = sk >= 0 && s_interior[std::size_t(sk)] && degree[v] == 4 - s_quarters[std::size_t(sk)];
+      if(ang < 150. || (full_singularity && ang < 179.)) { B.corners.push_back(std::size_t(node_of[v])); corner_pos.push_back(k); }
+      else { B.t_junctions.push_back(std::size_t(node_of[v])); tj_nodes.insert(std::size_t(node_of[v])); }
+    }
+    auto directed = [&](std::size_t k) { // the edge after vertex k of the cycle
+      const HI h = cycle[(k + 1) % m].first;
+      return std::make_pair(std::size_t(M.source(h).idx()), std::size_t(M.target(h).idx()));
+    };
+    if(B.corners.size() == 4)
+      for(int s = 0; s < 4; ++s)
+      {
+        const std::size_t k0 = corner_pos[std::size_t(s)], k1 = corner_pos[std::size_t((s + 1) % 4)];
+        const std::size_t count = (k1 + m - k0) % m;
+        for(std::size_t t = 0; t < count; ++t)
+        {
+          const auto it = dir_curve.find(directed((k0 + t) % m));
+          if(it == dir_curve.end()) continue;
+          typename BD::Side_curve sc;
+          sc.curve = std::size_t(it->second.first);
+          sc.forward = it->second.second;
+          if(B.sides[std::size_t(s)].empty() || B.sides[std::size_t(s)].back().curve != sc.curve) B.sides[std::size_t(s)].push_back(sc);
+        }
+      }
+    if(B.is_disk && B.corners.size() == 3)
+    {
+      std::set<std::size_t> ids;
+      for(std::size_t k = 0; k < m; ++k)
+      {
+        const auto it = dir_curve.find(directed(k));
+        if(it != dir_curve.end() && bd.curves[std::size_t(it->second.first)].separatrix >= 0)
+          ids.insert(std::size_t(bd.curves[std::size_t(it->second.first)].separatrix));
+      }
+      if(!ids.empty()) triangular.push_back(std::vector<std::size_t>(ids.begin(), ids.end()));
+    }
+  }
+  bd.stats.t_junctions = tj_nodes.size();
+  for(const Sep* s : seps) bd.used_separatrices.push_back(s->id);
+  bd.stats.separatrices_used = bd.used_separatrices.size();
+
+  // ---- validity (as on planar domains)
+  bd.valid = true;
+  bd.message.clear();
+  if(defects > 0)
+  {
+    bd.valid = false;
+    bd.message += std::to_string(defects) + " defects while inserting the separatrices into the mesh; ";
+  }
+  std::size_t bad = 0;
+  for(std::size_t b = 0; b < bd.blocks.size(); ++b)
+    if(!bd.blocks[b].is_valid())
+    {
+      if(bad++ < 5)
+        bd.message += "block " + std::to_string(b) + (bd.blocks[b].is_disk ? "" : " is not a disk and") + " has " +
+                      std::to_string(bd.blocks[b].corners.size()) + " corners; ";
+      bd.valid = false;
+    }
+  for(std::size_t k = 0; k < spos.size(); ++k)
+  {
+    if(!s_interior[k]) continue;
+    if(degree[std::size_t(sing_gid[k])] == 0)
+    { bd.valid = false; ++bd.stats.singularities_misplaced; bd.message += "singularity " + std::to_string(k) + " is strictly inside a block; "; }
+  }
+  for(std::size_t n = 0; n < bd.nodes.size(); ++n)
+  {
+    const int k = bd.nodes[n].singularity;
+    if(k < 0 || !s_interior[std::size_t(k)] || bd.nodes[n].degree == 0) continue;
+    std::size_t touching = 0;
+    bool on_side_ = false;
+    for(std::size_t b = 0; b < bd.blocks.size(); ++b)
+    {
+      const auto& B = bd.blocks[b];
+      const std::size_t occ = std::size_t(std::count(B.boundary_nodes.begin(), B.boundary_nodes.end(), n));
+      if(occ == 0) continue;
+      touching += occ;
+      if(std::size_t(std::count(B.corners.begin(), B.corners.end(), n)) != occ)
+      {
+        on_side_ = true;
+        bd.message += "singularity " + std::to_string(k) + " is on a side of block " + std::to_string(b) + ", not at a corner; ";
+      }
+    }
+    const int expected = 4 - s_quarters[std::size_t(k)];
+    if(on_side_ || (expected > 0 && int(touching) != expected)) { bd.valid = false; ++bd.stats.singularities_misplaced; }
+    if(expected > 0 && int(touching) != expected)
+      bd.message += "singularity " + std::to_string(k) + " of index " + std::to_string(s_quarters[std::size_t(k)]) + "/4 touches " +
+                    std::to_string(touching) + " blocks, expected " + std::to_string(expected) + "; ";
+  }
+  if(bd.blocks.empty()) { bd.valid = false; bd.message += "no block; "; }
+  if(seps.empty() && !bd.valid)
+    bd.message = "no separatrix cuts the surface (no singularity, no concave corner), so its one block is not a four-sided disk; " + bd.message;
+  if(!bd.euler_relation_holds()) { bd.valid = false; bd.message += "Euler's relation does not hold; "; }
+}
+
+// The surface version of `build_block_decomposition()`, see there.
+template <class TriangleMesh, class VPM, class BD>
+void build_surface_block_decomposition(const TriangleMesh& tm, const VPM& vpm, Separatrix_set<TriangleMesh>& separatrices,
+                                       const std::vector<Singularity<TriangleMesh> >& singularities,
+                                       const std::vector<Domain_corner<TriangleMesh> >& corners, bool repair, BD& bd)
+{
+  typedef Surface_tracer<TriangleMesh, int, VPM> Tracer;
+  typedef Separatrix<TriangleMesh> Sep;
+  const Tracer tr(tm, 0, vpm, false);
+  std::vector<Surface_point> spos;
+  std::vector<char> s_interior;
+  std::vector<int> s_quarters;
+  for(const auto& s : singularities)
+  {
+    spos.push_back(surface_singularity_point(tr, s));
+    const std::size_t f = spos.back().f;
+    bool near_border = false;
+    const Vec3 p = tr.point3(spos.back());
+    for(int k = 0; k < 3; ++k)
+      if(tr.fd[f].nb[k] < 0 && point_segment_distance3(p, tr.fd[f].p[k], tr.fd[f].p[(k + 1) % 3]) < 1e-3 * tr.fd[f].size) near_border = true;
+    s_interior.push_back(!near_border);
+    s_quarters.push_back(s.index_quarters);
+  }
+  std::vector<std::size_t> cv;
+  for(const auto& c : corners) cv.push_back(tr.vertex_index(c.vertex));
+  const int chi = int(vertices(tm).size()) - int(edges(tm).size()) + int(faces(tm).size());
+  for(const auto& s : separatrices.separatrices)
+    if(s.kept() && s.barycentric.size() != s.points.size())
+      throw Invalid_input("blocks: a separatrix on a surface has no barycentric coordinates (trace it with trace_separatrices())");
+
+  auto build = [&](const std::vector<Sep>& all, const std::vector<std::size_t>& override_ids, const std::vector<const Sep*>& override_seps,
+                   std::size_t skip, BD& out, std::vector<std::vector<std::size_t> >& tri) {
+    std::vector<const Sep*> use;
+    for(const auto& s : all)
+    {
+      if(!s.kept() || s.id == skip) continue;
+      const Sep* p = &s;
+      for(std::size_t i = 0; i < override_ids.size(); ++i) if(override_ids[i] == s.id) p = override_seps[i];
+      use.push_back(p);
+    }
+    out = BD();
+    build_surface_block_graph(tr, use, spos, s_interior, s_quarters, cv, chi, out, tri);
+  };
+  const std::size_t none = std::numeric_limits<std::size_t>::max();
+  std::size_t repaired = 0, continued_count = 0;
+  std::vector<std::size_t> removed_ids;
+  for(std::size_t round = 0;; ++round)
+  {
+    std::vector<std::vector<std::size_t> > triangular;
+    build(separatrices.separatrices, {}, {}, none, bd, triangular);
+    if(!repair || triangular.empty() || round > separatrices.separatrices.size()) break;
+    auto score = [&](const std::vector<std::size_t>& oi, const std::vector<const Sep*>& os, std::size_t skip) {
+      BD trial; std::vector<std::vector<std::size_t> > t2;
+      build(separatrices.separatrices, oi, os, skip, trial, t2);
+      std::size_t invalid = 0;
+      for(const auto& b : trial.blocks) if(!b.is_valid()) ++invalid;
+      return invalid + trial.stats.singularities_misplaced;
+    };
+    std::size_t victim = triangular.front().back(), best = std::numeric_limits<std::size_t>::max();
+    bool continue_victim = false;
+    Sep continued;
+    if(separatrices.continue_tracing)
+      for(auto it = triangular.front().rbegin(); it != triangular.front().rend(); ++it)
+      {
+        Sep copy = separatrices.separatrices[*it];
+        if(!separatrices.continue_tracing(copy)) continue;
+        const std::size_t sc = score({ *it }, { &copy }, none);
+        if(sc < best) { best = sc; victim = *it; continue_victim = true; continued = copy; }
+      }
+    for(auto it = triangular.front().rbegin(); it != triangular.front().rend(); ++it)
+    {
+      const std::size_t sc = score({}, {}, *it);
+      if(sc < best) { best = sc; victim = *it; continue_victim = false; }
+    }
+    if(continue_victim) { separatrices.separatrices[victim] = continued; ++continued_count; }
+    else { separatrices.separatrices[victim].removed = true; removed_ids.push_back(victim); }
+    ++repaired;
+  }
+  separatrices.update_counts();
+  bd.stats.traced = separatrices.traced;
+  bd.stats.kept = separatrices.kept;
+  bd.stats.redundant_removed = separatrices.redundant_removed;
+  bd.stats.limit_cycles = separatrices.limit_cycles;
+  bd.stats.triangular_blocks_repaired = repaired;
+  bd.removed_for_repair = removed_ids;
+  bd.stats.separatrices_continued = continued_count;
+}
+
+} // namespace internal
+} // namespace Cross_field_quad_meshing
+} // namespace CGAL
+
+#endif // CGAL_CROSS_FIELD_QUAD_MESHING_INTERNAL_SURFACE_BLOCK_GRAPH_H
