@@ -1,7 +1,7 @@
 // bench_quad_mesh: runs quad_mesh_planar_domain() on one of the paper's planar domains (built in code) and
 // prints one JSON object with the numbers of the benchmark table (scripts/benchmark_quad_mesh.sh).
 //
-//   bench_quad_mesh DOMAIN H [--tri-size T] [--iterations N] [--sweeps S] [--msh FILE] [--svg FILE]
+//   bench_quad_mesh DOMAIN H [--tri-size T] [--iterations N] [--lm L] [--sweeps S] [--msh FILE] [--svg FILE]
 //
 // DOMAIN: disk, ellipse_e071, ellipse_e095, plate4holes, plate7holes, square, lshape, square_hole.
 // The domain is triangulated at size T (default H; boundary polygons with edges of at most min(H, T)/4), then
@@ -74,10 +74,10 @@ static std::string summary(const CFQM::Quality_summary& s)
 
 int main(int argc, char** argv)
 {
-  if(argc < 3) { std::cerr << "usage: bench_quad_mesh DOMAIN H [--iterations N] [--sweeps S] [--msh FILE] [--svg FILE]\n"; return 2; }
+  if(argc < 3) { std::cerr << "usage: bench_quad_mesh DOMAIN H [--iterations N] [--lm L] [--sweeps S] [--msh FILE] [--svg FILE]\n"; return 2; }
   const std::string name = argv[1];
   const double h = std::atof(argv[2]);
-  int iterations = 30, sweeps = 20; // the defaults of quad_mesh_planar_domain()
+  int iterations = 30, sweeps = 2, lm = 25; // the defaults of quad_mesh_planar_domain()
   std::string msh, svg;
   double tri = h;
   for(int i = 3; i + 1 < argc; i += 2)
@@ -85,6 +85,7 @@ int main(int argc, char** argv)
     const std::string a = argv[i];
     if(a == "--iterations") iterations = std::atoi(argv[i + 1]);
     else if(a == "--sweeps") sweeps = std::atoi(argv[i + 1]);
+    else if(a == "--lm") lm = std::atoi(argv[i + 1]);
     else if(a == "--msh") msh = argv[i + 1];
     else if(a == "--svg") svg = argv[i + 1];
     else if(a == "--tri-size") tri = std::atof(argv[i + 1]);
@@ -99,17 +100,19 @@ int main(int argc, char** argv)
   try
   {
     const CFQM::Quad_mesh_result<Mesh> r =
-      CFQM::quad_mesh_planar_domain(tm, qm, CFQMP::target_edge_length(h).smoothing_iterations(iterations).finishing_sweeps(sweeps));
+      CFQM::quad_mesh_planar_domain(tm, qm, CFQMP::target_edge_length(h).smoothing_iterations(iterations).finishing_sweeps(sweeps).finishing_iterations(lm));
     const auto& t = r.timings;
     std::cout << ", \"ok\": true, \"quads\": " << qm.number_of_faces() << ", \"blocks\": " << r.decomposition.blocks.size()
               << ", \"singularities\": " << r.interior_singularities
               << ", \"irregular_interior\": " << r.irregular_interior_vertices
               << ", \"irregular_boundary\": " << r.irregular_boundary_vertices
               << ", \"eta_tfi\": " << summary(r.summary_tfi) << ", \"eta_winslow\": " << summary(r.summary_winslow)
+              << ", \"eta_angles\": " << summary(r.summary_angle_smoothing)
               << ", \"eta\": " << summary(r.summary) << ", \"winslow_iterations\": " << r.winslow.iterations
+              << ", \"lm_iterations\": " << r.angle_smoothing.iterations << ", \"lm_rejected\": " << r.angle_smoothing.rejected
               << ", \"time\": {\"cross_field\": " << t.cross_field << ", \"singularities\": " << t.singularities
               << ", \"separatrices\": " << t.separatrices << ", \"blocks\": " << t.blocks << ", \"meshing\": " << t.meshing
-              << ", \"smoothing\": " << t.smoothing << ", \"finishing\": " << t.finishing << ", \"total\": " << t.total << "}";
+              << ", \"smoothing\": " << t.smoothing << ", \"angle_smoothing\": " << t.angle_smoothing << ", \"finishing\": " << t.finishing << ", \"total\": " << t.total << "}";
     if(!msh.empty())
     {
       CFQM::IO::Mesh_attachments att;

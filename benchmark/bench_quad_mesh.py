@@ -33,6 +33,7 @@ DOMAINS = {
                     0.1, (0.05, 0.025)),
     "plate7holes": (("rect", 0, 0, 6, 3), [(0.80, 0.80, .35), (0.90, 2.15, .30), (2.10, 1.40, .45), (3.30, 0.65, .30),
                                            (3.40, 2.30, .35), (4.60, 1.50, .40), (5.40, 0.55, .25)], 0.1, (0.05, 0.025)),
+    "lshape": (("poly", [(0, 0), (2, 0), (2, 1), (1, 1), (1, 2), (0, 2)]), [], 0.1, (0.05, 0.025)),
 }
 
 GMSH_JOB = r'''
@@ -44,6 +45,10 @@ occ = gmsh.model.occ
 o = spec["outer"]
 if o[0] == "disk":
     s = occ.addDisk(o[1], o[2], 0, o[3], o[4])
+elif o[0] == "poly":
+    pts = [occ.addPoint(x, y, 0) for (x, y) in o[1]]
+    lines = [occ.addLine(pts[i], pts[(i + 1) % len(pts)]) for i in range(len(pts))]
+    s = occ.addPlaneSurface([occ.addCurveLoop(lines)])
 else:
     s = occ.addRectangle(o[1], o[2], 0, o[3] - o[1], o[4] - o[2])
 holes = [occ.addDisk(x, y, 0, r, r) for (x, y, r) in spec["holes"]]
@@ -134,35 +139,42 @@ def main():
             sys.stderr.write("done %s h=%g\n" % (name, h))
 
     print("eta = max(1 - 2/pi max|pi/2 - alpha|, 0) (paper eq. 19); eta_0.9 = fraction of quads with eta > 0.9;")
-    print("irr = interior vertices of valence != 4; ours: TFI -> Winslow -> corner-angle finishing (boundary sliding);")
+    print("irr = interior vertices of valence != 4; ours: TFI -> Winslow -> global corner-angle smoothing (LM, 'angles')")
+    print("     -> 2 sweeps of local corner-angle moves ('final'); boundary vertices slide on the boundary in both;")
+    print("t/quad vs gmsh9 = (our total time / our quads) / (gmsh9 generate time / its quads), < 1: faster per quad;")
     print("gmsh9 = Mesh.Algorithm 9 + RecombineAll; gmsh6 = Algorithm 6 + RecombinationAlgorithm 3 + RecombineAll.")
     print("Our numbers are re-measured by quadcheck.py (qc) on the written .msh.\n")
-    hdr = "%-13s %6s | %-8s %6s %5s %6s | %-19s | %-19s | %-19s | %4s %4s | %s"
-    print(hdr % ("domain", "h", "mesher", "quads", "tris", "blocks", "eta min/mean/0.9 TFI", "  Winslow", "  final (qc)",
-                 "irr", "sing", "time s"))
+    hdr = "%-13s %6s | %-8s %6s %5s %6s | %-19s | %-19s | %-19s | %-19s | %4s %4s | %s"
+    print(hdr % ("domain", "h", "mesher", "quads", "tris", "blocks", "eta min/mean/0.9 TFI", "  Winslow", "  angles",
+                 "  final (qc)", "irr", "sing", "time s"))
     for r in rows:
         o, qc = r["ours"], r.get("ours_qc") or {}
         if o.get("ok"):
             t = o["time"]
-            times = "field %.2f sing %.3f sep %.2f blocks %.2f mesh %.3f winslow %.2f finish %.2f total %.2f" % (
-                t["cross_field"], t["singularities"], t["separatrices"], t["blocks"], t["meshing"], t["smoothing"],
-                t["finishing"], t["total"])
-            e0, e1 = o["eta_tfi"], o["eta_winslow"]
+            times = ("field %.2f sing %.3f sep %.2f blocks %.2f mesh %.3f winslow %.2f angles %.2f (%d LM) finish %.2f "
+                     "total %.2f") % (t["cross_field"], t["singularities"], t["separatrices"], t["blocks"], t["meshing"],
+                                      t["smoothing"], t["angle_smoothing"], o["lm_iterations"],
+                                      t["finishing"] - t["angle_smoothing"], t["total"])
+            g9 = r["gmsh9"]
+            if "error" not in g9 and g9.get("quads"):
+                times += "; t/quad vs gmsh9 %.2f" % ((t["total"] / o["quads"]) / (g9["time"] / g9["quads"]))
+            e0, e1, e2 = o["eta_tfi"], o["eta_winslow"], o["eta_angles"]
             print(hdr % (r["domain"], r["h"], "ours", o["quads"], fmt(qc.get("triangles"), "d"), o["blocks"],
                          "%.3f/%.3f/%.1f%%" % (e0["min"], e0["mean"], 100 * e0["frac_gt_0_9"]),
                          "%.3f/%.3f/%.1f%%" % (e1["min"], e1["mean"], 100 * e1["frac_gt_0_9"]),
+                         "%.3f/%.3f/%.1f%%" % (e2["min"], e2["mean"], 100 * e2["frac_gt_0_9"]),
                          "%s/%s/%s%%" % (fmt(qc.get("eta_min"), ".3f"), fmt(qc.get("eta_mean"), ".3f"),
                                          fmt(100 * qc["eta_09"] if qc.get("eta_09") is not None else None, ".1f")),
                          fmt(qc.get("irregular"), "d"), o["singularities"], times))
         else:
-            print(hdr % (r["domain"], r["h"], "ours", "-", "-", "-", "-", "-", "-", "-", "-",
+            print(hdr % (r["domain"], r["h"], "ours", "-", "-", "-", "-", "-", "-", "-", "-", "-",
                          "FAILED: " + str(o.get("error", ""))[:100]))
         for key, label in (("gmsh9", "gmsh9"), ("gmsh6", "gmsh6")):
             g = r[key]
             if "error" in g:
-                print(hdr % ("", "", label, "-", "-", "-", "-", "-", "-", "-", "-", g["error"]))
+                print(hdr % ("", "", label, "-", "-", "-", "-", "-", "-", "-", "-", "-", g["error"]))
                 continue
-            print(hdr % ("", "", label, fmt(g.get("quads"), "d"), fmt(g.get("triangles"), "d"), "-", "-", "-",
+            print(hdr % ("", "", label, fmt(g.get("quads"), "d"), fmt(g.get("triangles"), "d"), "-", "-", "-", "-",
                          "%s/%s/%s%%" % (fmt(g.get("eta_min"), ".3f"), fmt(g.get("eta_mean"), ".3f"),
                                          fmt(100 * g["eta_09"] if g.get("eta_09") is not None else None, ".1f")),
                          fmt(g.get("irregular"), "d"), "-", "generate(2) %.2f" % g["time"]))

@@ -83,7 +83,7 @@ struct Options
   bool quiet = false;
   bool allow_invalid_blocks = false;
   int smoothing_iterations = 30;
-  int finishing_sweeps = 20;
+  int finishing_sweeps = 2;
 };
 
 const char* const usage_head =
@@ -126,8 +126,8 @@ po::options_description make_option_descriptions(Options& o)
      "Newton iterations of the cross-field solve")
     ("smoothing-iterations", po::value<int>(&o.smoothing_iterations)->default_value(30),
      "mesh: Winslow (Picard) iterations; 0 keeps the transfinite-interpolation mesh")
-    ("finishing-sweeps", po::value<int>(&o.finishing_sweeps)->default_value(20),
-     "mesh: sweeps of the corner-angle optimisation after Winslow; 0 for none")
+    ("finishing-sweeps", po::value<int>(&o.finishing_sweeps)->default_value(2),
+     "mesh: sweeps of the local corner-angle optimisation after the global one; 0 for none")
     ("newton-tolerance", po::value<double>(&o.newton_tolerance)->default_value(1e-8),
      "relative residual at which the Newton iterations stop");
   return d;

@@ -171,13 +171,14 @@ static void dump_svg(const std::string& name, const Result& r)
   svg.save(f);
 }
 
-// The paper's Table 1 floor (eta_min 0.47, mean 0.93, eta_0.9 80 %) is asserted on the final mesh (Winslow, then
-// the corner-angle optimisation). Winslow alone is only asserted valid with eta_min >= 0.47: on these block
-// decompositions its mean and eta_0.9 stay below the paper's (the numbers are printed).
+// The final mesh (Winslow, then the corner-angle smoothing and polish) must be well above the paper's Table 1 floor
+// (eta_min 0.47, mean 0.93, eta_0.9 80 %): eta_min 0.6, mean 0.96, eta_0.9 93 % by default (the domains below reach
+// 0.67-1 / 0.97-1 / 96-100 %; a valence-3 vertex caps eta at 2/3). Winslow alone is only asserted valid with
+// eta_min >= 0.47: on these block decompositions its mean and eta_0.9 stay below the paper's (the numbers are printed).
 struct Expect
 {
   double winslow_min = 0.47;
-  double final_min = 0.47, final_mean = 0.93, final_09 = 0.80;
+  double final_min = 0.6, final_mean = 0.96, final_09 = 0.93;
 };
 
 // all the checks of one pipeline result
@@ -197,7 +198,10 @@ static Result run(const std::string& name, const Mesh& tm, double h, const Expec
             << num(r.summary.min) << " / " << num(r.summary.mean) << " / " << num(r.summary.fraction_above_0_9) << "\n"
             << "  Winslow: " << r.winslow.iterations << " iterations, converged " << r.winslow.converged << ", "
             << r.winslow.relaxed_steps << " relaxed, invalid before/after " << r.winslow.invalid_before << "/"
-            << r.winslow.invalid_after << "; finishing " << r.finishing.sweeps << " sweeps, " << r.finishing.moves << " moves\n"
+            << r.winslow.invalid_after << "; corner-angle smoothing " << r.angle_smoothing.iterations << " steps ("
+            << r.angle_smoothing.rejected << " rejected), then eta " << num(r.summary_angle_smoothing.min) << " / "
+            << num(r.summary_angle_smoothing.mean) << " / " << num(r.summary_angle_smoothing.fraction_above_0_9)
+            << "; polish " << r.finishing.sweeps << " sweeps, " << r.finishing.moves << " moves\n"
             << "  subdivision: " << r.subdivision.free_variables << " free unknowns, max deviation "
             << num(r.subdivision.max_relative_deviation) << "\n"
             << "  time (s): field " << num(t.cross_field, 3) << ", singularities " << num(t.singularities, 3) << ", separatrices "
@@ -324,6 +328,67 @@ static Result run(const std::string& name, const Mesh& tm, double h, const Expec
   for(std::size_t q = 0; q < eta.size(); ++q) diff = std::max(diff, std::abs(eta[q] - r.quality[q]));
   check(eta.size() == r.quality.size() && diff < 1e-12, name + ": quad_qualities() on the output agrees with the result");
   return r;
+}
+
+// smooth_corner_angles() alone on a perturbed 8 x 8 grid of the unit square: interior vertices moved by up to 0.3 h,
+// boundary vertices slid along their side by up to 0.3 h. The optimum of its energy is the uniform grid; it must
+// come back close to right angles, keep every quad valid, the corners where they are and every boundary vertex on
+// the square, and not touch the connectivity.
+static void check_smooth_corner_angles()
+{
+  const int N = 8;
+  const double h = 1. / N;
+  CFQM::Planar_quad_mesh m;
+  for(int j = 0; j <= N; ++j)
+    for(int i = 0; i <= N; ++i)
+    {
+      double x = i * h, y = j * h;
+      const double dx = 0.3 * h * std::sin(12.9898 * i + 78.233 * j), dy = 0.3 * h * std::cos(4.1414 * i + 17.17 * j);
+      const bool bx = i == 0 || i == N, by = j == 0 || j == N;
+      if(!bx) x += dx; // interior, or sliding along a horizontal side
+      if(!by) y += dy; // interior, or sliding along a vertical side
+      m.points.push_back({{x, y}});
+    }
+  for(int j = 0; j < N; ++j)
+    for(int i = 0; i < N; ++i)
+    {
+      const std::size_t a = std::size_t(j * (N + 1) + i);
+      m.quads.push_back({{a, a + 1, a + N + 2, a + N + 1}});
+    }
+  const auto quads = m.quads;
+  auto eta_min = [&]() {
+    double e = 1.;
+    for(const auto& q : m.quads) e = std::min(e, CFQM::quad_quality({{m.points[q[0]], m.points[q[1]], m.points[q[2]], m.points[q[3]]}}));
+    return e;
+  };
+  const double before = eta_min();
+  const std::vector<std::array<double, 2> > corners = {{{0., 0.}}, {{1., 0.}}, {{1., 1.}}, {{0., 1.}}};
+  const CFQM::Angle_smoothing_result r = CFQM::smooth_corner_angles(m, 25, {corners}, corners);
+  const double after = eta_min();
+  double off = 0.;
+  for(std::size_t v = 0; v < m.points.size(); ++v)
+  {
+    if(!m.fixed[v]) continue;
+    const double x = m.points[v][0], y = m.points[v][1];
+    off = std::max(off, std::min(std::min(std::abs(x), std::abs(1. - x)), std::min(std::abs(y), std::abs(1. - y))));
+    off = std::max(off, std::max(std::max(-x, x - 1.), std::max(-y, y - 1.)));
+  }
+  bool corners_kept = true;
+  for(const auto& c : corners)
+  {
+    bool found = false;
+    for(const auto& p : m.points) if(p == c) found = true;
+    corners_kept = corners_kept && found;
+  }
+  std::cout << "== smooth_corner_angles on a perturbed grid: eta_min " << num(before) << " -> " << num(after) << ", "
+            << r.iterations << " steps, " << r.rejected << " rejected, E " << num(r.energy_before) << " -> "
+            << num(r.energy_after, 3) << ", " << r.free_vertices << " free, " << r.sliding_vertices << " sliding" << std::endl;
+  check(before < 0.8 && after > 0.99 && r.energy_after < 1e-3 * r.energy_before,
+        "smooth_corner_angles: perturbed grid back to right angles (eta_min " + num(after) + ")");
+  check(r.free_vertices == std::size_t((N - 1) * (N - 1)) && r.sliding_vertices == std::size_t(4 * (N - 1)),
+        "smooth_corner_angles: interior vertices free, boundary vertices but the 4 corners sliding");
+  check(off < 1e-12 && corners_kept, "smooth_corner_angles: boundary vertices on the square (" + num(off) + "), corners kept");
+  check(m.quads == quads, "smooth_corner_angles: connectivity unchanged");
 }
 
 static bool throws_invalid(const Mesh& tm, double h)
@@ -727,8 +792,9 @@ int main()
   run("L-shape", lshape, 0.1);
 
   const Mesh disk = make_mesh({ circle(0, 0, 1, 1, 160) }, 0.08);
-  Expect disk_ex;
-  disk_ex.final_min = 0.6;
+  Expect disk_ex; // at 1100 quads: 0.667 / 0.975 / 98.5 %
+  disk_ex.final_min = 0.65;
+  disk_ex.final_09 = 0.96;
   const Result d1 = run("disk", disk, 0.06, disk_ex);
 
   for(double e : { 0.71, 0.95 })
@@ -766,8 +832,9 @@ int main()
   // stage functions one by one: TFI alone (no smoothing) keeps the block grids
   {
     Mesh qm;
-    const Result r = CFQM::quad_mesh_planar_domain(square, qm, CFQMP::target_edge_length(0.1).smoothing_iterations(0).finishing_sweeps(0));
-    check(r.quality == r.quality_tfi && r.winslow.iterations == 0, "smoothing_iterations(0), finishing_sweeps(0): the TFI mesh is returned");
+    const Result r = CFQM::quad_mesh_planar_domain(square, qm, CFQMP::target_edge_length(0.1).smoothing_iterations(0).finishing_iterations(0).finishing_sweeps(0));
+    check(r.quality == r.quality_tfi && r.winslow.iterations == 0 && r.angle_smoothing.iterations == 0,
+          "smoothing_iterations(0), finishing_iterations(0), finishing_sweeps(0): the TFI mesh is returned");
     check(r.summary.min > 0.999 && r.mesh.quads.size() == 100, "square: TFI gives the 10 x 10 grid of squares");
   }
 
@@ -781,6 +848,8 @@ int main()
     try { CFQM::compute_subdivision(d1.decomposition, -1.); } catch(const CFQM::Invalid_input&) { ok = true; }
     check(ok, "compute_subdivision with h < 0: Invalid_input");
   }
+
+  check_smooth_corner_angles();
 
   quadcheck("disk", disk, 0.06);
   quadcheck("plate4holes", plate, 0.05);

@@ -39,7 +39,8 @@
   X(repair_triangular_blocks_t, repair_triangular_blocks, repair_triangular_blocks) \
   X(smoothing_iterations_t,  smoothing_iterations,  smoothing_iterations)    \
   X(smoothing_tolerance_t,   smoothing_tolerance,   smoothing_tolerance)     \
-  X(finishing_sweeps_t,      finishing_sweeps,      finishing_sweeps)
+  X(finishing_sweeps_t,      finishing_sweeps,      finishing_sweeps)         \
+  X(finishing_iterations_t,  finishing_iterations,  finishing_iterations)
 
 namespace CGAL {
 namespace Cross_field_quad_meshing {

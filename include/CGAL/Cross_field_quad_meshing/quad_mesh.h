@@ -63,7 +63,8 @@ struct Quad_mesh_result
     double analysis = 0., cross_field = 0., singularities = 0., separatrices = 0., blocks = 0.;
     double meshing = 0.;    ///< subdivision counts and TFI
     double smoothing = 0.;  ///< Winslow
-    double finishing = 0.;  ///< corner-angle optimisation
+    double finishing = 0.;  ///< corner-angle finishing: `smooth_corner_angles()` and `optimize_corner_angles()`
+    double angle_smoothing = 0.; ///< the part of `finishing` spent in `smooth_corner_angles()`
     double total = 0.;
   };
 
@@ -81,8 +82,10 @@ struct Quad_mesh_result
   std::vector<double> quality_winslow;                       ///< ... after Winslow smoothing
   std::vector<double> quality;                               ///< ... final (after the corner-angle optimisation)
   Quality_summary summary_tfi, summary_winslow, summary;     ///< their summaries
+  Quality_summary summary_angle_smoothing;                   ///< summary after `smooth_corner_angles()` (= Winslow's if it did not run)
   Winslow_result winslow;                                    ///< what the Winslow iterations did
-  Angle_optimization_result finishing;                       ///< what the corner-angle optimisation did
+  Angle_smoothing_result angle_smoothing;                    ///< what the global corner-angle smoothing did
+  Angle_optimization_result finishing;                       ///< what the local corner-angle optimisation did
   std::vector<Irregular_vertex> irregular_vertices;          ///< interior vertices of valence not 4, boundary vertices of valence not ideal
   std::size_t irregular_interior_vertices = 0;               ///< interior vertices of valence not 4
   std::size_t irregular_boundary_vertices = 0;               ///< boundary vertices whose valence is not the ideal one
@@ -151,8 +154,8 @@ public:
  *
  * The stages, each callable alone: `analyze_domain()` → `compute_cross_field()` → `detect_singularities()` →
  * `trace_separatrices()` → `build_block_decomposition()` → `compute_subdivision()` → `mesh_blocks()` (TFI) →
- * `winslow_smoothing()` (boundary fixed) → `optimize_corner_angles()` (boundary vertices slide on the input
- * boundary, corners stay) → `copy_to_quad_mesh()`. `np` is passed on to every stage,
+ * `winslow_smoothing()` (boundary fixed) → `smooth_corner_angles()` then `optimize_corner_angles()` (boundary
+ * vertices slide on the input boundary, corners stay) → `copy_to_quad_mesh()`. `np` is passed on to every stage,
  * so their parameters (`coherence_length`, `feature_angle`, `tracing_step`, ...) can be given here.
  *
  * \tparam TriangleMesh a model of `FaceListGraph`, as for `compute_cross_field()`
@@ -174,10 +177,15 @@ public:
  *     \cgalParamType{double}
  *     \cgalParamDefault{1e-4}
  *   \cgalParamNEnd
- *   \cgalParamNBegin{finishing_sweeps}
- *     \cgalParamDescription{sweeps of `optimize_corner_angles()` after Winslow; 0 for none}
+ *   \cgalParamNBegin{finishing_iterations}
+ *     \cgalParamDescription{maximal Levenberg–Marquardt iterations of `smooth_corner_angles()` after Winslow; 0 for none}
  *     \cgalParamType{int}
- *     \cgalParamDefault{20}
+ *     \cgalParamDefault{25}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{finishing_sweeps}
+ *     \cgalParamDescription{sweeps of `optimize_corner_angles()` after that (a local polish of the smallest \f$ \eta \f$); 0 for none}
+ *     \cgalParamType{int}
+ *     \cgalParamDefault{2}
  *   \cgalParamNEnd
  * \cgalNamedParamsEnd
  *
@@ -224,9 +232,10 @@ Quad_mesh_result<TriangleMesh> quad_mesh_planar_domain(const TriangleMesh& tm, Q
                         " larger than the domain (bounding-box diagonal " + std::to_string(diagonal) + ")");
   r.target_edge_length = h;
   const int iterations = choose_parameter(get_parameter(np, internal_np::smoothing_iterations), 30);
-  const int sweeps = choose_parameter(get_parameter(np, internal_np::finishing_sweeps), 20);
-  if(iterations < 0 || sweeps < 0)
-    throw Invalid_input("quad_mesh_planar_domain: smoothing_iterations and finishing_sweeps must be non-negative");
+  const int sweeps = choose_parameter(get_parameter(np, internal_np::finishing_sweeps), 2);
+  const int lm_iterations = choose_parameter(get_parameter(np, internal_np::finishing_iterations), 25);
+  if(iterations < 0 || sweeps < 0 || lm_iterations < 0)
+    throw Invalid_input("quad_mesh_planar_domain: smoothing_iterations, finishing_iterations and finishing_sweeps must be non-negative");
 
   // ---- field, singularities, separatrices, blocks
   r.analysis = analyze_domain(tm, np);
@@ -264,8 +273,9 @@ Quad_mesh_result<TriangleMesh> quad_mesh_planar_domain(const TriangleMesh& tm, Q
   r.winslow = winslow_smoothing(r.mesh, np);
   r.quality_winslow = qualities(r.mesh);
   r.summary_winslow = summarize_quality(r.quality_winslow);
+  r.summary_angle_smoothing = r.summary_winslow;
   r.timings.smoothing = clock.lap();
-  if(sweeps > 0)
+  if(sweeps > 0 || lm_iterations > 0)
   {
     // the input boundary, for the boundary vertices to slide on, and the corners, which stay
     std::vector<std::vector<std::array<double, 2> > > loops;
@@ -287,7 +297,11 @@ Quad_mesh_result<TriangleMesh> quad_mesh_planar_domain(const TriangleMesh& tm, Q
       const auto& p = get(vpm, c.vertex);
       keep.push_back({{CGAL::to_double(p.x()), CGAL::to_double(p.y())}});
     }
-    r.finishing = optimize_corner_angles(r.mesh, sweeps, loops, keep);
+    internal::quad_mesh::Stopwatch lm_clock;
+    r.angle_smoothing = smooth_corner_angles(r.mesh, lm_iterations, loops, keep);
+    r.timings.angle_smoothing = lm_clock.lap();
+    r.summary_angle_smoothing = summarize_quality(qualities(r.mesh));
+    if(sweeps > 0) r.finishing = optimize_corner_angles(r.mesh, sweeps, loops, keep);
   }
   r.quality = qualities(r.mesh);
   r.summary = summarize_quality(r.quality);

@@ -15,6 +15,7 @@
 #include <CGAL/Cross_field_quad_meshing/block_meshing.h>
 #include <CGAL/Cross_field_quad_meshing/quality.h>
 #include <CGAL/Cross_field_quad_meshing/internal/winslow_operator.h>
+#include <CGAL/Cross_field_quad_meshing/internal/angle_smoothing.h>
 
 #include <Eigen/Sparse>
 #include <Eigen/SparseLU>
@@ -288,62 +289,74 @@ inline std::pair<double, double> local_quality(const std::vector<std::array<doub
 namespace internal {
 namespace winslow {
 
-// closed polylines with arc-length positions: where a boundary vertex sits and where it can slide
-struct Boundary_slider
-{
-  std::vector<std::vector<std::array<double, 2> > > loops;
-  std::vector<std::vector<double> > cum; // cumulative length, cum[l].size() == loops[l].size() + 1
-
-  explicit Boundary_slider(const std::vector<std::vector<std::array<double, 2> > >& L) : loops(L)
-  {
-    for(const auto& l : loops)
-    {
-      std::vector<double> c(1, 0.);
-      for(std::size_t k = 0; k < l.size(); ++k)
-      {
-        const auto& a = l[k];
-        const auto& b = l[(k + 1) % l.size()];
-        c.push_back(c.back() + std::hypot(b[0] - a[0], b[1] - a[1]));
-      }
-      cum.push_back(c);
-    }
-  }
-  double length(std::size_t l) const { return cum[l].back(); }
-  // (loop, arc length, distance) of the closest point of the loops to p
-  void locate(const std::array<double, 2>& p, std::size_t& loop, double& s, double& dist) const
-  {
-    dist = 1e300; loop = 0; s = 0.;
-    for(std::size_t l = 0; l < loops.size(); ++l)
-      for(std::size_t k = 0; k < loops[l].size(); ++k)
-      {
-        const auto& a = loops[l][k];
-        const auto& b = loops[l][(k + 1) % loops[l].size()];
-        const double dx = b[0] - a[0], dy = b[1] - a[1], l2 = dx * dx + dy * dy;
-        double t = l2 > 0. ? ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2 : 0.;
-        t = (std::max)(0., (std::min)(1., t));
-        const double d = std::hypot(a[0] + t * dx - p[0], a[1] + t * dy - p[1]);
-        if(d < dist) { dist = d; loop = l; s = cum[l][k] + t * (cum[l][k + 1] - cum[l][k]); }
-      }
-  }
-  std::array<double, 2> point_at(std::size_t l, double s) const
-  {
-    const double L = length(l);
-    s = std::fmod(s, L);
-    if(s < 0.) s += L;
-    const std::vector<double>& c = cum[l];
-    std::size_t k = std::size_t(std::upper_bound(c.begin(), c.end(), s) - c.begin());
-    k = k == 0 ? 0 : k - 1;
-    if(k >= loops[l].size()) k = loops[l].size() - 1;
-    const auto& a = loops[l][k];
-    const auto& b = loops[l][(k + 1) % loops[l].size()];
-    const double len = c[k + 1] - c[k];
-    const double t = len > 0. ? (std::min)(1., (std::max)(0., (s - c[k]) / len)) : 0.;
-    return {{(1. - t) * a[0] + t * b[0], (1. - t) * a[1] + t * b[1]}};
-  }
-};
+typedef internal::angle_smoothing::Boundary_slider Boundary_slider;
 
 } // namespace winslow
 } // namespace internal
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingQuadMesh
+ * \brief what `smooth_corner_angles()` did.
+ */
+struct Angle_smoothing_result
+{
+  int iterations = 0;           ///< accepted Levenberg–Marquardt steps
+  int rejected = 0;             ///< rejected trial steps (energy not lower, or a quad would fold)
+  bool converged = false;       ///< stopped because a step lowered the energy by less than 0.3 %
+  double energy_before = 0., energy_after = 0.; ///< \f$ E \f$ at the start and the end
+  std::size_t free_vertices = 0;    ///< interior vertices moved (2 unknowns each)
+  std::size_t sliding_vertices = 0; ///< boundary vertices sliding on the input boundary (1 unknown each)
+};
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingQuadMesh
+ * \brief makes the corners of a valid planar quad mesh closer to right angles by a global damped Gauss–Newton
+ * (Levenberg–Marquardt) minimisation, keeping its connectivity (hence its block structure).
+ *
+ * The energy is \f$ E = \sum_c (\cos^2\alpha_c + 10 \cos^4\alpha_c) + w \sum_{(a,b)} \left(\frac{\ell_a - \ell_b}{\ell_a + \ell_b}\right)^2 \f$:
+ * the first sum runs over the 4 corners of every quad (\f$ \cos^2\alpha \approx (\pi/2 - \alpha)^2 \f$, the smooth
+ * proxy of the deviations that \f$ \eta \f$ measures; the quartic part weighs the largest deviations more, which
+ * raises the smallest \f$ \eta \f$; in a quad at an interior vertex of valence \f$ k \ne 4 \f$, whose \f$ \eta \f$ is at most
+ * \f$ 1 - |4/k - 1| \f$ anyway, \f$ |\cos\alpha| \f$ up to \f$ \frac12 |\cos(2\pi/k)| \f$ costs nothing), the second over the pairs of opposite edges at every interior
+ * vertex of valence 4 and the two boundary edges of every boundary vertex of valence 2, with \f$ w = 0.1 \f$: angles
+ * alone do not fix the sizes (a row of rectangles could shrink to nothing), these terms keep neighbouring edges of
+ * a grid line of similar length. Each iteration assembles \f$ J^T J \f$ and \f$ J^T f \f$ of all the terms and solves
+ * \f$ (J^T J + \lambda\,\mathrm{diag}) d = -J^T f \f$ (one sparse Cholesky factorisation, the pattern analysed once).
+ * A step is kept only if it lowers \f$ E \f$ and leaves every valid quad valid (positive cross product at its four
+ * corners); otherwise \f$ \lambda \f$ grows tenfold. The iterations stop when a step lowers \f$ E \f$ by less than 0.3 %.
+ *
+ * The interior vertices move freely; singular vertices (valence \f$ \ne 4 \f$) too. Boundary vertices stay fixed unless
+ * `boundary_loops` is given: then every boundary vertex that lies on one of these closed polylines (within
+ * \f$ 10^{-9} \f$ of the mean edge length) and is not that close to a point of `keep` (the domain corners) slides along
+ * its polyline (its unknown is the arc length), so it stays exactly on the input boundary. Vertices of quads that
+ * are invalid at the start do not move.
+ *
+ * \param m the mesh; only `points` change
+ * \param iterations maximal number of Levenberg–Marquardt iterations (accepted or rejected); 0 does nothing
+ * \param boundary_loops the input boundary as closed polylines (last point not repeated), or empty
+ * \param keep points whose boundary vertices never move (e.g. the domain corners)
+ */
+inline Angle_smoothing_result
+smooth_corner_angles(Planar_quad_mesh& m, int iterations = 25,
+                     const std::vector<std::vector<std::array<double, 2> > >& boundary_loops = {},
+                     const std::vector<std::array<double, 2> >& keep = {})
+{
+  Angle_smoothing_result res;
+  if(iterations <= 0) return res;
+  if(m.fixed.size() != m.points.size()) internal::block_meshing::mark_boundary(m);
+  const internal::angle_smoothing::Boundary_slider slider(boundary_loops);
+  internal::angle_smoothing::Options opt;
+  opt.max_iterations = iterations;
+  const internal::angle_smoothing::Result r = internal::angle_smoothing::smooth(m.points, m.quads, m.fixed, slider, keep, opt);
+  res.iterations = r.iterations;
+  res.rejected = r.rejected;
+  res.converged = r.converged;
+  res.energy_before = r.energy_before;
+  res.energy_after = r.energy_after;
+  res.free_vertices = r.free_vertices;
+  res.sliding_vertices = r.sliding_vertices;
+  return res;
+}
 
 /*!
  * \ingroup PkgCrossFieldQuadMeshingQuadMesh
