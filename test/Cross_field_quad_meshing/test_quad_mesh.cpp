@@ -822,11 +822,18 @@ int main()
 
   // determinism
   {
-    Mesh q1, q2;
+    Mesh q1, q2, q3, q4;
     const Result a = CFQM::quad_mesh_planar_domain(lshape, q1, CFQMP::target_edge_length(0.1));
     const Result b = CFQM::quad_mesh_planar_domain(lshape, q2, CFQMP::target_edge_length(0.1));
     check(a.mesh.points == b.mesh.points && a.mesh.quads == b.mesh.quads && a.quality == b.quality,
           "deterministic: two runs give identical meshes");
+    // with a curved boundary, so that the corner-angle smoothing and the polish both move vertices
+    const Result c = CFQM::quad_mesh_planar_domain(sqh, q3, CFQMP::target_edge_length(0.04));
+    const Result d = CFQM::quad_mesh_planar_domain(sqh, q4, CFQMP::target_edge_length(0.04));
+    check(c.angle_smoothing.iterations > 0 && c.finishing.moves > 0 && c.mesh.points == d.mesh.points &&
+          c.mesh.quads == d.mesh.quads && c.quality == d.quality,
+          "deterministic: square with hole, two runs give identical meshes (" + std::to_string(c.angle_smoothing.iterations) +
+          " smoothing steps, " + std::to_string(c.finishing.moves) + " polish moves)");
   }
 
   // stage functions one by one: TFI alone (no smoothing) keeps the block grids
