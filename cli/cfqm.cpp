@@ -299,7 +299,9 @@ Domain load_domain(const Options& o, json& report, const Progress& progress, jso
     for(const std::string& w : warnings) std::cerr << "cfqm: warning: " << w << "\n";
     timings["read"] = read_clock.seconds();
     progress("read " + o.input, read_clock.seconds());
-    d.frame = CFQM::detect_plane<K>(d.mesh, d.mesh.points());
+    // planar within 1e-5 of the bounding-box diagonal: CAD exports of flat parts carry small z noise (the
+    // projection onto the plane moves no point by more than that)
+    d.frame = CFQM::detect_plane<K>(d.mesh, d.mesh.points(), 1e-5);
     d.planar = bool(d.frame);
     if(d.planar) CFQM::transform_to_plane(d.mesh, *d.frame);
     d.size = o.size ? *o.size : mean_edge_length(d.mesh);
@@ -490,6 +492,13 @@ json quality_json(const CFQM::Quality_summary& q)
   return {{"min", q.min}, {"mean", q.mean}, {"fraction_above_0_9", q.fraction_above_0_9}};
 }
 
+// The report's `on_boundary` once separatrices are traced: whether the singularity's quad-mesh vertex is a boundary
+// vertex, i.e. it is not one the separatrices start from (on the boundary, or merged with a corner).
+bool on_boundary(const CFQM::Separatrix_set<Mesh>& seps, std::size_t i, const CFQM::Singularity<Mesh>& s)
+{
+  return i < seps.singularity_interior.size() ? !seps.singularity_interior[i] : s.on_boundary;
+}
+
 json cross_field_json(const CFQM::Cross_field_result& r)
 {
   return {{"newton_iterations", r.newton_iterations}, {"energy", r.energy}, {"residual", r.residual},
@@ -541,9 +550,10 @@ void run_quad_meshing(const Options& o, Domain& d, const CFQM::Domain_analysis<M
 
   report["cross_field"] = cross_field_json(r.cross_field);
   json sings = json::array();
-  for(const auto& s : r.singularities) {
+  for(std::size_t i = 0; i < r.singularities.size(); ++i) {
+    const auto& s = r.singularities[i];
     const Point_3 p = d.frame ? d.frame->from_plane(s.position) : s.position;
-    sings.push_back({{"position", point_json(p)}, {"index", s.index()}, {"on_boundary", s.on_boundary}});
+    sings.push_back({{"position", point_json(p)}, {"index", s.index()}, {"on_boundary", on_boundary(r.separatrices, i, s)}});
   }
   report["singularities"] = sings;
   report["poincare_hopf"] = {{"sum_of_indices", r.poincare_hopf.sum_of_indices},
@@ -702,6 +712,8 @@ int run(const Options& o, json& report, Written_outputs& written)
     timings["separatrices"] = sep_clock.seconds();
     progress("separatrices (" + std::to_string(blocks->separatrices.traced) + " traced)", sep_clock.seconds());
     for(const std::string& w : blocks->separatrices.warnings) std::cerr << "cfqm: warning: " << w << "\n";
+    for(std::size_t i = 0; i < field->singularities.size(); ++i)
+      report["singularities"][i]["on_boundary"] = on_boundary(blocks->separatrices, i, field->singularities[i]);
     Stopwatch block_clock;
     blocks->decomposition = CFQM::build_block_decomposition(d.mesh, blocks->separatrices, field->singularities,
                                                             analysis.corners);

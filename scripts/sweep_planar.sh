@@ -1,8 +1,14 @@
 #!/usr/bin/env bash
 # Robustness sweep of the planar pipeline (separatrices, blocks, quads) over the example, bench and public
-# inputs at several sizes, plus rotated copies of the .poly examples. One line per run, tab-separated:
-#   input  size  rc  blocks.valid  #singularities(interior)  irregular_interior  message
-# Usage: scripts/sweep_planar.sh [CFQM] [OUTDIR] [--quick]   (--quick: no large.msh)
+# inputs at several sizes, Gmsh ellipses at finer sizes (when gmsh is installed), the large bench meshes, and
+# rotated copies of the .poly examples. One line per run, tab-separated:
+#   verdict  input  size  rc  blocks.valid  #singularities(interior)  irregular_interior  quadcheck  message
+# verdict OK needs: exit 0, a valid decomposition, irregular interior vertices = interior singularities, and (when
+# /work/shared/tools/quadcheck.py is there) quadcheck's verdict "qc:ok": all quads, conforming (manifold, one
+# consistently oriented component), no inverted/degenerate/non-convex quad, boundary within h/10 of the input's,
+# area within 1e-3, quadcheck's interior irregular count = the singularities, boundary irregular vertices only at
+# input corners, eta min >= 0.47, mean >= 0.93, fraction above 0.9 >= 0.8, mean better than TFI's.
+# Usage: scripts/sweep_planar.sh [CFQM] [OUTDIR] [--quick]   (--quick: no large.msh, no fine Gmsh ellipses)
 set -u
 CFQM=${1:-build-rob/bin/cfqm}
 OUT=${2:-/tmp/cfqm_sweep}
@@ -11,25 +17,57 @@ TIMEOUT=${CFQM_SWEEP_TIMEOUT:-600}
 DATA=examples/Cross_field_quad_meshing/data
 BENCH=/work/shared/data/bench/planar
 PUB=/work/shared/data/public/planar
+QC=/work/shared/tools/quadcheck.py
 mkdir -p "$OUT"
 
 run() { # input size(or "-") tag
   local in=$1 size=$2 tag=$3 sz=()
   [ "$size" != "-" ] && sz=(--size "$size")
   local base="$OUT/$tag"
+  rm -f "$base.msh" "$base.json" "$base.qc.json"
   timeout "$TIMEOUT" "$CFQM" mesh "$in" -o "$base.msh" --svg "$base.svg" --report "$base.json" "${sz[@]}" --quiet 2> "$base.err"
   local rc=$?
-  python3 - "$base.json" "$base.err" "$in" "$size" "$rc" <<'PY'
-import json, sys
-rep, err, inp, size, rc = sys.argv[1:]
+  if [ -f "$QC" ] && [ -f "$base.msh" ]; then
+    local dom="$in"
+    case "$in" in
+      *.poly) dom="$base.domain.off"
+              "$CFQM" triangulate "$in" -o "$dom" --size "$(python3 -c "import json; print(json.load(open('$base.json'))['parameters']['size'])")" --quiet 2>/dev/null ;;
+      *.off|*.obj|*.msh) ;;
+      *) dom="" ;;
+    esac
+    python3 "$QC" "$base.msh" ${dom:+--domain "$dom"} --json "$base.qc.json" >/dev/null 2>&1
+  fi
+  python3 - "$base.json" "$base.err" "$in" "$size" "$rc" "$base.qc.json" <<'PY'
+import json, math, sys
+rep, err, inp, size, rc, qcf = sys.argv[1:]
 try: r = json.load(open(rep))
 except Exception: r = {}
 msg = (r.get("error") or {}).get("message", "") or open(err).read().strip().replace("\n", " ")
 b = r.get("blocks", {}); q = r.get("quad_mesh", {})
 ns = sum(1 for s in r.get("singularities", []) if not s.get("on_boundary"))
 valid = b.get("valid", "-")
-flag = "OK" if rc == "0" and valid is True and q.get("irregular_interior_vertices", -1) == q.get("interior_singularities", -2) else "FAIL"
-print("\t".join([flag, inp, size, rc, str(valid), str(ns), str(q.get("irregular_interior_vertices", "-")), msg[:300]]), flush=True)
+ok = rc == "0" and valid is True and q.get("irregular_interior_vertices", -1) == q.get("interior_singularities", -2) == ns
+qv = "qc:-"
+try: qc = json.load(open(qcf))
+except Exception: qc = None
+if qc is not None:
+    bad = []
+    c, t, v, d = qc["counts"], qc["topology"], qc["validity"], qc.get("domain", {})
+    if not c["all_quad"]: bad.append("not all quads")
+    if t["nonmanifold_edges"] or t["components"] != 1 or not t["orientation_consistent"] or t["boundary_vertices_not_deg2"]: bad.append("not conforming")
+    if v["inverted_faces"] or v["bad_quads"] or v["nonconvex_quads"] or c["degenerate_faces"]: bad.append("inverted/degenerate")
+    h = r.get("parameters", {}).get("size", 0.)
+    if d and d.get("boundary_hausdorff", 1e300) > h / 10.: bad.append("boundary %.3g > h/10" % d.get("boundary_hausdorff"))
+    if d and abs(d.get("area_rel_diff", 1.)) > 1e-3: bad.append("area %.3g" % d.get("area_rel_diff"))
+    if qc["irregular"]["interior_irregular"] != ns: bad.append("interior irregular %d != %d" % (qc["irregular"]["interior_irregular"], ns))
+    # boundary irregular vertices only at the input's corners: the boundary irregular count is at most the corners
+    if qc["irregular"]["boundary_irregular"] > len(r.get("input", {}).get("corners", [])): bad.append("boundary irregular %d > corners" % qc["irregular"]["boundary_irregular"])
+    e = qc["quality"]["eta"]
+    if not (e["min"] >= 0.47 and e["mean"] >= 0.93 and e["frac_gt_0_9"] >= 0.8): bad.append("eta %.3f/%.3f/%.3f" % (e["min"], e["mean"], e["frac_gt_0_9"]))
+    if q and not q["quality"]["mean"] > q["quality_before_smoothing"]["mean"]: bad.append("not better than TFI")
+    qv = "qc:ok" if not bad else "qc:" + ";".join(bad)
+    ok = ok and not bad
+print("\t".join(["OK" if ok else "FAIL", inp, size, rc, str(valid), str(ns), str(q.get("irregular_interior_vertices", "-")), qv, msg[:300]]), flush=True)
 PY
 }
 
@@ -91,5 +129,11 @@ for f in plate4holes disk lshape; do
   for s in 0.05 0.025; do run "$OUT/${f}_rot30.poly" $s ${f}_rot30_$s; done
 done
 if [ "$QUICK" != "--quick" ]; then
+  if command -v gmsh >/dev/null; then
+    for e in e071 e095; do for lc in 0.025 0.015; do
+      gmsh -2 "$BENCH/ellipse_$e/ellipse_$e.geo" -setnumber lc $lc -format msh41 -o "$OUT/ellipse_${e}_lc$lc.msh" >/dev/null 2>&1 &&
+        run "$OUT/ellipse_${e}_lc$lc.msh" - ellipse_${e}_lc$lc
+    done; done
+  fi
   for g in $BENCH/*/; do run "$g/large.msh" - $(basename "$g")_large; done
 fi

@@ -16,6 +16,8 @@
 #include <CGAL/Cross_field_quad_meshing/singularities.h>
 #include <CGAL/Cross_field_quad_meshing/separatrices.h>
 #include <CGAL/Cross_field_quad_meshing/block_decomposition.h>
+#include <CGAL/Cross_field_quad_meshing/IO/poly.h>
+#include <CGAL/Cross_field_quad_meshing/IO/mesh_io.h>
 
 #include <cassert>
 #include <chrono>
@@ -75,6 +77,7 @@ static double mesh_area(const Mesh& m)
 struct Summary
 {
   std::size_t singularities = 0, traced = 0, kept = 0, blocks = 0, limit_cycles = 0, repairs = 0, continued = 0, redundant = 0, anomalies = 0;
+  std::size_t merged = 0; // singularities merged with a corner
   bool all_valid = false;
 };
 
@@ -218,6 +221,7 @@ static Summary run(const std::string& name, const Mesh& mesh, int expected_block
   s.limit_cycles = seps.limit_cycles; s.repairs = bd.stats.triangular_blocks_repaired; s.continued = bd.stats.separatrices_continued;
   s.redundant = seps.redundant_removed; s.anomalies = seps.start_anomalies;
   s.all_valid = bd.valid;
+  for(int c : seps.singularity_corner) if(c >= 0) ++s.merged;
   if(verbose)
   {
     std::cout << name << ": " << m.number_of_faces() << " triangles, " << sings.size() << " singularities, "
@@ -681,6 +685,51 @@ int main()
         check(a.singularities == b.singularities && a.blocks == b.blocks && a.nodes == b.nodes && a.curves == b.curves && a.valid == b.valid,
               "surface " + dn + ": same counts after rotation, scaling and translation (" + std::to_string(b.blocks) + " blocks)");
       }
+    }
+  }
+
+  // ---------------------------------------------------------------- public inputs
+  // Real inputs whose corners lie between two multiples of 90 degrees (Triangle's double_hex3.poly: 240-degree hexagon
+  // corners; face.poly: 127-, 224- and 333-degree corners): the field puts a singularity within the critical patch of
+  // such a corner, which must be merged with it (the corner's valence changes by the index; no separatrix starts
+  // from the singularity). Copied in data/public (LGPL-3.0, see SOURCES.md); A.poly (Triangle's own terms) and
+  // woody.obj (no licence) are read from the team folder when it is there (their blocks tile the domain and satisfy
+  // Euler's relation, but are not all four-sided yet). Triangulated like `cfqm mesh` does:
+  // at 1/50 of the bounding-box diagonal; triangle meshes as they are (moved into their plane).
+  {
+    std::vector<std::pair<std::string, std::filesystem::path> > pub = {
+      { "double_hex3.poly", "data/public/double_hex3.poly" }, { "face.poly", "data/public/face.poly" } };
+#ifdef CFQM_SHARED_DIR
+    const std::filesystem::path shared_pub = std::filesystem::path(CFQM_SHARED_DIR) / "data" / "public" / "planar";
+    for(const char* f : { "triangle/A.poly", "common-3d-test-models/woody.obj", "Directional/flatmesh.off" })
+      if(std::filesystem::exists(shared_pub / f)) pub.push_back(std::make_pair(std::filesystem::path(f).filename().string(), shared_pub / f));
+      else std::cout << "(" << f << ": no team data folder, skipped)" << std::endl;
+#endif
+    for(const auto& in : pub)
+    {
+      std::cout << "== public " << in.first << std::endl;
+      Mesh m;
+      if(in.second.extension() == ".poly")
+      {
+        const auto pslg = CFQM::IO::read_poly<K>(in.second.string());
+        CGAL::Bbox_2 bb;
+        for(const auto& p : pslg.points) bb += p.bbox();
+        CFQM::triangulate_planar_domain(pslg, m, CFQM::parameters::target_edge_length(std::hypot(bb.xmax() - bb.xmin(), bb.ymax() - bb.ymin()) / 50.));
+      }
+      else
+      {
+        CFQM::IO::read_triangle_mesh(in.second.string(), m);
+        const auto frame = CFQM::detect_plane<K>(m, m.points(), 1e-5); // flatmesh.off has z noise of 1.6e-6 of its diagonal
+        check(bool(frame), "public " + in.first + ": planar");
+        if(!frame) continue;
+        CFQM::transform_to_plane(m, *frame);
+      }
+      // A.poly, woody.obj and flatmesh.off still get invalid blocks (close corners; see the sweep): structure only
+      const bool fixed = in.first == "double_hex3.poly" || in.first == "face.poly";
+      const Summary r = run("public " + in.first, m, -1, -1, -1, fixed);
+      std::cout << "    " << r.merged << " of " << r.singularities << " singularities merged with a corner" << std::endl;
+      if(in.first == "double_hex3.poly")
+        check(r.merged == 4 && r.singularities == 4, "double_hex3: the 4 singularities next to 240-degree corners merged with them");
     }
   }
 

@@ -149,6 +149,43 @@ for dom in disk lshape plate4holes; do
   fi
 done
 
+# --- mesh: public inputs whose corners lie between multiples of 90 degrees (Triangle's double_hex3.poly, face.poly;
+# each has singularities merged with a corner): valid blocks, irregular interior vertices = interior singularities.
+# double_hex3 is also judged by quadcheck.py against the triangulated domain: all quads, conforming, none inverted,
+# boundary within h/10, area within 1e-3, interior irregular vertices = the interior singularities, boundary
+# irregular vertices at most the corners, quality at least the paper's Table 1 (face.poly is not yet: its
+# decomposition is valid but has skewed blocks that leave one non-convex quad) -----------------------------------
+for pub in double_hex3 face; do
+  expect_success "mesh public $pub.poly" mesh "$data/public/$pub.poly" -o "$work/q_$pub.msh" --report "$work/q_$pub.json" --quiet
+  if [ "$(json_get "$work/q_$pub.json" "r['blocks']['valid'] and r['quad_mesh']['irregular_interior_vertices'] == sum(1 for s in r['singularities'] if not s['on_boundary'])")" = "True" ]; then
+    ok "$pub.poly: valid blocks; irregular interior vertices are the singularities"
+  else fail "$pub.poly: $(json_get "$work/q_$pub.json" "(r.get('blocks'), r.get('quad_mesh'), r.get('error'))" 2>&1 | head -c 400)"; fi
+  if [ "$pub" = double_hex3 ] && [ -n "$shared" ] && [ -f "$shared/tools/quadcheck.py" ] && [ -f "$work/q_$pub.msh" ]; then
+    "$cfqm" triangulate "$data/public/$pub.poly" -o "$work/dom_$pub.off" --quiet
+    python3 "$shared/tools/quadcheck.py" "$work/q_$pub.msh" --domain "$work/dom_$pub.off" --json "$work/qc_$pub.json" >/dev/null 2>&1
+    verdict=$(python3 - "$work/qc_$pub.json" "$work/q_$pub.json" <<'QC'
+import json, sys
+qc, r = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+c, t, v, d, e = qc["counts"], qc["topology"], qc["validity"], qc["domain"], qc["quality"]["eta"]
+h = r["parameters"]["size"]
+ns = sum(1 for s in r["singularities"] if not s["on_boundary"])
+checks = {"all quads": c["all_quad"],
+          "conforming": t["nonmanifold_edges"] == 0 and t["components"] == 1 and t["orientation_consistent"] and t["boundary_vertices_not_deg2"] == 0,
+          "no inverted or degenerate quad": v["inverted_faces"] == 0 and v["bad_quads"] == 0 and c["degenerate_faces"] == 0,
+          "boundary within h/10": d["boundary_hausdorff"] <= h / 10.,
+          "area within 1e-3": abs(d["area_rel_diff"]) <= 1e-3,
+          "interior irregular = singularities": qc["irregular"]["interior_irregular"] == ns,
+          "boundary irregular only at corners": qc["irregular"]["boundary_irregular"] <= len(r["input"]["corners"]),
+          "eta min/mean/0.9": e["min"] >= 0.47 and e["mean"] >= 0.93 and e["frac_gt_0_9"] >= 0.8,
+          "better than TFI": r["quad_mesh"]["quality"]["mean"] > r["quad_mesh"]["quality_before_smoothing"]["mean"]}
+bad = [k for k, ok in checks.items() if not ok]
+print("ok" if not bad else "failed: " + ", ".join(bad) + " (eta %.3f/%.3f/%.3f)" % (e["min"], e["mean"], e["frac_gt_0_9"]))
+QC
+)
+    if [ "$verdict" = "ok" ]; then ok "quadcheck.py: $pub.poly quad mesh meets every criterion"; else fail "quadcheck.py on $pub.poly: $verdict"; fi
+  fi
+done
+
 # --- a planar mesh in an oblique plane is processed as planar and written back in its plane ---------
 python3 - "$data/bench/planar/disk/small.msh" "$work/oblique.off" <<'EOF'
 import math, sys

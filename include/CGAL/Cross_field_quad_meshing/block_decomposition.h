@@ -183,8 +183,8 @@ namespace Cross_field_quad_meshing {
  *
  * \param tm the triangle mesh (planar or surface) the separatrices were traced on
  * \param separatrices the result of `trace_separatrices()` (its `removed` flags are updated by the repairs)
- * \param singularities, corners the ones given to `trace_separatrices()` (a singularity strictly inside the domain,
- *        see `trace_separatrices()`, that is not a node makes the decomposition invalid)
+ * \param singularities, corners the ones given to `trace_separatrices()` (a singularity that separatrices start
+ *        from, `Separatrix_set::singularity_interior`, that is not a node makes the decomposition invalid)
  * \param np `vertex_point_map`, and `repair_triangular_blocks` (bool, default `true`: repair them; `false`:
  *        leave them, e.g. to look at them)
  * \throws Invalid_input if `tm` is empty or not a triangle mesh
@@ -212,12 +212,17 @@ build_block_decomposition(const TriangleMesh& tm, Separatrix_set<TriangleMesh>& 
   std::vector<internal::V2> spos, cpos;
   std::vector<char> s_interior;
   std::vector<int> s_quarters;
-  for(const auto& s : singularities)
+  // the singularities that must be block corners: the ones the tracing started from (not those on the boundary
+  // or merged with a corner); for a hand-made set without that record, the ones strictly inside the domain
+  const bool recorded = separatrices.singularity_interior.size() == singularities.size();
+  for(std::size_t k = 0; k < singularities.size(); ++k)
   {
+    const auto& s = singularities[k];
     const internal::V2 c(CGAL::to_double(s.position.x()), CGAL::to_double(s.position.y()));
     spos.push_back(c);
     s_quarters.push_back(s.index_quarters);
-    s_interior.push_back(tr.distance_to_boundary(c) > 1e-3 * tr.local_size(c) && tr.distance_to_domain(c) == 0.);
+    s_interior.push_back(recorded ? separatrices.singularity_interior[k]
+                                  : char(tr.distance_to_boundary(c) > 1e-3 * tr.local_size(c) && tr.distance_to_domain(c) == 0.));
   }
   for(const auto& c : corners)
     cpos.push_back(internal::V2(CGAL::to_double(c.position.x()), CGAL::to_double(c.position.y())));

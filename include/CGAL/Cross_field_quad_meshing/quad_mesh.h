@@ -89,7 +89,7 @@ struct Quad_mesh_result
   std::vector<Irregular_vertex> irregular_vertices;          ///< interior vertices of valence not 4, boundary vertices of valence not ideal
   std::size_t irregular_interior_vertices = 0;               ///< interior vertices of valence not 4
   std::size_t irregular_boundary_vertices = 0;               ///< boundary vertices whose valence is not the ideal one
-  std::size_t interior_singularities = 0;                    ///< singularities not on the boundary
+  std::size_t interior_singularities = 0;                    ///< singularities the separatrices start from (`Separatrix_set::singularity_interior`)
   Timings timings;
 };
 
@@ -245,9 +245,9 @@ Quad_mesh_result<TriangleMesh> quad_mesh_planar_domain(const TriangleMesh& tm, Q
   r.timings.cross_field = clock.lap();
   r.singularities = detect_singularities(tm, cross, np);
   r.poincare_hopf = check_poincare_hopf(r.singularities, r.analysis.euler_characteristic, r.analysis.corner_index_quarters());
-  for(const auto& s : r.singularities) if(!s.on_boundary) ++r.interior_singularities;
   r.timings.singularities = clock.lap();
   r.separatrices = trace_separatrices(tm, cross, r.singularities, r.analysis.corners, np);
+  for(char interior : r.separatrices.singularity_interior) if(interior) ++r.interior_singularities;
   r.timings.separatrices = clock.lap();
   r.decomposition = build_block_decomposition(tm, r.separatrices, r.singularities, r.analysis.corners, np);
   r.timings.blocks = clock.lap();

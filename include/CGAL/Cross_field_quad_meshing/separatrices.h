@@ -93,6 +93,11 @@ struct Separatrix_set
   std::size_t limit_cycles_removed = 0; ///< ... and were removed (no crossing to cut at)
   std::size_t start_anomalies = 0;    ///< singularities whose number of radial branches is not 4 - k
   std::vector<double> patch_radius;   ///< critical patch radius used for each singularity
+  /// per singularity: 1 if it is strictly inside the domain and separatrices start from it (it must be a corner of
+  /// 4 - k blocks and is an interior irregular vertex of the quad mesh), 0 if it is on the boundary or merged with a corner
+  std::vector<char> singularity_interior;
+  std::vector<int> singularity_corner; ///< per singularity: the domain corner it was merged with, or -1
+  std::vector<int> corner_valence;     ///< per corner: the number of blocks meeting there (ideal valence minus the merged singularities' indices)
   std::vector<std::string> warnings;  ///< human-readable notes on anomalies
   double step = 0.;                   ///< tracing step used (0: relative to the local edge length)
   double length_bound = 0.;           ///< length bound used
@@ -183,6 +188,7 @@ struct Tracing_data
   std::vector<V2> spos, cpos;
   std::vector<double> capture;
   std::vector<char> active;
+  std::vector<int> merged_corner; // per singularity: the corner it is merged with, or -1
 };
 
 // traces from P (the last point of T) in the direction closest to dir until a stop; see trace_separatrices()
@@ -217,18 +223,34 @@ void trace_streamline(const Tracer& tr, const Tracing_data& D, Trace& T, V2 P, V
       T.pts.push_back(X);
       return;
     }
-    // singularities
+    // singularities: a step that passes through the critical patch ends at the singularity, or at the corner
+    // the singularity is merged with (a straight end from P, which must not cross the boundary before it)
     int hit = -1; double best = std::numeric_limits<double>::infinity();
     for(std::size_t k = 0; k < D.spos.size(); ++k)
     {
-      if(!D.active[k]) continue;
+      const int mc = D.merged_corner.empty() ? -1 : D.merged_corner[k];
+      if(!D.active[k] && mc < 0) continue;
       if(int(k) == own_singularity && !left_own) continue;
+      // from a corner: no capture before the step is 2 r away from it (a merged or close singularity's patch may
+      // cover the corner itself, or a neighbouring corner)
+      if(own_singularity < 0 && norm(Pn - origin) < 2. * D.capture[k]) continue;
       const double dk = point_segment_distance(D.spos[k], P, Pn);
+      if(!(dk < D.capture[k] && dk < best)) continue;
+      const V2 target = mc >= 0 ? D.cpos[std::size_t(mc)] : D.spos[k];
       double tb, sb; std::size_t segb;
-      if(dk < D.capture[k] && dk < best && !tr.first_boundary_hit(P, D.spos[k], 1e-9, tb, segb, sb)) { best = dk; hit = int(k); }
+      if(tr.first_boundary_hit(P, target, 1e-9, tb, segb, sb) && !(mc >= 0 && tb > 1. - 1e-6)) continue;
+      best = dk; hit = int(k);
     }
     if(hit >= 0)
     {
+      const int mc = D.merged_corner.empty() ? -1 : D.merged_corner[std::size_t(hit)];
+      if(mc >= 0)
+      {
+        T.pts.push_back(D.cpos[std::size_t(mc)]);
+        T.end_kind = Separatrix_end_kind::CORNER;
+        T.end_index = std::size_t(mc);
+        return;
+      }
       T.pts.push_back(D.spos[hit]);
       T.end_kind = Separatrix_end_kind::SINGULARITY;
       T.end_index = std::size_t(hit);
@@ -251,6 +273,39 @@ struct Tracing_context
   template <class TM, class FM, class VPM>
   Tracing_context(const TM& tm, FM f, VPM vpm) : tr(tm, f, vpm) {}
 };
+
+// Critical patches at corners. A corner whose angle lies between two multiples of 90 degrees often gets a
+// singularity of the field right next to it (within its critical patch): the pair acts as one corner of valence
+// n - k (n its ideal valence, k/4 the singularity's index), e.g. a 240-degree corner of ideal valence 3 with a
+// +1/4 singularity beside it is a corner where 2 blocks meet. Tracing from such a singularity would cut slivers
+// off the corner and leave it on a block side. Each singularity closer to a corner than its patch radius is
+// merged with the nearest one when n - k stays at least 1 and within 1 of angle / 90 degrees: it becomes
+// inactive (no start, and a step that enters its patch ends at the corner). Returns the corner of each
+// singularity (-1: not merged); `valence` gets the corners' valences after the merges.
+template <class Sing, class Corner>
+std::vector<int> merge_singularities_with_corners(const std::vector<Sing>& singularities, const std::vector<Corner>& corners,
+                                                  const std::vector<V2>& spos, const std::vector<V2>& cpos,
+                                                  const std::vector<double>& radius, std::vector<char>& active,
+                                                  std::vector<int>& valence)
+{
+  valence.clear();
+  for(const auto& c : corners) valence.push_back(c.ideal_valence);
+  std::vector<int> merged(singularities.size(), -1);
+  for(std::size_t k = 0; k < singularities.size(); ++k)
+  {
+    int best = -1; // inactive ones too: a singularity detected at the corner vertex itself changes its valence as well
+    double bd = radius[k];
+    for(std::size_t c = 0; c < cpos.size(); ++c)
+      if(norm(spos[k] - cpos[c]) < bd) { bd = norm(spos[k] - cpos[c]); best = int(c); }
+    if(best < 0) continue;
+    const int n = valence[std::size_t(best)] - singularities[k].index_quarters;
+    if(n < 1 || std::abs(corners[std::size_t(best)].angle_degrees / 90. - n) >= 1.) continue;
+    valence[std::size_t(best)] = n;
+    merged[k] = best;
+    active[k] = 0;
+  }
+  return merged;
+}
 
 // fills the geometry of a separatrix from its polyline
 template <class Tracer, class Sep>
@@ -300,9 +355,17 @@ namespace Cross_field_quad_meshing {
  * singularity has \f$ 4 - k \f$ of them (only the zeros where \f$ \mathrm{wrap}_{\pi/2}(\theta - \varphi) \f$ has the slope
  * of \f$ (k - 4)\varphi/4 \f$ count, and zeros closer than a quarter of the ideal spacing are merged: the
  * Crouzeix–Raviart field jumps slightly across edges). Another count is an anomaly: it is counted in `start_anomalies`,
- * described in `warnings`, and the zeros found are used. At each corner of ideal valence \f$ n > 1 \f$
- * (interior angle about \f$ 90 n \f$ degrees), \f$ n - 1 \f$ separatrices start along the branches closest to
+ * described in `warnings`, and the zeros found are used. At each corner of valence \f$ n > 1 \f$
+ * (`corner_valence`: its ideal valence, interior angle about \f$ 90 n \f$ degrees, changed by the merged
+ * singularities, see below), \f$ n - 1 \f$ separatrices start along the branches closest to
  * the directions that split the corner angle in \f$ n \f$ equal parts.
+ *
+ * <b>Singularities merged with a corner.</b> A corner whose angle lies between two multiples of 90 degrees often
+ * gets a singularity right next to it. A singularity of index \f$ k/4 \f$ closer to a corner of valence \f$ n \f$
+ * than its critical patch radius \f$ r \f$ is merged with it when \f$ n - k \geq 1 \f$ and
+ * \f$ |\alpha/90^\circ - (n - k)| < 1 \f$ (\f$ \alpha \f$ the corner angle): the corner gets valence \f$ n - k \f$,
+ * no separatrix starts from the singularity, and a separatrix that enters its patch ends at the corner
+ * (`singularity_corner`, `singularity_interior`).
  *
  * <b>Tracing.</b> Heun's scheme (equations 13–15): from \f$ P_i \f$, \f$ u_i \f$ is the branch at \f$ P_i \f$ closest to the
  * previous direction, \f$ P' = P_i + h u_i \f$, \f$ u_j \f$ the branch at \f$ P' \f$ closest to \f$ u_i \f$, and
@@ -310,8 +373,9 @@ namespace Cross_field_quad_meshing {
  * `PMP::locate_with_AABB_tree()`. A separatrix stops
  * - at the boundary: the end point is the intersection of the last step with the boundary edge it crosses
  *   (snapped to a corner closer than a quarter of the local edge length, to a boundary vertex closer than 1e-6 of it);
- * - when a step passes closer than \f$ r \f$ to a singularity (its own one only after it went farther than \f$ 2r \f$):
- *   it then ends exactly at that singularity's position;
+ * - when a step passes closer than \f$ r \f$ to a singularity (its own one only after it went farther than \f$ 2r \f$;
+ *   from a corner, none before it went farther than \f$ 2r \f$ from the corner):
+ *   it then ends exactly at that singularity's position, or at the corner the singularity is merged with;
  * - at the length bound: the separatrix is a limit cycle. It is cut at its first crossing, after a length of
  *   10 steps, with a separatrix that is not a limit cycle or with an already cut one (or with itself), and ends
  *   there at a T-junction (the crossing point is inserted into the other polyline). If it crosses none, it is `removed`.
@@ -417,6 +481,11 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   out.patch_radius = capture;
   std::vector<V2> cpos;
   for(const auto& c : corners) cpos.push_back(to_v2(c.position));
+  const std::vector<int> merged = merge_singularities_with_corners(singularities, corners, spos, cpos, capture, active,
+                                                                   out.corner_valence);
+  out.singularity_corner = merged;
+  out.singularity_interior = active;
+  ctx->D.merged_corner = merged;
   ctx->D.fixed_step = fixed_step;
   ctx->D.length_bound = length_bound;
   ctx->D.spos = spos;
@@ -509,7 +578,7 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   for(std::size_t ci = 0; ci < corners.size(); ++ci)
   {
     const auto& C = corners[ci];
-    if(C.ideal_valence < 2) continue;
+    if(out.corner_valence[ci] < 2) continue;
     const V2 v = cpos[ci];
     std::vector<V2> nb;
     for(auto h : halfedges_around_target(halfedge(C.vertex, tm), tm))
@@ -521,7 +590,7 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
     // the interior is the ccw sector of size alpha from one of the two edges
     const double start = std::abs(ccw01 - alpha) < std::abs((2. * CGAL_PI - ccw01) - alpha) ? a0 : a1;
     const double hl = tr.local_size(v);
-    const int n = C.ideal_valence;
+    const int n = out.corner_valence[ci];
     for(int j = 1; j < n; ++j)
     {
       const double a = start + alpha * j / n;
