@@ -369,8 +369,8 @@ namespace Cross_field_quad_meshing {
  *
  * <b>Tracing.</b> Heun's scheme (equations 13–15): from \f$ P_i \f$, \f$ u_i \f$ is the branch at \f$ P_i \f$ closest to the
  * previous direction, \f$ P' = P_i + h u_i \f$, \f$ u_j \f$ the branch at \f$ P' \f$ closest to \f$ u_i \f$, and
- * \f$ P_{i+1} = P_i + h (u_i + u_j)/|u_i + u_j| \f$. Points are located with an AABB tree and
- * `PMP::locate_with_AABB_tree()`. A separatrix stops
+ * \f$ P_{i+1} = P_i + h (u_i + u_j)/|u_i + u_j| \f$. Points are located by walking across edges from the face of
+ * the previous point (with `PMP::locate_with_AABB_tree()` when a walk leaves the mesh). A separatrix stops
  * - at the boundary: the end point is the intersection of the last step with the boundary edge it crosses
  *   (snapped to a corner closer than a quarter of the local edge length, to a boundary vertex closer than 1e-6 of it);
  * - when a step passes closer than \f$ r \f$ to a singularity (its own one only after it went farther than \f$ 2r \f$;

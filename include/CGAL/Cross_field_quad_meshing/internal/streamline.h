@@ -11,7 +11,8 @@
 #define CGAL_CROSS_FIELD_QUAD_MESHING_INTERNAL_STREAMLINE_H
 
 // Streamline tracing in a cross field on a planar triangle mesh (all points at one z): point
-// location with an AABB tree, branch evaluation, boundary segments and segment intersections.
+// location by walking from the last located face (an AABB tree, built on first need, when the walk leaves the
+// mesh), branch evaluation, boundary segments (bucketed in a grid) and segment intersections.
 
 #include <CGAL/Cross_field_quad_meshing/cross_field.h>
 #include <CGAL/Cross_field_quad_meshing/errors.h>
@@ -107,7 +108,6 @@ public:
   const TM& tm;
   FieldMap field;
   VPM vpm;
-  Tree tree;
   double z0 = 0.;
   double mean_edge_length = 0.;
   double boundary_length = 0.;
@@ -177,8 +177,7 @@ public:
       while(h != h0);
       ++number_of_loops;
     }
-    CGAL::Polygon_mesh_processing::build_AABB_tree(tm, tree, CGAL::parameters::vertex_point_map(vpm));
-    tree.accelerate_distance_queries();
+    build_boundary_grid(xmin, ymin, xmax, ymax);
     face_size_ = get(CGAL::dynamic_face_property_t<double>(), tm);
     for(face_descriptor fd : faces(tm))
     {
@@ -198,14 +197,75 @@ public:
 
   Point_3 point3(const V2& p) const { return Point_3(p.x, p.y, z0); }
 
+  // the AABB tree of the faces, built on first need (only points outside the mesh, or walks that leave it, use it)
+  const Tree& tree() const
+  {
+    if(!tree_built_)
+    {
+      CGAL::Polygon_mesh_processing::build_AABB_tree(tm, tree_, CGAL::parameters::vertex_point_map(vpm));
+      tree_.accelerate_distance_queries();
+      tree_built_ = true;
+    }
+    return tree_;
+  }
+
+  // the 2D corners of f in the order of the barycentric coordinates of PMP::locate(): source(halfedge(f)),
+  // target(halfedge(f)), target(next(halfedge(f)))
+  std::array<V2, 3> corners_of(face_descriptor f, std::array<halfedge_descriptor, 3>* hs = nullptr) const
+  {
+    const halfedge_descriptor h0 = halfedge(f, tm), h1 = next(h0, tm), h2 = next(h1, tm);
+    if(hs) *hs = { h0, h1, h2 }; // h_k goes from corner k to corner k+1
+    auto at = [&](vertex_descriptor v) { const Point_3& q = get(vpm, v); return V2(CGAL::to_double(q.x()), CGAL::to_double(q.y())); };
+    return { at(source(h0, tm)), at(target(h0, tm)), at(target(h1, tm)) };
+  }
+
+  // Walks from the face `start` towards p, crossing the edge whose line separates the current face from p
+  // (the one p is farthest outside of). Returns false if it meets the border or does not settle (then the caller
+  // falls back on the AABB tree). Streamline steps are shorter than an edge, so a walk is one or two faces.
+  bool walk_to(face_descriptor start, const V2& p, face_descriptor& f, std::array<double, 3>& w) const
+  {
+    f = start;
+    for(int it = 0; it < 64; ++it)
+    {
+      std::array<halfedge_descriptor, 3> hs;
+      const std::array<V2, 3> c = corners_of(f, &hs);
+      const double area = cross(c[1] - c[0], c[2] - c[0]);
+      if(!(area > 0.)) return false;
+      // barycentric coordinates: w_k is the signed area opposite corner k
+      w = { cross(c[2] - c[1], p - c[1]) / area, cross(c[0] - c[2], p - c[2]) / area, cross(c[1] - c[0], p - c[0]) / area };
+      int worst = -1;
+      double wmin = -1e-12;
+      for(int k = 0; k < 3; ++k) if(w[k] < wmin) { wmin = w[k]; worst = k; }
+      if(worst < 0)
+      {
+        double s = 0.;
+        for(double& x : w) { if(!(x > 0.)) x = 0.; s += x; }
+        for(double& x : w) x /= s;
+        return true;
+      }
+      // the edge opposite corner k is h_{k+1}
+      const halfedge_descriptor out = opposite(hs[(worst + 1) % 3], tm);
+      if(is_border(out, tm)) return false;
+      f = face(out, tm);
+    }
+    return false;
+  }
+
   std::pair<face_descriptor, std::array<double, 3> > locate(const V2& p) const
   {
-    auto loc = CGAL::Polygon_mesh_processing::locate_with_AABB_tree(point3(p), tree, tm, CGAL::parameters::vertex_point_map(vpm));
+    if(hint_ != GT::null_face())
+    {
+      face_descriptor f;
+      std::array<double, 3> w;
+      if(walk_to(hint_, p, f, w)) { hint_ = f; return std::make_pair(f, w); }
+    }
+    auto loc = CGAL::Polygon_mesh_processing::locate_with_AABB_tree(point3(p), tree(), tm, CGAL::parameters::vertex_point_map(vpm));
     std::array<double, 3> w = { CGAL::to_double(loc.second[0]), CGAL::to_double(loc.second[1]), CGAL::to_double(loc.second[2]) };
     double s = 0.;
     for(double& x : w) { if(!(x > 0.)) x = 0.; s += x; }
     if(s > 0.) for(double& x : w) x /= s;
     else w = { 1. / 3., 1. / 3., 1. / 3. };
+    hint_ = loc.first;
     return std::make_pair(loc.first, w);
   }
 
@@ -240,8 +300,10 @@ public:
   {
     std::vector<face_descriptor> hits;
     if(p == q) { hits.push_back(locate(p).first); return hits; }
+    if(walk_segment(p, q, hits)) return hits;
+    hits.clear();
     typedef typename K::Segment_3 Segment_3;
-    tree.all_intersected_primitives(Segment_3(point3(p), point3(q)), std::back_inserter(hits));
+    tree().all_intersected_primitives(Segment_3(point3(p), point3(q)), std::back_inserter(hits));
     // order: the middle of the parameter interval of [p, q] clipped by the triangle (Cyrus-Beck)
     const V2 d = q - p;
     std::vector<std::pair<double, face_descriptor> > keyed;
@@ -274,8 +336,53 @@ public:
     return hits;
   }
 
-  // squared distance from p to the mesh (0 inside the domain)
-  double distance_to_domain(const V2& p) const { return std::sqrt(CGAL::to_double(tree.squared_distance(point3(p)))); }
+  // The faces crossed by [p, q], in order, by walking from the face of p across the edges the segment leaves each
+  // face through. False when p or q is outside the mesh, the walk meets the border, or the segment runs through a
+  // vertex (the caller then uses the AABB tree).
+  bool walk_segment(const V2& p, const V2& q, std::vector<face_descriptor>& hits) const
+  {
+    const auto lp = locate(p);
+    face_descriptor fq;
+    std::array<double, 3> wq;
+    if(!walk_to(lp.first, q, fq, wq)) return false;
+    face_descriptor f = lp.first;
+    hits.push_back(f);
+    const V2 d = q - p;
+    for(int it = 0; it < 100000 && f != fq; ++it)
+    {
+      std::array<halfedge_descriptor, 3> hs;
+      const std::array<V2, 3> c = corners_of(f, &hs);
+      // the edge (c_k, c_k+1) that [p, q] leaves f through: q strictly on its outer side, crossing inside the edge
+      int exit = -1;
+      for(int k = 0; k < 3; ++k)
+      {
+        const V2 a = c[k], b = c[(k + 1) % 3];
+        if(!(cross(b - a, q - a) < 0.)) continue;
+        const double den = cross(d, b - a);
+        if(den == 0.) continue;
+        const double u = cross(a - p, d) / den; // position along the edge
+        if(u > 1e-12 && u < 1. - 1e-12) { exit = k; break; }
+      }
+      if(exit < 0) return false;
+      const halfedge_descriptor out = opposite(hs[exit], tm);
+      if(is_border(out, tm)) return false;
+      f = face(out, tm);
+      hits.push_back(f);
+    }
+    return f == fq;
+  }
+
+  // distance from p to the mesh (0 inside the domain)
+  double distance_to_domain(const V2& p) const
+  {
+    if(hint_ != GT::null_face())
+    {
+      face_descriptor f;
+      std::array<double, 3> w;
+      if(walk_to(hint_, p, f, w) && w[0] > 0. && w[1] > 0. && w[2] > 0.) return 0.;
+    }
+    return std::sqrt(CGAL::to_double(tree().squared_distance(point3(p))));
+  }
 
   double distance_to_boundary(const V2& p) const
   {
@@ -291,7 +398,20 @@ public:
     t_hit = std::numeric_limits<double>::infinity();
     const double bxmin = (std::min)(a.x, b.x), bxmax = (std::max)(a.x, b.x);
     const double bymin = (std::min)(a.y, b.y), bymax = (std::max)(a.y, b.y);
-    for(std::size_t i = 0; i < boundary.size(); ++i)
+    // the boundary segments of the grid cells the box of [a, b] overlaps (all of them for a long segment)
+    candidates_.clear();
+    const long i0 = cell_x(bxmin), i1 = cell_x(bxmax), j0 = cell_y(bymin), j1 = cell_y(bymax);
+    if((i1 - i0 + 1) * (j1 - j0 + 1) > 64)
+      for(std::size_t i = 0; i < boundary.size(); ++i) candidates_.push_back(i);
+    else
+    {
+      for(long j = j0; j <= j1; ++j)
+        for(long i = i0; i <= i1; ++i)
+          for(std::size_t k : grid_[std::size_t(j * grid_nx_ + i)]) candidates_.push_back(k);
+      std::sort(candidates_.begin(), candidates_.end());
+      candidates_.erase(std::unique(candidates_.begin(), candidates_.end()), candidates_.end());
+    }
+    for(std::size_t i : candidates_)
     {
       const Boundary_segment& s = boundary[i];
       if((std::max)(s.a.x, s.b.x) < bxmin || (std::min)(s.a.x, s.b.x) > bxmax ||
@@ -307,6 +427,34 @@ public:
   }
 
 private:
+  // a uniform grid over the bounding box with the boundary segments of each cell (cells of about 2 mean edge
+  // lengths, at most ~ 4 boundary.size() cells): a step looks at the few segments near it, not at all of them
+  void build_boundary_grid(double xmin, double ymin, double xmax, double ymax)
+  {
+    const double cell = (std::max)({ 2. * mean_edge_length, std::sqrt((xmax - xmin) * (ymax - ymin) / (4. * double(boundary.size()) + 1.)),
+                                     1e-12 * (std::max)(1., diagonal) });
+    gx0_ = xmin; gy0_ = ymin; gcell_ = cell;
+    grid_nx_ = (std::max)(1L, long(std::ceil((xmax - xmin) / cell)) + 1);
+    grid_ny_ = (std::max)(1L, long(std::ceil((ymax - ymin) / cell)) + 1);
+    grid_.assign(std::size_t(grid_nx_ * grid_ny_), std::vector<std::size_t>());
+    for(std::size_t k = 0; k < boundary.size(); ++k)
+    {
+      const Boundary_segment& s = boundary[k];
+      for(long j = cell_y((std::min)(s.a.y, s.b.y)); j <= cell_y((std::max)(s.a.y, s.b.y)); ++j)
+        for(long i = cell_x((std::min)(s.a.x, s.b.x)); i <= cell_x((std::max)(s.a.x, s.b.x)); ++i)
+          grid_[std::size_t(j * grid_nx_ + i)].push_back(k);
+    }
+  }
+  long cell_x(double x) const { return (std::min)(grid_nx_ - 1, (std::max)(0L, long(std::floor((x - gx0_) / gcell_)))); }
+  long cell_y(double y) const { return (std::min)(grid_ny_ - 1, (std::max)(0L, long(std::floor((y - gy0_) / gcell_)))); }
+
+  mutable Tree tree_;
+  mutable bool tree_built_ = false;
+  mutable face_descriptor hint_ = GT::null_face(); // the last located face, where the next walk starts
+  double gx0_ = 0., gy0_ = 0., gcell_ = 1.;
+  long grid_nx_ = 1, grid_ny_ = 1;
+  std::vector<std::vector<std::size_t> > grid_;
+  mutable std::vector<std::size_t> candidates_;
   typename boost::property_map<TM, CGAL::dynamic_face_property_t<double> >::const_type face_size_;
 };
 
