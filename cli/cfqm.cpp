@@ -93,7 +93,7 @@ const char* const usage_head =
   "  triangulate   planar input -> triangle mesh (CGAL Mesh_2)\n"
   "  field         + Ginzburg-Landau cross field and its singularities\n"
   "  blocks        + separatrices and multi-block decomposition (planar inputs and surfaces)\n"
-  "  mesh          + conforming all-quad mesh (planar inputs)\n"
+  "  mesh          + conforming all-quad mesh (planar inputs and surfaces)\n"
   "\n"
   "INPUT: .poly (Triangle), .msh (Gmsh 2.2/4.1 ASCII), .off, .obj, .ply, .stl\n"
   "OUTPUT: .msh (Gmsh 4.1 ASCII), .vtk (legacy VTK), .off, .obj\n";
@@ -523,12 +523,96 @@ Field_settings field_settings(const Options& o, const Domain& d, json& report)
   return fs;
 }
 
+// `cfqm mesh` on a surface: quad_mesh_surface() (a chart per block), then the outputs.
+void run_surface_quad_meshing(const Options& o, Domain& d, json& report, json& timings, const Progress& progress,
+                              Written_outputs& written)
+{
+  const Field_settings fs = field_settings(o, d, report);
+  report["parameters"]["smoothing_iterations"] = o.smoothing_iterations;
+  Mesh quads;
+  auto np = QMP::target_edge_length(d.size)
+              .coherence_length(fs.epsilon)
+              .boundary_condition(fs.boundary)
+              .max_newton_iterations(o.max_newton_iterations)
+              .newton_tolerance(o.newton_tolerance)
+              .feature_angle(o.feature_angle)
+              .sharp_edge_angle(o.sharp_edge_angle)
+              .smoothing_iterations(o.smoothing_iterations);
+  const CFQM::Surface_quad_mesh_result<Mesh> r = o.boundary_penalty > 0
+    ? CFQM::quad_mesh_surface(d.mesh, quads, np.boundary_penalty(o.boundary_penalty))
+    : CFQM::quad_mesh_surface(d.mesh, quads, np);
+
+  report["cross_field"] = cross_field_json(r.cross_field);
+  json sings = json::array();
+  for(const auto& s : r.singularities)
+    sings.push_back({{"position", point_json(s.position)}, {"index", s.index()}, {"on_boundary", s.on_boundary}});
+  report["singularities"] = sings;
+  report["poincare_hopf"] = {{"sum_of_indices", r.poincare_hopf.sum_of_indices},
+                             {"expected", r.poincare_hopf.expected}, {"holds", r.poincare_hopf.holds}};
+  const auto& bd = r.decomposition;
+  report["separatrices"] = {{"traced", bd.stats.traced}, {"kept", bd.stats.kept},
+                            {"redundant_removed", bd.stats.redundant_removed}, {"limit_cycles", bd.stats.limit_cycles}};
+  report["blocks"] = {{"count", bd.blocks.size()}, {"nodes", bd.nodes.size()}, {"t_junctions", bd.stats.t_junctions},
+                      {"triangular_blocks_repaired", bd.stats.triangular_blocks_repaired}, {"valid", bd.valid}};
+  std::size_t refined = r.blocks.blocks_refined, tutte = r.blocks.blocks_barycentric;
+  report["quad_mesh"] = {{"vertices", quads.number_of_vertices()},
+                         {"quads", quads.number_of_faces()},
+                         {"irregular_interior_vertices", r.irregular_interior_vertices},
+                         {"irregular_boundary_vertices", r.irregular_boundary_vertices},
+                         {"interior_singularities", r.interior_singularities},
+                         {"quality", quality_json(r.summary)},
+                         {"quality_before_smoothing", quality_json(r.summary_tfi)},
+                         {"quality_after_winslow", quality_json(r.summary_winslow)},
+                         {"charts", {{"blocks_refined", refined}, {"blocks_tutte", tutte}}}};
+  timings["cross_field"] = r.timings.cross_field;
+  timings["singularities"] = r.timings.singularities;
+  timings["separatrices"] = r.timings.separatrices;
+  timings["blocks"] = r.timings.blocks;
+  timings["meshing"] = r.timings.meshing;
+  timings["smoothing"] = r.timings.smoothing;
+  progress("cross field (" + std::to_string(r.cross_field.newton_iterations) + " Newton steps)", r.timings.cross_field);
+  progress("singularities (" + std::to_string(r.singularities.size()) + ")", r.timings.singularities);
+  progress("separatrices (" + std::to_string(bd.stats.kept) + " kept)", r.timings.separatrices);
+  progress("blocks (" + std::to_string(bd.blocks.size()) + ")", r.timings.blocks);
+  progress("quads (" + std::to_string(quads.number_of_faces()) + ", one chart per block)", r.timings.meshing);
+  progress("smoothing (eta min " + std::to_string(r.summary.min).substr(0, 5) + ", mean " +
+           std::to_string(r.summary.mean).substr(0, 5) + ")", r.timings.smoothing);
+  if(!r.poincare_hopf.holds)
+    std::cerr << "cfqm: WARNING: Poincare-Hopf does not hold on " << o.input << ": the indices sum to "
+              << r.poincare_hopf.sum_of_indices << ", expected " << r.poincare_hopf.expected << "\n";
+  if(!o.svg.empty())
+    std::cerr << "cfqm: warning: --svg draws planar inputs only; no picture written for this surface\n";
+
+  Stopwatch write_clock;
+  CFQM::IO::Mesh_attachments att;
+  att.face_entity = r.blocks.mesh.quad_block;
+  att.face_entity_name = "block";
+  att.face_scalars.push_back({"quality", r.blocks.quality});
+  att.face_scalars.push_back({"quality_tfi", r.blocks.quality_tfi});
+  att.face_scalars.push_back({"quality_winslow", r.blocks.quality_winslow_parameter});
+  std::vector<double> valence(quads.number_of_vertices(), 0.);
+  for(Face f : quads.faces())
+    for(Vertex v : CGAL::vertices_around_face(quads.halfedge(f), quads)) valence[v.idx()] += 1;
+  att.vertex_scalars.push_back({"valence", valence});
+  att.point_value_name = "singularity_index";
+  for(const auto& s : r.singularities) {
+    att.points.push_back({s.position.x(), s.position.y(), s.position.z()});
+    att.point_values.push_back(s.index());
+  }
+  CFQM::IO::write_mesh(o.output, quads, att);
+  written.files.push_back(o.output);
+  timings["write"] = write_clock.seconds();
+  progress("write " + o.output, write_clock.seconds());
+}
+
 // `cfqm mesh`: the whole planar pipeline in one call of the library, then the outputs.
 void run_quad_meshing(const Options& o, Domain& d, const CFQM::Domain_analysis<Mesh>& analysis, json& report,
                       json& timings, const Progress& progress, Written_outputs& written)
 {
-  if(!d.planar)
-    throw Usage_error(o.input + ": 'mesh' works on planar domains only for now; this input is a surface");
+  if(!d.planar) {
+    run_surface_quad_meshing(o, d, report, timings, progress, written);
+    return;
+  }
   const Field_settings fs = field_settings(o, d, report);
   const double eps = fs.epsilon;
   const CFQM::Boundary_condition bc = fs.boundary;

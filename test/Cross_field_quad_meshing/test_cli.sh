@@ -54,7 +54,6 @@ expect_error "negative size" "size" "$work/x.msh" triangulate "$examples/disk.po
 expect_error "NaN size" "size" "$work/x.msh" triangulate "$examples/disk.poly" -o "$work/x.msh" --size nan
 expect_error "size larger than the domain" "larger" "$work/x.msh" triangulate "$examples/disk.poly" -o "$work/x.msh" --size 100
 expect_error "bad --boundary" "boundary" "$work/x.msh" field "$examples/disk.poly" -o "$work/x.msh" --boundary sideways
-expect_error "mesh on a surface" "planar domains only" "$work/x.msh" mesh "$data/bench/surfaces/sphere/small.off" -o "$work/x.msh"
 expect_error "mesh with a negative smoothing count" "smoothing" "$work/x.msh" mesh "$examples/disk.poly" -o "$work/x.msh" --smoothing-iterations -2
 
 # --- bad input files ----------------------------------------------------------------------------
@@ -184,6 +183,22 @@ QC
     if [ "$verdict" = "ok" ]; then ok "quadcheck.py: $pub.poly quad mesh meets every criterion"; else fail "quadcheck.py on $pub.poly: $verdict"; fi
   fi
 done
+# --- mesh on surfaces: a chart per block; all quads, irregular vertices = singularities, judged by quadcheck.py
+for surf in hemisphere sphere; do
+  expect_success "mesh $surf (surface)" mesh "$data/bench/surfaces/$surf/small.off" -o "$work/q_$surf.msh" --report "$work/q_$surf.json" --quiet
+  if [ "$(json_get "$work/q_$surf.json" "r['input']['kind'] == 'surface' and r['quad_mesh']['quads'] > 0 and r['quad_mesh']['irregular_interior_vertices'] == r['quad_mesh']['interior_singularities'] == sum(1 for s in r['singularities'] if not s['on_boundary']) and r['quad_mesh']['quality']['min'] >= 0.3 and r['quad_mesh']['quality']['mean'] >= 0.9")" = "True" ]; then
+    ok "$surf: irregular vertices are the singularities, eta_min >= 0.3, eta_mean >= 0.9"
+  else fail "$surf quad mesh: $(json_get "$work/q_$surf.json" "r.get('quad_mesh')")"; fi
+  if [ -n "$shared" ] && [ -f "$shared/tools/quadcheck.py" ]; then
+    python3 "$shared/tools/quadcheck.py" "$work/q_$surf.msh" --domain "$data/bench/surfaces/$surf/small.off" --json "$work/qc_$surf.json" >/dev/null 2>&1
+    if [ -f "$work/qc_$surf.json" ] &&
+       [ "$(json_get "$work/qc_$surf.json" "(r['counts']['all_quad'], r['topology']['valence_identity']['holds'], r['topology']['orientation_consistent'], r['topology']['components'], r['validity']['bad_quads'], r['validity']['normal_flips'], r['topology']['euler_characteristic'], r['domain']['surface_dist_mesh_vertices_to_ref_max_rel'] * r['domain']['reference_bbox_diagonal'] <= $(json_get "$work/q_$surf.json" "r['parameters']['size']") / 10)")" = "$(json_get "$work/q_$surf.json" "(True, True, True, 1, 0, 0, r['input']['euler_characteristic'], True)")" ] &&
+       [ "$(json_get "$work/qc_$surf.json" "r['irregular']['interior_irregular']")" = "$(json_get "$work/q_$surf.json" "r['quad_mesh']['interior_singularities']")" ]; then
+      ok "quadcheck.py: $surf quad mesh is all-quad, valid, consistent, no normal flip, chi of the input, nodes within h/10 of it; irregular vertices = singularities"
+    else fail "quadcheck.py on the $surf quad mesh: $(head -c 400 "$work/qc_$surf.json")"; fi
+  fi
+done
+expect_error "mesh on a cylinder without singularities" "invalid block decomposition" "$work/qcyl.msh" mesh "$data/bench/surfaces/cylinder/small.off" -o "$work/qcyl.msh"
 
 # --- a planar mesh in an oblique plane is processed as planar and written back in its plane ---------
 python3 - "$data/bench/planar/disk/small.msh" "$work/oblique.off" <<'EOF'

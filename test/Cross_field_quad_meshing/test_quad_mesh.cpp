@@ -468,6 +468,7 @@ struct Surface_expect
   std::size_t quads = 0;              // 0: not checked
   std::size_t valence3 = 0, valence5 = 0; // interior irregular vertices expected (and no other)
   double eta_min = 0.3, eta_mean = 0.9;
+  bool first_map_one_to_one = true;   // every block's first mean-value map is one-to-one (fixtures)
 };
 
 // writes the quads to a .msh, runs quadcheck.py on it and checks what it says; skips without /work/shared
@@ -528,14 +529,10 @@ static void surface_quadcheck(const std::string& name, const Mesh& qm, const CFQ
 #endif
 }
 
-static CFQM::Surface_block_meshing_result surface_run(const std::string& name, const Mesh& tm, const std::vector<char>& marked,
-                                                      double h, const Surface_expect& ex)
+// the checks of a surface quad mesh `r` of `tm` (h: the target size)
+static void check_surface_quads(const std::string& name, const Mesh& tm, const CFQM::Surface_block_meshing_result& r,
+                                std::size_t blocks, double h, const Surface_expect& ex)
 {
-  std::cout << name << " (surface blocks)" << std::endl;
-  const Decomposition bd = cfqm_test::decomposition_from_marked_edges(tm, marked);
-  check(bd.valid, name + ": the fixture decomposition is valid (" + std::to_string(bd.blocks.size()) + " four-sided blocks)");
-  const CFQM::Subdivision sub = CFQM::compute_subdivision(bd, h);
-  const CFQM::Surface_block_meshing_result r = CFQM::mesh_surface_blocks(bd, sub);
   const CFQM::Surface_quad_mesh& m = r.mesh;
   Mesh qm;
   bool manifold = true;
@@ -545,7 +542,10 @@ static CFQM::Surface_block_meshing_result surface_run(const std::string& name, c
   // charts
   std::size_t mvc = 0;
   for(const auto& c : r.charts) if(c.method == "mean_value" && c.mvc_bad_triangles == 0) ++mvc;
-  check(mvc == bd.blocks.size(), name + ": every block's mean-value map is one-to-one");
+  if(ex.first_map_one_to_one) check(mvc == blocks, name + ": every block's mean-value map is one-to-one");
+  else
+    std::cout << "         " << name << ": " << blocks << " blocks, " << r.blocks_refined << " refined at chords, "
+              << r.blocks_barycentric << " with the Tutte map" << std::endl;
   // conforming and consistently oriented: every directed edge once, an undirected edge at most twice, boundary
   // edges exactly on the input border
   std::map<std::pair<std::size_t, std::size_t>, int> directed;
@@ -626,7 +626,50 @@ static CFQM::Surface_block_meshing_result surface_run(const std::string& name, c
         name + ": eta_min " + num(q.min) + " >= " + num(ex.eta_min) + ", eta_mean " + num(q.mean) + " >= " + num(ex.eta_mean));
   check(CFQM::quad_qualities_3(m) == r.quality, name + ": quality is quad_quality_3 of the final quads");
   surface_quadcheck(name, qm, r, q);
+}
+
+static CFQM::Surface_block_meshing_result surface_run(const std::string& name, const Mesh& tm, const std::vector<char>& marked,
+                                                      double h, const Surface_expect& ex)
+{
+  std::cout << name << " (surface blocks)" << std::endl;
+  const Decomposition bd = cfqm_test::decomposition_from_marked_edges(tm, marked);
+  check(bd.valid, name + ": the fixture decomposition is valid (" + std::to_string(bd.blocks.size()) + " four-sided blocks)");
+  const CFQM::Surface_block_meshing_result r = CFQM::mesh_surface_blocks(bd, CFQM::compute_subdivision(bd, h));
+  check_surface_quads(name, tm, r, bd.blocks.size(), h, ex);
   return r;
+}
+
+// the whole pipeline, quad_mesh_surface(), on bench surfaces (copies in data/bench/surfaces; the team folder when
+// the copy is absent): valid blocks, and all the checks of check_surface_quads(), the irregular vertices being
+// the interior singularities (valence 3 for +1/4, 5 for -1/4)
+static void surface_pipeline_tests()
+{
+  fs::path bench = "data/bench/surfaces";
+#ifdef CFQM_SHARED_DIR
+  if(!fs::is_directory(bench)) bench = fs::path(CFQM_SHARED_DIR) / "data" / "bench" / "surfaces";
+#endif
+  for(const std::string name : {"hemisphere", "sphere", "torus"})
+  {
+    const fs::path f = bench / name / "small.off";
+    if(!fs::exists(f)) { std::cout << "  skip  " << f << " (absent)" << std::endl; continue; }
+    std::cout << "bench " << name << " (quad_mesh_surface)" << std::endl;
+    Mesh tm, qm;
+    check(CGAL::IO::read_polygon_mesh(f.string(), tm) && !tm.is_empty(), "bench " + name + ": read");
+    CFQM::Surface_quad_mesh_result<Mesh> r;
+    bool ok = true;
+    try { r = CFQM::quad_mesh_surface(tm, qm); }
+    catch(const std::exception& e) { ok = false; std::cout << "         " << e.what() << std::endl; }
+    check(ok && r.decomposition.valid, "bench " + name + ": meshed (" + std::to_string(r.decomposition.blocks.size()) + " valid blocks)");
+    if(!ok) continue;
+    Surface_expect ex;
+    ex.first_map_one_to_one = false; // the re-triangulation along separatrices can leave chords: refined
+    for(const auto& sg : r.singularities)
+      if(!sg.on_boundary) { if(sg.index() > 0) ++ex.valence3; else ++ex.valence5; }
+    check(r.irregular_interior_vertices == r.interior_singularities && r.irregular_boundary_vertices == 0,
+          "bench " + name + ": " + std::to_string(r.irregular_interior_vertices) + " irregular interior vertices = the interior singularities, none on the boundary");
+    check(qm.number_of_faces() == r.blocks.mesh.quads.size(), "bench " + name + ": out has the quads of the result");
+    check_surface_quads("bench " + name, tm, r.blocks, r.decomposition.blocks.size(), r.target_edge_length, ex);
+  }
 }
 
 static void surface_tests()
@@ -862,6 +905,7 @@ int main()
   quadcheck("plate4holes", plate, 0.05);
 
   surface_tests();
+  surface_pipeline_tests();
 
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   std::cout << "total time " << secs << " s" << std::endl;

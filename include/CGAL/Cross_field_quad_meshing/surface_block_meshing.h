@@ -231,7 +231,7 @@ void index_triangulation(const BD& bd, Indexed_triangulation<typename BD::Mesh>&
 {
   typedef typename BD::Mesh Mesh;
   const Mesh& tm = bd.triangulation;
-  for(auto v : vertices(tm)) it.by_position[to_p3(tm.point(v))] = v;
+  for(auto v : vertices(tm)) it.by_position.emplace(to_p3(tm.point(v)), v);
   it.curve_edge.assign(num_edges(tm), 0);
   it.curve_halfedges.assign(bd.curves.size(), {});
   auto find = [&](const P3& p, std::size_t c) {
@@ -256,7 +256,10 @@ void index_triangulation(const BD& bd, Indexed_triangulation<typename BD::Mesh>&
     const auto& P = bd.curves[c].points;
     if(P.size() < 2) throw std::runtime_error("surface block meshing: curve " + std::to_string(c) + " has fewer than 2 points");
     std::vector<typename Mesh::Vertex_index> vs;
-    for(const auto& p : P) vs.push_back(find(to_p3(p), c));
+    if(bd.curves[c].vertices.size() == P.size()) // the decomposition says which vertices they are
+      for(std::size_t i : bd.curves[c].vertices) vs.push_back(typename Mesh::Vertex_index(typename Mesh::size_type(i)));
+    else
+      for(const auto& p : P) vs.push_back(find(to_p3(p), c));
     for(std::size_t k = 0; k + 1 < vs.size(); ++k)
     {
       const auto hp = halfedge(vs[k], vs[k + 1], tm);
