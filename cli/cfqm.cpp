@@ -780,7 +780,8 @@ int run(const Options& o, json& report, Written_outputs& written)
     }
     report["singularities"] = sings;
     const CFQM::Poincare_hopf_check ph = CFQM::check_poincare_hopf(
-      field->singularities, analysis.euler_characteristic, analysis.corner_index_quarters());
+      field->singularities, analysis.euler_characteristic, analysis.corner_index_quarters(),
+      CFQM::boundary_turning_quarters(d.mesh, field->cross));
     report["poincare_hopf"] = {{"sum_of_indices", ph.sum_of_indices}, {"expected", ph.expected}, {"holds", ph.holds}};
     progress("singularities (" + std::to_string(field->singularities.size()) + ")", sing_clock.seconds());
     if(!ph.holds) // never hidden, even with --quiet

@@ -42,7 +42,8 @@ int main(int argc, char** argv)
 
   const CFQM::Domain_analysis<Mesh> a = CFQM::analyze_domain(tm);
   const CFQM::Poincare_hopf_check ph =
-    CFQM::check_poincare_hopf(singularities, a.euler_characteristic, a.corner_index_quarters());
+    CFQM::check_poincare_hopf(singularities, a.euler_characteristic, a.corner_index_quarters(),
+                              CFQM::boundary_turning_quarters(tm, cross));
   std::cout << "Poincare-Hopf: indices sum to " << ph.sum_of_indices << ", expected " << ph.expected
             << (ph.holds ? " (holds)" : " (DOES NOT HOLD)") << std::endl;
   return ph.holds ? EXIT_SUCCESS : EXIT_FAILURE;

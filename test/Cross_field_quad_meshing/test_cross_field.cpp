@@ -26,6 +26,7 @@
 #include <iostream>
 #include <limits>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -129,7 +130,7 @@ Run run(const Mesh& m, Field field, const NP& np, const std::string& name, bool 
   Run r;
   r.result = CFQM::compute_cross_field(m, field, np);
   r.singularities = CFQM::detect_singularities(m, field, np);
-  r.ph = CFQM::check_poincare_hopf(r.singularities, m, np);
+  r.ph = CFQM::check_poincare_hopf(r.singularities, m, field, np);
   int plus = 0, minus = 0, other = 0;
   for(const Singularity& s : r.singularities)
     (s.index_quarters == 1 ? plus : s.index_quarters == -1 ? minus : other)++;
@@ -488,6 +489,37 @@ void test_weak_vs_strong()
   CHECK(moved > 1e-6, "weak and strong singularity positions differ");
 }
 
+// A weak alignment with a small penalty lets the field turn along the border: on the disk with
+// beta = 5 (about a quarter of 1/eps) the minimiser is almost constant, has no singularity, and
+// turns by -2 pi relative to the tangent (w = -4 quarters): Poincare-Hopf must count that turning
+// (sum of indices = chi + w/4 = 0), not assume the alignment (which would expect 1).
+void test_weak_small_penalty()
+{
+  std::cout << "== weak alignment with a small penalty (disk)" << std::endl;
+  Mesh m = read_mesh(data_dir + "planar/disk/small.off");
+  Field fs = new_field(m);
+  Run rs = run(m, fs, "disk strong");
+  CHECK(rs.ph.boundary_turning_quarters == 0 && CFQM::boundary_turning_quarters(m, fs) == 0,
+        "strong: no turning along the border (" << rs.ph.boundary_turning_quarters << ")");
+  for(double beta : { 5., 20. })
+  {
+    Mesh mw = m;
+    Field fw = mw.property_map<Mesh::Edge_index, std::complex<double> >("e:cross_field").first;
+    std::ostringstream name;
+    name << "disk weak beta " << beta;
+    Run rw = run(mw, fw, CFQMP::boundary_condition(CFQM::Boundary_condition::WEAK).boundary_penalty(beta).max_newton_iterations(200),
+                 name.str()); // (run() checks Poincare-Hopf)
+    std::cout << "  " << name.str() << ": " << rw.singularities.size() << " singularities, border turning "
+              << rw.ph.boundary_turning_quarters << " quarters" << std::endl;
+    // the index sum and the turning trade against each other: sum = chi + w/4 with chi = 1
+    CHECK(4 * rw.ph.sum_of_indices == 4 + rw.ph.boundary_turning_quarters,
+          name.str() << ": 4 x sum of indices " << 4 * rw.ph.sum_of_indices << " == 4 + w = " << 4 + rw.ph.boundary_turning_quarters);
+    if(beta == 5.)
+      CHECK(rw.singularities.empty() && rw.ph.boundary_turning_quarters == -4,
+            name.str() << ": no singularity and a full turn relative to the border (w = " << rw.ph.boundary_turning_quarters << ")");
+  }
+}
+
 // every surface of the public data set that CGAL reads as a single-component manifold
 void test_shared_surfaces()
 {
@@ -545,6 +577,7 @@ int main()
   test_similarity();
   test_refinement();
   test_weak_vs_strong();
+  test_weak_small_penalty();
   test_shared_surfaces();
   std::cout << "all cross-field checks passed" << std::endl;
   return EXIT_SUCCESS;

@@ -244,7 +244,8 @@ Quad_mesh_result<TriangleMesh> quad_mesh_planar_domain(const TriangleMesh& tm, Q
   r.cross_field = compute_cross_field(tm, cross, np);
   r.timings.cross_field = clock.lap();
   r.singularities = detect_singularities(tm, cross, np);
-  r.poincare_hopf = check_poincare_hopf(r.singularities, r.analysis.euler_characteristic, r.analysis.corner_index_quarters());
+  r.poincare_hopf = check_poincare_hopf(r.singularities, r.analysis.euler_characteristic, r.analysis.corner_index_quarters(),
+                                        boundary_turning_quarters(tm, cross));
   r.timings.singularities = clock.lap();
   r.separatrices = trace_separatrices(tm, cross, r.singularities, r.analysis.corners, np);
   for(char interior : r.separatrices.singularity_interior) if(interior) ++r.interior_singularities;

@@ -68,7 +68,8 @@ struct Index_budget
 struct Poincare_hopf_check
 {
   double sum_of_indices = 0.; ///< sum of `Singularity::index()`
-  double expected = 0.;       ///< \f$ \chi - \sum_c (2 - n_c)/4 \f$
+  double expected = 0.;       ///< \f$ \chi - \sum_c (2 - n_c)/4 + w/4 \f$
+  int boundary_turning_quarters = 0; ///< \f$ w \f$, see `boundary_turning_quarters()` (0 for a strongly aligned field)
   bool holds = false;         ///< the two agree
 };
 
@@ -164,7 +165,50 @@ inline std::array<double, 3> clamp_to_region(std::array<double, 3> w, int c)
   return w;
 }
 
+// The turning of a cross field relative to the border at the border vertex v: u_e = e^{4i delta_e},
+// delta_e the angle of a branch from the edge e (its value in its own edge frame; the halfedge
+// orientation does not matter, 4 pi being a multiple of 2 pi), so 4 (delta_out - delta_in) is the
+// principal argument of u_out / u_in, "in" and "out" in the order of the border cycle with the domain
+// on the left. 0 for a strongly aligned field (u_e = 1), and for a vertex on several border cycles.
+template <class TM, class FieldMap>
+double border_turning_at(const TM& tm, typename boost::graph_traits<TM>::vertex_descriptor v, const FieldMap& field)
+{
+  typedef typename boost::graph_traits<TM>::halfedge_descriptor halfedge_descriptor;
+  halfedge_descriptor hb = boost::graph_traits<TM>::null_halfedge();
+  int cycles = 0;
+  for(halfedge_descriptor h : halfedges_around_target(halfedge(v, tm), tm))
+    if(is_border(h, tm)) { hb = h; ++cycles; }
+  if(cycles != 1) return 0.;
+  // border halfedges run with the domain on their right: hb enters v, next(hb) leaves it, so
+  // with the domain on the left the cycle comes along edge(next(hb)) and leaves along edge(hb)
+  const std::complex<double> u_in(get(field, edge(next(hb, tm), tm))), u_out(get(field, edge(hb, tm)));
+  return arg_ratio(u_out, u_in);
+}
+
 } // namespace internal
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingSingularities
+ * \brief returns the winding number \f$ w \f$ of a cross field relative to the border of `tm`, in
+ * quarter turns: along each border cycle (the domain on its left), the turning of \f$ u_e = e^{4i\delta_e} \f$,
+ * \f$ \delta_e \f$ the angle of a branch from the border edge \f$ e \f$, summed over the vertices as
+ * \f$ 4(\delta_{out} - \delta_{in}) \in (-\pi, \pi] \f$ and divided by \f$ 2\pi \f$.
+ *
+ * It is 0 for a field aligned with the border (`Boundary_condition::STRONG`). A weakly aligned
+ * field (`Boundary_condition::WEAK`) may rotate along the border: with a small penalty, e.g., the
+ * field of a disk may be almost constant, without any singularity, and turn by \f$ -2\pi \f$ relative to
+ * the tangent, \f$ w = -4 \f$. The Poincaré–Hopf identity then reads
+ * \f$ \sum \text{indices} = \chi - \sum_c (2 - n_c)/4 + w/4 \f$.
+ */
+template <class TriangleMesh, class EdgeCrossMap>
+int boundary_turning_quarters(const TriangleMesh& tm, const EdgeCrossMap& cross_field)
+{
+  double s = 0.;
+  for(auto v : vertices(tm))
+    if(halfedge(v, tm) != boost::graph_traits<TriangleMesh>::null_halfedge() && internal::is_border_vertex(tm, v))
+      s += internal::border_turning_at(tm, v, cross_field);
+  return int(std::lround(s / (2. * CGAL_PI)));
+}
 
 /*!
  * \ingroup PkgCrossFieldQuadMeshingSingularities
@@ -221,9 +265,11 @@ Index_budget index_budget(const TriangleMesh& tm, const NamedParameters& np = pa
  * argument of the ratio of the end values, both taken in the frame of the face that holds the
  * segment. Around a vertex star the frames change from face to face; adding \f$ 4\times \f$ the
  * angle defect (holonomy of the connection) turns the sum into an integer. On a border vertex the
- * star is closed along the two border half-edges, where the field is aligned, and the winding is
- * counted relative to the corner's expected share \f$ n_c \f$. Hence, exactly,
- * \f$ \sum \text{indices} = \chi - \sum_c (2 - n_c)/4 \f$ (`check_poincare_hopf()`).
+ * star is closed along the two border half-edges with the aligned values, and the winding is
+ * counted relative to the corner's expected share \f$ n_c \f$; a weakly aligned field's turning
+ * relative to the border between the two border edges is added, so that the count stays exact.
+ * Hence, exactly, \f$ \sum \text{indices} = \chi - \sum_c (2 - n_c)/4 + w/4 \f$ (`check_poincare_hopf()`),
+ * \f$ w \f$ the field's turning along the border (`boundary_turning_quarters()`, 0 for a strongly aligned field).
  *
  * A tile with winding \f$ k \ne 0 \f$ gives one `Singularity` of index \f$ k/4 \f$, placed at the zero
  * of the linear interpolant of the face (for a vertex star, the face whose zero falls in its corner
@@ -321,7 +367,12 @@ detect_singularities(const TriangleMesh& tm, const EdgeCrossMap& cross_field,
     const bool border = internal::is_border_vertex(tm, v);
     // interior: 4 quadrants around v; border: the corner's n_c
     const int n_v = border ? internal::ideal_border_valence(alpha, feature_angle) : 4;
-    const int k = int(std::lround((sum_delta - 4. * alpha) / two_pi)) + n_v;
+    // On a border vertex the star is closed along the border with the aligned values; a weakly
+    // aligned field deviates from them by its turning relative to the border between the two
+    // border edges, which is added so that the sum stays a multiple of 2 pi (the turning itself
+    // is counted by boundary_turning_quarters()).
+    const double closing = border ? internal::border_turning_at(tm, v, cross_field) : 0.;
+    const int k = int(std::lround((sum_delta - 4. * alpha + closing) / two_pi)) + n_v;
     if(k == 0) continue;
 
     // locate the zero in the corner triangle of one of the star's faces
@@ -351,32 +402,39 @@ detect_singularities(const TriangleMesh& tm, const EdgeCrossMap& cross_field,
 
 /*!
  * \ingroup PkgCrossFieldQuadMeshingSingularities
- * \brief checks the Poincaré–Hopf identity \f$ \sum \text{indices} = \chi - \sum_c (2 - n_c)/4 \f$.
+ * \brief checks the Poincaré–Hopf identity \f$ \sum \text{indices} = \chi - \sum_c (2 - n_c)/4 + w/4 \f$.
  * \param corner_share_quarters \f$ \sum_c (2 - n_c) \f$ over the border vertices (`Index_budget::corner_share_quarters`)
+ * \param boundary_turning_quarters \f$ w \f$, the field's winding relative to the border (`boundary_turning_quarters()`;
+ *        0 for a strongly aligned field)
  */
 template <class TriangleMesh>
 Poincare_hopf_check check_poincare_hopf(const std::vector<Singularity<TriangleMesh> >& singularities,
-                                        int euler_characteristic, int corner_share_quarters)
+                                        int euler_characteristic, int corner_share_quarters,
+                                        int boundary_turning_quarters = 0)
 {
   Poincare_hopf_check c;
   int q = 0;
   for(const Singularity<TriangleMesh>& s : singularities) q += s.index_quarters;
   c.sum_of_indices = q / 4.;
-  c.expected = euler_characteristic - corner_share_quarters / 4.;
-  c.holds = (4 * euler_characteristic - corner_share_quarters == q);
+  c.boundary_turning_quarters = boundary_turning_quarters;
+  c.expected = euler_characteristic - (corner_share_quarters - boundary_turning_quarters) / 4.;
+  c.holds = (4 * euler_characteristic - corner_share_quarters + boundary_turning_quarters == q);
   return c;
 }
 
 /*!
  * \ingroup PkgCrossFieldQuadMeshingSingularities
- * \brief checks the Poincaré–Hopf identity with the budget `index_budget(tm, np)`.
+ * \brief checks the Poincaré–Hopf identity for the singularities of `cross_field`, with the budget
+ * `index_budget(tm, np)` and the field's turning `boundary_turning_quarters(tm, cross_field)`.
  */
-template <class TriangleMesh, class NamedParameters = parameters::Default_named_parameters>
+template <class TriangleMesh, class EdgeCrossMap, class NamedParameters = parameters::Default_named_parameters>
 Poincare_hopf_check check_poincare_hopf(const std::vector<Singularity<TriangleMesh> >& singularities,
-                                        const TriangleMesh& tm, const NamedParameters& np = parameters::default_values())
+                                        const TriangleMesh& tm, const EdgeCrossMap& cross_field,
+                                        const NamedParameters& np = parameters::default_values())
 {
   const Index_budget b = index_budget(tm, np);
-  return check_poincare_hopf(singularities, b.euler_characteristic, b.corner_share_quarters);
+  return check_poincare_hopf(singularities, b.euler_characteristic, b.corner_share_quarters,
+                             boundary_turning_quarters(tm, cross_field));
 }
 
 } // namespace Cross_field_quad_meshing
