@@ -438,7 +438,8 @@ Surface_quad_mesh_result<TriangleMesh> quad_mesh_surface(const TriangleMesh& tm,
   r.cross_field = compute_cross_field(tm, cross, np);
   r.timings.cross_field = clock.lap();
   r.singularities = detect_singularities(tm, cross, np);
-  r.poincare_hopf = check_poincare_hopf(r.singularities, r.analysis.euler_characteristic, r.analysis.corner_index_quarters());
+  r.poincare_hopf = check_poincare_hopf(r.singularities, r.analysis.euler_characteristic, r.analysis.corner_index_quarters(),
+                                        boundary_turning_quarters(tm, cross));
   for(const auto& s : r.singularities) if(!s.on_boundary) ++r.interior_singularities;
   r.timings.singularities = clock.lap();
   r.separatrices = trace_separatrices(tm, cross, r.singularities, r.analysis.corners, np);
