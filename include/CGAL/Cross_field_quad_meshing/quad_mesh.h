@@ -93,24 +93,18 @@ struct Quad_mesh_result
   Timings timings;
 };
 
-/*!
- * \ingroup PkgCrossFieldQuadMeshingQuadMesh
- * \brief lists the irregular vertices of a planar quad mesh: interior vertices of valence other than 4, and
- * boundary vertices whose valence differs from `max(1, round(angle / 90 degrees))`, the angle being the sum of
- * the corner angles of the incident quads.
- */
-inline std::vector<Irregular_vertex> irregular_vertices(const Planar_quad_mesh& m)
+namespace internal {
+// Valence and summed corner angle of every vertex of a quad mesh (planar or surface: `corner_angle(a, next, prev)`
+// gives the unsigned angle at `a`), then the classification shared by both `irregular_vertices()` overloads.
+template <class QuadMesh, class CornerAngle>
+std::vector<Irregular_vertex> irregular_vertices_by_corner_angles(const QuadMesh& m, CornerAngle corner_angle)
 {
   std::vector<int> val(m.points.size(), 0);
   std::vector<double> angle(m.points.size(), 0.);
   for(const auto& q : m.quads)
     for(int k = 0; k < 4; ++k)
     {
-      const auto& a = m.points[q[k]];
-      const auto& n = m.points[q[(k + 1) % 4]];
-      const auto& b = m.points[q[(k + 3) % 4]];
-      const double ux = n[0] - a[0], uy = n[1] - a[1], vx = b[0] - a[0], vy = b[1] - a[1];
-      angle[q[k]] += std::abs(std::atan2(ux * vy - uy * vx, ux * vx + uy * vy));
+      angle[q[k]] += corner_angle(m.points[q[k]], m.points[q[(k + 1) % 4]], m.points[q[(k + 3) % 4]]);
       ++val[q[k]];
     }
   std::vector<Irregular_vertex> out;
@@ -126,6 +120,21 @@ inline std::vector<Irregular_vertex> irregular_vertices(const Planar_quad_mesh& 
     if(iv.valence != iv.ideal_valence) out.push_back(iv);
   }
   return out;
+}
+} // namespace internal
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingQuadMesh
+ * \brief lists the irregular vertices of a planar quad mesh: interior vertices of valence other than 4, and
+ * boundary vertices whose valence differs from `max(1, round(angle / 90 degrees))`, the angle being the sum of
+ * the corner angles of the incident quads.
+ */
+inline std::vector<Irregular_vertex> irregular_vertices(const Planar_quad_mesh& m)
+{
+  return internal::irregular_vertices_by_corner_angles(m, [](const auto& a, const auto& n, const auto& b) {
+    const double ux = n[0] - a[0], uy = n[1] - a[1], vx = b[0] - a[0], vy = b[1] - a[1];
+    return std::abs(std::atan2(ux * vy - uy * vx, ux * vx + uy * vy));
+  });
 }
 
 namespace internal {
@@ -329,32 +338,11 @@ Quad_mesh_result<TriangleMesh> quad_mesh_planar_domain(const TriangleMesh& tm, Q
  */
 inline std::vector<Irregular_vertex> irregular_vertices(const Surface_quad_mesh& m)
 {
-  std::vector<int> val(m.points.size(), 0);
-  std::vector<double> angle(m.points.size(), 0.);
-  for(const auto& q : m.quads)
-    for(int k = 0; k < 4; ++k)
-    {
-      const auto& a = m.points[q[k]];
-      const auto& n = m.points[q[(k + 1) % 4]];
-      const auto& b = m.points[q[(k + 3) % 4]];
-      const double u[3] = {n[0] - a[0], n[1] - a[1], n[2] - a[2]}, w[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-      const double c[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
-      angle[q[k]] += std::atan2(std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]), u[0] * w[0] + u[1] * w[1] + u[2] * w[2]);
-      ++val[q[k]];
-    }
-  std::vector<Irregular_vertex> out;
-  for(std::size_t v = 0; v < m.points.size(); ++v)
-  {
-    if(val[v] == 0) continue;
-    Irregular_vertex iv;
-    iv.vertex = v;
-    iv.valence = val[v];
-    iv.on_boundary = v < m.fixed.size() && m.fixed[v];
-    iv.ideal_valence = iv.on_boundary ? (std::max)(1, int(std::lround(angle[v] / (0.5 * CGAL_PI)))) : 4;
-    iv.node = v < m.vertex_node.size() ? m.vertex_node[v] : -1;
-    if(iv.valence != iv.ideal_valence) out.push_back(iv);
-  }
-  return out;
+  return internal::irregular_vertices_by_corner_angles(m, [](const auto& a, const auto& n, const auto& b) {
+    const double u[3] = {n[0] - a[0], n[1] - a[1], n[2] - a[2]}, w[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    const double c[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+    return std::atan2(std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]), u[0] * w[0] + u[1] * w[1] + u[2] * w[2]);
+  });
 }
 
 /*!
