@@ -3,7 +3,9 @@
 // Ginzburg-Landau field, and the time of ONE sparse Cholesky factorisation + solve of the same
 // mesh's real CR Laplacian (interior edges; the floor the field is compared with).
 //
-// usage: bench_cross_field [max_triangles]   (default 150000; meshes above it are skipped)
+// usage: bench_cross_field [max_triangles [min_triangles [domain [verbose]]]]
+//   max_triangles  default 150000: larger targets are skipped; min_triangles (default 0): smaller ones too
+//   domain         "all" (default), "disk" or "plate4holes"; verbose: any fourth argument prints the solver's log
 
 #include "bench_domains.h"
 
@@ -86,6 +88,9 @@ double floor_time(const Mesh& m)
 int main(int argc, char** argv)
 {
   const long max_triangles = argc > 1 ? std::atol(argv[1]) : 150000;
+  const long min_triangles = argc > 2 ? std::atol(argv[2]) : 0;
+  const std::string only = argc > 3 ? argv[3] : "all";
+  const bool verbose = argc > 4;
   std::cout << "# backend: " << CFQM::internal::Sparse_spd_solver::backend_name() << "\n";
   std::cout << "# domain      triangles  edges     newton  conv  field_s   floor_s  ratio   peak_MiB  KiB/tri  singular\n";
   struct Case { std::string name; double faces_per_inv_h2; };
@@ -93,9 +98,10 @@ int main(int argc, char** argv)
   const Case cases[] = { { "disk", 15.75 }, { "plate4holes", 33.8 } };
   for(long target : { 10000L, 100000L, 1000000L })
   {
-    if(target > max_triangles) continue;
+    if(target > max_triangles || target < min_triangles) continue;
     for(const Case& c : cases)
     {
+      if(only != "all" && only != c.name) continue;
       const double h = std::sqrt(c.faces_per_inv_h2 / double(target));
       Mesh m = c.name == "disk" ? disk(h) : plate4holes(h);
       const double floor_s = floor_time(m);
@@ -103,7 +109,7 @@ int main(int argc, char** argv)
       reset_peak();
       const long rss0 = status_kib("VmRSS:");
       const auto t0 = std::chrono::steady_clock::now();
-      const CFQM::Cross_field_result r = CFQM::compute_cross_field(m, field, CFQMP::max_newton_iterations(200));
+      const CFQM::Cross_field_result r = CFQM::compute_cross_field(m, field, CFQMP::max_newton_iterations(200).verbose(verbose));
       const double field_s = seconds_since(t0);
       const long peak = status_kib("VmHWM:") - rss0;
       const auto sing = CFQM::detect_singularities(m, field);
