@@ -553,7 +553,8 @@ void run_surface_quad_meshing(const Options& o, Domain& d, json& report, json& t
   report["separatrices"] = {{"traced", bd.stats.traced}, {"kept", bd.stats.kept},
                             {"redundant_removed", bd.stats.redundant_removed}, {"limit_cycles", bd.stats.limit_cycles}};
   report["blocks"] = {{"count", bd.blocks.size()}, {"nodes", bd.nodes.size()}, {"t_junctions", bd.stats.t_junctions},
-                      {"triangular_blocks_repaired", bd.stats.triangular_blocks_repaired}, {"valid", bd.valid}};
+                      {"triangular_blocks_repaired", bd.stats.triangular_blocks_repaired},
+                      {"non_disk_cuts", bd.stats.non_disk_cuts}, {"valid", bd.valid}};
   std::size_t refined = r.blocks.blocks_refined, tutte = r.blocks.blocks_barycentric;
   report["quad_mesh"] = {{"vertices", quads.number_of_vertices()},
                          {"quads", quads.number_of_faces()},
@@ -646,7 +647,8 @@ void run_quad_meshing(const Options& o, Domain& d, const CFQM::Domain_analysis<M
   report["separatrices"] = {{"traced", bd.stats.traced}, {"kept", bd.stats.kept},
                             {"redundant_removed", bd.stats.redundant_removed}, {"limit_cycles", bd.stats.limit_cycles}};
   report["blocks"] = {{"count", bd.blocks.size()}, {"nodes", bd.nodes.size()}, {"t_junctions", bd.stats.t_junctions},
-                      {"triangular_blocks_repaired", bd.stats.triangular_blocks_repaired}, {"valid", bd.valid}};
+                      {"triangular_blocks_repaired", bd.stats.triangular_blocks_repaired},
+                      {"non_disk_cuts", bd.stats.non_disk_cuts}, {"valid", bd.valid}};
   report["quad_mesh"] = {{"vertices", quads.number_of_vertices()},
                          {"quads", quads.number_of_faces()},
                          {"irregular_interior_vertices", r.irregular_interior_vertices},
@@ -815,6 +817,7 @@ int run(const Options& o, json& report, Written_outputs& written)
                         {"nodes", bd.nodes.size()},
                         {"t_junctions", bd.stats.t_junctions},
                         {"triangular_blocks_repaired", bd.stats.triangular_blocks_repaired},
+                        {"non_disk_cuts", bd.stats.non_disk_cuts},
                         {"four_sided", four_sided},
                         {"valid", bd.valid},
                         {"euler_relation_holds", bd.euler_relation_holds()}};

@@ -307,17 +307,41 @@ static double surface_area(const Mesh& m)
 
 struct Surface_summary
 {
-  std::size_t singularities = 0, blocks = 0, nodes = 0, curves = 0, limit_cycles = 0, kept = 0;
+  std::size_t singularities = 0, blocks = 0, nodes = 0, curves = 0, limit_cycles = 0, kept = 0, cuts = 0;
   bool valid = false;
 };
 
+// A cross field without singularity on a surface of revolution about the z axis: one branch along the parallels
+// (-y, x, 0). The edge unknown is exp(4 i theta), theta the angle from the direction of halfedge(e) to that branch,
+// counterclockwise about the normal (internal/edge_frames.h).
+static void parallel_field(Mesh& m, Field_map& field)
+{
+  typedef K::Vector_3 V;
+  for(auto e : m.edges())
+  {
+    const auto h = m.halfedge(e);
+    V n = CGAL::NULL_VECTOR;
+    for(auto g : { h, m.opposite(h) })
+      if(!m.is_border(g)) n = n + CGAL::cross_product(m.point(m.target(g)) - m.point(m.source(g)), m.point(m.target(m.next(g))) - m.point(m.target(g)));
+    n = n / std::sqrt(n.squared_length());
+    const Point_3 mid = CGAL::midpoint(m.point(m.source(h)), m.point(m.target(h)));
+    V u(-mid.y(), mid.x(), 0.);
+    u = u - (u * n) * n;
+    const V d = m.point(m.target(h)) - m.point(m.source(h));
+    const double theta = std::atan2(CGAL::cross_product(d, u) * n, d * u);
+    field[e] = std::polar(1., 4. * theta);
+  }
+}
+
 // The checks that hold for every decomposition of a surface, and the ones of a valid one.
-static Surface_summary run_surface(const std::string& name, const Mesh& mesh, bool expect_valid)
+static Surface_summary run_surface(const std::string& name, const Mesh& mesh, bool expect_valid,
+                                   void (*given_field)(Mesh&, Field_map&) = nullptr)
 {
   const auto t0 = std::chrono::steady_clock::now();
   Mesh m = mesh;
   Field_map field = m.add_property_map<Edge_index, std::complex<double> >("e:cross", std::complex<double>(0., 0.)).first;
-  CFQM::compute_cross_field(m, field);
+  if(given_field) given_field(m, field);
+  else CFQM::compute_cross_field(m, field);
   const auto sings = CFQM::detect_singularities(m, field);
   const auto dom = CFQM::analyze_domain(m);
   auto seps = CFQM::trace_separatrices(m, field, sings, dom.corners);
@@ -349,7 +373,7 @@ static Surface_summary run_surface(const std::string& name, const Mesh& mesh, bo
   BD bd = CFQM::build_block_decomposition(m, seps, sings, dom.corners);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << "  " << name << ": " << sings.size() << " singularities, " << seps.traced << " traced, " << seps.kept << " kept, "
-            << seps.limit_cycles << " limit cycles, " << bd.blocks.size() << " blocks, " << bd.nodes.size() << " nodes, "
+            << seps.limit_cycles << " limit cycles, " << bd.stats.non_disk_cuts << " cuts, " << bd.blocks.size() << " blocks, " << bd.nodes.size() << " nodes, "
             << bd.curves.size() << " curves, valid " << bd.valid << (bd.valid ? "" : " (" + bd.message + ")") << ", " << secs << " s" << std::endl;
   const double area = surface_area(m);
   check(bd.surface && std::abs(bd.area - area) <= 1e-9 * area && std::abs(surface_area(bd.triangulation) - area) <= 1e-9 * area,
@@ -429,7 +453,31 @@ static Surface_summary run_surface(const std::string& name, const Mesh& mesh, bo
   }
   Surface_summary out;
   out.singularities = sings.size(); out.blocks = bd.blocks.size(); out.nodes = bd.nodes.size(); out.curves = bd.curves.size();
-  out.limit_cycles = seps.limit_cycles; out.kept = seps.kept; out.valid = bd.valid;
+  out.limit_cycles = seps.limit_cycles; out.kept = seps.kept; out.valid = bd.valid; out.cuts = bd.stats.non_disk_cuts;
+  // the cut rule's field lines: each end is on the boundary (a zero barycentric coordinate on a border edge) or
+  // exactly on a point of the polyline it is a T-junction with
+  std::size_t cut_lines = 0, cut_ends_ok = 0;
+  auto on_polyline = [&](const CFQM::Separatrix<Mesh>& o, const Point_3& p) {
+    for(const auto& q : o.points) if(q == p) return true;
+    return false;
+  };
+  auto on_border = [&](const CFQM::Separatrix<Mesh>& c, std::size_t i) {
+    for(auto h : CGAL::halfedges_around_face(m.halfedge(c.faces[i]), m))
+      if(m.is_border(m.opposite(h)) && CGAL::squared_distance(K::Segment_3(m.point(m.source(h)), m.point(m.target(h))), c.points[i]) < 1e-20) return true;
+    return false;
+  };
+  for(const auto& c : seps.separatrices)
+  {
+    if(!c.cut) continue;
+    ++cut_lines;
+    const bool start_ok = c.start_kind == CFQM::Separatrix_end_kind::BOUNDARY ? on_border(c, 0)
+                        : c.start_kind == CFQM::Separatrix_end_kind::T_JUNCTION && on_polyline(seps.separatrices[c.start_index], c.points.front());
+    const bool end_ok = c.end_kind == CFQM::Separatrix_end_kind::BOUNDARY ? on_border(c, c.points.size() - 1)
+                      : c.end_kind == CFQM::Separatrix_end_kind::T_JUNCTION && on_polyline(seps.separatrices[c.end_index], c.points.back());
+    if(start_ok && end_ok) ++cut_ends_ok;
+  }
+  check(cut_lines == bd.stats.non_disk_cuts && cut_ends_ok == cut_lines,
+        name + ": " + std::to_string(cut_lines) + " cut lines, each starting and ending on the boundary or on the curve it meets");
   return out;
 }
 
@@ -658,8 +706,9 @@ int main()
   // The small surfaces of the team's bench (copied into data/bench/surfaces). The separatrices are cut into the
   // surface mesh; the structural checks hold whatever the decomposition. Hemisphere, sphere (8 x +1/4, its
   // separatrices spiral: limit cycles cut at T-junctions) and torus (6 + 6 singularities, separatrices winding
-  // around the handles) decompose into valid blocks; the cylinder has no singularity and no separatrix, its one
-  // block is an annulus, reported invalid.
+  // around the handles) decompose into valid blocks; the cylinder has no singularity and no separatrix: its one
+  // block is an annulus, made disks by the cut rule (field lines across it), as is the torus with a field without
+  // singularity.
   {
     std::filesystem::path bench = "data/bench/surfaces";
 #ifdef CFQM_SHARED_DIR
@@ -670,7 +719,7 @@ int main()
       Mesh m;
       if(!CGAL::IO::read_polygon_mesh((bench / dn / "small.off").string(), m) || m.is_empty()) { check(false, "surface " + dn + ": read"); continue; }
       std::cout << "== surface " << dn << "/small.off" << std::endl;
-      const Surface_summary a = run_surface("surface " + dn, m, dn != "cylinder");
+      const Surface_summary a = run_surface("surface " + dn, m, true);
       if(dn == "sphere") check(a.singularities == 8, "sphere: 8 singularities");
       if(dn == "torus")
       {
@@ -678,7 +727,18 @@ int main()
         check(a.limit_cycles > 0, "torus: limit cycles are detected (" + std::to_string(a.limit_cycles) + "), cut, and the decomposition is valid");
       }
       if(dn == "cylinder")
-        check(a.singularities == 0 && !a.valid, "cylinder: no singularity, no separatrix: the one block is an annulus, reported invalid");
+        check(a.singularities == 0 && a.kept == a.cuts && a.cuts >= 2 && a.valid && a.blocks >= 2,
+              "cylinder: no singularity, no separatrix: the annulus is cut by " + std::to_string(a.cuts) + " field lines into " +
+              std::to_string(a.blocks) + " four-sided blocks");
+      if(dn == "torus")
+      {
+        // the same torus with a field that has no singularity (along the parallels): one closed block, cut first
+        // by a closed field line, then across the annulus that leaves
+        std::cout << "== surface torus/small.off, singularity-free field" << std::endl;
+        const Surface_summary t = run_surface("surface torus, parallel field", m, true, parallel_field);
+        check(t.singularities == 0 && t.kept == t.cuts && t.cuts >= 3 && t.valid,
+              "torus with a singularity-free field: " + std::to_string(t.cuts) + " cut lines, " + std::to_string(t.blocks) + " four-sided blocks");
+      }
       if(dn == "hemisphere" || dn == "sphere")
       {
         const Surface_summary b = run_surface("surface " + dn + " moved", moved(m), true);

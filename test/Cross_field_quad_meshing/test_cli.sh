@@ -102,18 +102,26 @@ expect_success "field plate4holes" field "$examples/plate4holes.poly" -o "$work/
 if [ "$(json_get "$work/plate4.json" "sum(1 for s in r['singularities'] if s['index'] == -0.25)")" = "16" ] &&
    [ "$(json_get "$work/plate4.json" "r['poincare_hopf']['expected']")" = "-4.0" ]; then
   ok "plate4holes: sixteen of -1/4"; else fail "plate4holes: $(json_get "$work/plate4.json" "[s['index'] for s in r['singularities']]")"; fi
-# --- blocks on surfaces: the hemisphere decomposes into valid blocks; an invalid decomposition (the cylinder:
-# no singularity, its one block is an annulus) is an error unless --allow-invalid-blocks
+# --- blocks on surfaces: the hemisphere decomposes into valid blocks
 expect_success "blocks hemisphere (surface)" blocks "$data/bench/surfaces/hemisphere/small.off" -o "$work/hemi.vtk" --report "$work/hemi.json" --quiet
 if [ -s "$work/hemi.vtk" ] && [ "$(json_get "$work/hemi.json" "r['blocks']['valid'] and r['blocks']['euler_relation_holds'] and r['blocks']['count'] == r['blocks']['four_sided'] > 0")" = "True" ] &&
    [ "$(json_get "$work/hemi.json" "'limit_cycles' in r['separatrices'] and r['input']['kind']")" = "surface" ]; then
   ok "blocks hemisphere: output written, report says valid"; else fail "blocks hemisphere: $(json_get "$work/hemi.json" "r.get('blocks')")"; fi
 expect_success "blocks hemisphere to .msh" blocks "$data/bench/surfaces/hemisphere/small.off" -o "$work/hemi.msh" --quiet
 if grep -q '\$Entities' "$work/hemi.msh"; then ok "blocks hemisphere: .msh written"; else fail "blocks hemisphere: no .msh"; fi
-expect_error "blocks on a cylinder without singularities" "invalid block decomposition" "$work/cyl.vtk" blocks "$data/bench/surfaces/cylinder/small.off" -o "$work/cyl.vtk"
-expect_success "blocks cylinder, invalid allowed" blocks "$data/bench/surfaces/cylinder/small.off" -o "$work/cyl.vtk" --report "$work/cyl.json" --allow-invalid-blocks --quiet
-if [ -s "$work/cyl.vtk" ] && [ "$(json_get "$work/cyl.json" "r['blocks']['valid']")" = "False" ]; then
-  ok "blocks cylinder: written with --allow-invalid-blocks, report says invalid"; else fail "blocks cylinder: $(json_get "$work/cyl.json" "r.get('blocks')")"; fi
+# an invalid decomposition is an error unless --allow-invalid-blocks. Triangle's face.poly has a 5-sided block today
+# (README's known limits); should it become valid, the plain run must succeed instead.
+expect_success "blocks face.poly, invalid allowed" blocks "$data/public/face.poly" -o "$work/facep.vtk" --report "$work/facep.json" --allow-invalid-blocks --quiet
+if [ "$(json_get "$work/facep.json" "r['blocks']['valid']")" = "False" ]; then
+  expect_error "blocks on an invalid decomposition (face.poly)" "invalid block decomposition" "$work/facep2.vtk" blocks "$data/public/face.poly" -o "$work/facep2.vtk"
+  if [ -s "$work/facep.vtk" ]; then ok "blocks face.poly: written with --allow-invalid-blocks, report says invalid"; else fail "blocks face.poly: nothing written"; fi
+else
+  expect_success "blocks face.poly (valid)" blocks "$data/public/face.poly" -o "$work/facep2.vtk"
+fi
+# the cylinder has no singularity and no separatrix: the cut rule's field lines make its annulus four-sided disks
+expect_success "blocks cylinder (no singularity)" blocks "$data/bench/surfaces/cylinder/small.off" -o "$work/cyl.vtk" --report "$work/cyl.json" --quiet
+if [ -s "$work/cyl.vtk" ] && [ "$(json_get "$work/cyl.json" "r['blocks']['valid'] and r['blocks']['euler_relation_holds'] and r['blocks']['count'] == r['blocks']['four_sided'] >= 2 and r['blocks']['non_disk_cuts'] >= 2 and len(r['singularities']) == 0")" = "True" ]; then
+  ok "blocks cylinder: cut by field lines into four-sided blocks, report says valid"; else fail "blocks cylinder: $(json_get "$work/cyl.json" "r.get('blocks')")"; fi
 
 expect_success "field sphere (surface)" field "$data/bench/surfaces/sphere/small.off" -o "$work/sphere.vtk" --report "$work/sphere.json" --quiet
 if [ "$(json_get "$work/sphere.json" "r['input']['kind']")" = "surface" ] &&
@@ -184,7 +192,8 @@ QC
   fi
 done
 # --- mesh on surfaces: a chart per block; all quads, irregular vertices = singularities, judged by quadcheck.py
-for surf in hemisphere sphere; do
+# (the cylinder has no singularity: its blocks come from the cut rule's field lines)
+for surf in hemisphere sphere cylinder; do
   expect_success "mesh $surf (surface)" mesh "$data/bench/surfaces/$surf/small.off" -o "$work/q_$surf.msh" --report "$work/q_$surf.json" --quiet
   if [ "$(json_get "$work/q_$surf.json" "r['input']['kind'] == 'surface' and r['quad_mesh']['quads'] > 0 and r['quad_mesh']['irregular_interior_vertices'] == r['quad_mesh']['interior_singularities'] == sum(1 for s in r['singularities'] if not s['on_boundary']) and r['quad_mesh']['quality']['min'] >= 0.3 and r['quad_mesh']['quality']['mean'] >= 0.9")" = "True" ]; then
     ok "$surf: irregular vertices are the singularities, eta_min >= 0.3, eta_mean >= 0.9"
@@ -198,7 +207,6 @@ for surf in hemisphere sphere; do
     else fail "quadcheck.py on the $surf quad mesh: $(head -c 400 "$work/qc_$surf.json")"; fi
   fi
 done
-expect_error "mesh on a cylinder without singularities" "invalid block decomposition" "$work/qcyl.msh" mesh "$data/bench/surfaces/cylinder/small.off" -o "$work/qcyl.msh"
 
 # --- a planar mesh in an oblique plane is processed as planar and written back in its plane ---------
 python3 - "$data/bench/planar/disk/small.msh" "$work/oblique.off" <<'EOF'

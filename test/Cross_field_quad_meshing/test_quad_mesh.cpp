@@ -641,14 +641,15 @@ static CFQM::Surface_block_meshing_result surface_run(const std::string& name, c
 
 // the whole pipeline, quad_mesh_surface(), on bench surfaces (copies in data/bench/surfaces; the team folder when
 // the copy is absent): valid blocks, and all the checks of check_surface_quads(), the irregular vertices being
-// the interior singularities (valence 3 for +1/4, 5 for -1/4)
+// the interior singularities (valence 3 for +1/4, 5 for -1/4); the cylinder has no singularity, its blocks come
+// from the cut rule of build_block_decomposition() (field lines across its annulus)
 static void surface_pipeline_tests()
 {
   fs::path bench = "data/bench/surfaces";
 #ifdef CFQM_SHARED_DIR
   if(!fs::is_directory(bench)) bench = fs::path(CFQM_SHARED_DIR) / "data" / "bench" / "surfaces";
 #endif
-  for(const std::string name : {"hemisphere", "sphere", "torus"})
+  for(const std::string name : {"hemisphere", "sphere", "torus", "cylinder"})
   {
     const fs::path f = bench / name / "small.off";
     if(!fs::exists(f)) { std::cout << "  skip  " << f << " (absent)" << std::endl; continue; }

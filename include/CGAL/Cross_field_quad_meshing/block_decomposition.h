@@ -98,6 +98,7 @@ struct Block_decomposition
     std::size_t separatrices_continued = 0;      ///< repairs that continued a separatrix past the singularity it ended at
     std::size_t separatrices_used = 0;           ///< separatrices in the final graph
     std::size_t singularities_misplaced = 0;     ///< interior singularities that are not a corner of exactly 4 - k blocks (k/4 the index)
+    std::size_t non_disk_cuts = 0;               ///< surfaces: field lines added by the cut rule to make non-disk blocks disks
   };
 
   std::vector<Node> nodes;
@@ -169,7 +170,20 @@ namespace Cross_field_quad_meshing {
  * that vertex; a node is a corner of the block below 150 degrees, and a singularity of index \f$ k/4 \f$ reached by
  * exactly \f$ 4 - k \f$ curves is a corner of each of its blocks (below 179 degrees). A block is a disk when its
  * boundary is one cycle without a repeated vertex and \f$ V - E + F = 1 \f$ over its triangles. Euler's relation is
- * `nodes - curves + blocks == euler_characteristic` (\f$ \chi \f$ of `tm`). Triangular blocks are repaired as above.
+ * `nodes - curves + blocks == euler_characteristic` (\f$ \chi \f$ of `tm`).
+ *
+ * <b>Cut rule</b> (surfaces, beyond the paper). A block that is not a disk — the open cylinder or a torus whose
+ * field has no singularity have no separatrix at all; an annulus can also lie between separatrices — is cut by
+ * field lines (`Separatrix_set::trace_cut`, kept in `separatrices` with `Separatrix::cut`): from the middle of the
+ * boundary edges at a quarter and three quarters of the length of its longest boundary cycle, along the cross branch
+ * that heads into the block, until the boundary or a crossing with a curve (a T-junction, inserted into that curve)
+ * or with itself; a block without boundary first gets a field line from inside it that closes up into a loop.
+ * Following the field, a cut meets the boundary and the curves at about 90 degrees, so the pieces get four corners.
+ * At most 4 rounds; `stats.non_disk_cuts` counts the cuts.
+ *
+ * Triangular blocks are repaired as above, with the number of trial graphs capped at 12 in all (each is a whole
+ * build): past that, every triangular block is repaired in the same round without trials (its highest-id separatrix
+ * that can be continued is, else its highest-id one is removed), and at most 30 rounds are made.
  *
  * What the surface path fills: every field of `Node` (with `vertex`, the node's vertex of `triangulation`), of
  * `Curve` (with `vertices`: `Mesh::Vertex_index(c.vertices[i])` is at `c.points[i]`, consecutive ones joined by an

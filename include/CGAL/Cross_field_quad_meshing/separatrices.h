@@ -59,7 +59,7 @@ struct Separatrix
   std::vector<Point_3> points;           ///< the polyline, from the start to the end
   std::vector<face_descriptor> faces;    ///< `faces[i]` is a face of the input mesh that contains `points[i]`
   std::vector<face_descriptor> crossed_faces; ///< every face of the input mesh the polyline meets, in order along it (no immediate repeats)
-  Separatrix_end_kind start_kind = Separatrix_end_kind::SINGULARITY; ///< `SINGULARITY` or `CORNER`
+  Separatrix_end_kind start_kind = Separatrix_end_kind::SINGULARITY; ///< `SINGULARITY` or `CORNER`; for a `cut`, `BOUNDARY` or `T_JUNCTION`
   std::size_t start_index = 0;           ///< singularity or corner index
   Separatrix_end_kind end_kind = Separatrix_end_kind::BOUNDARY;
   std::size_t end_index = 0;             ///< singularity, corner, boundary loop or separatrix id, see `Separatrix_end_kind`
@@ -67,6 +67,9 @@ struct Separatrix
   bool limit_cycle = false;              ///< reached the length bound while tracing (then cut at a T-junction, or `removed`)
   bool redundant = false;                ///< removed by the cleaning (Algorithm 1): another separatrix has the same ends and crossings
   bool removed = false;                  ///< removed for another reason (an uncuttable limit cycle, or a triangular-block repair)
+  /// not a separatrix but a field line added by the cut rule of `build_block_decomposition()` on surfaces, so that
+  /// a block that is not a disk (an annulus, a piece of torus) becomes disks (its ends are T-junctions or on the boundary)
+  bool cut = false;
   std::vector<std::size_t> crossed;      ///< ids of the separatrices it crosses (computed for the cleaning)
   /// surfaces only (empty on planar meshes): barycentric coordinates of `points[i]` in `faces[i]`, ordered like
   /// `PMP::locate()`; a point where the polyline crosses an edge has the coordinate of the opposite corner exactly 0
@@ -105,6 +108,15 @@ struct Separatrix_set
   /// false (and leaves it unchanged) if it cannot. Set by `trace_separatrices()`; it refers to the mesh, which
   /// must outlive it. Used by the triangular-block repair of `build_block_decomposition()`.
   std::function<bool(Separatrix<TriangleMesh>&)> continue_tracing;
+  /// surfaces: traces a field line from the point `(f, w)` (barycentric coordinates in face `f`) along the cross branch
+  /// closest to the 3D direction `dir`, until the boundary or a transversal crossing with one of `obstacles` or with
+  /// itself (then `hit` is the obstacle's position in `obstacles`, or -2 for itself, and `hit_segment` the segment of
+  /// that polyline the end point lies in); with `interior` it must instead close up near its start. Fills `cut`'s
+  /// geometry and end; returns false if there is no such line. Set by `trace_separatrices()` on surfaces; used by the
+  /// cut rule of `build_block_decomposition()`.
+  std::function<bool(typename Separatrix<TriangleMesh>::face_descriptor f, const std::array<double, 3>& w, const std::array<double, 3>& dir,
+                     bool interior, const std::vector<const Separatrix<TriangleMesh>*>& obstacles, Separatrix<TriangleMesh>& cut,
+                     long& hit, std::size_t& hit_segment)> trace_cut;
 
   /// counts `kept`
   void update_counts()

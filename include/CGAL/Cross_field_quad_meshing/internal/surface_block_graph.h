@@ -100,11 +100,24 @@ Surface_point surface_singularity_point(const Tracer& tr, const Sing& s)
   return sp;
 }
 
+// Where the cut rule (see build_surface_block_decomposition()) starts a field line in a block that is not a disk:
+// the middle of a piece of its boundary, heading into it, or, for a block without boundary, a point inside it.
+struct Surface_cut_start
+{
+  std::size_t face = 0;                          // dense input face
+  std::array<double, 3> w = {{ 0., 0., 0. }};    // barycentric coordinates in it
+  Vec3 direction = Vec3::Zero();                 // into the block
+  int separatrix = -1;                           // the start lies on this separatrix (-1: on the border, or inside)
+  long loop = -1;                                // on the border: its loop
+  bool interior = false;                         // the block has no boundary: the line must close up
+};
+
 template <class Tracer, class Sep, class BD>
 void build_surface_block_graph(const Tracer& tr, const std::vector<const Sep*>& seps,
                                const std::vector<Surface_point>& spos, const std::vector<char>& s_interior,
                                const std::vector<int>& s_quarters, const std::vector<std::size_t>& corner_vertices,
-                               int euler_characteristic, BD& bd, std::vector<std::vector<std::size_t> >& triangular)
+                               int euler_characteristic, BD& bd, std::vector<std::vector<std::size_t> >& triangular,
+                               std::vector<Surface_cut_start>* cut_starts = nullptr)
 {
   typedef typename BD::Point_3 Point_3;
   typedef typename BD::Mesh Mesh;
@@ -209,6 +222,7 @@ void build_surface_block_graph(const Tracer& tr, const std::vector<const Sep*>& 
 
   // ---- re-triangulate the faces that meet a polyline
   std::vector<std::array<long, 3> > tris;
+  std::vector<std::size_t> tri_src; // the input face of each triangle
   std::map<std::pair<long, long>, int> sep_edge; // (min gid, max gid) -> separatrix id
   auto ekey = [](long a, long b) { return a < b ? std::make_pair(a, b) : std::make_pair(b, a); };
   for(auto& oe : on_edge) std::sort(oe.begin(), oe.end());
@@ -217,7 +231,7 @@ void build_surface_block_graph(const Tracer& tr, const std::vector<const Sep*>& 
     const auto& F = tr.fd[f];
     bool busy = !face_segs[f].empty() || !in_face[f].empty();
     for(int k = 0; k < 3; ++k) if(!on_edge[F.e[k]].empty()) busy = true;
-    if(!busy) { tris.push_back({{ long(F.v[0]), long(F.v[1]), long(F.v[2]) }}); continue; }
+    if(!busy) { tris.push_back({{ long(F.v[0]), long(F.v[1]), long(F.v[2]) }}); tri_src.push_back(f); continue; }
     Sbg_ctp ct;
     std::map<long, typename Sbg_ctp::Vertex_handle> vh;
     auto insert_point = [&](long g, const V2& p) {
@@ -301,16 +315,19 @@ void build_surface_block_graph(const Tracer& tr, const std::vector<const Sep*>& 
       }
     }
     for(auto fh : ct.finite_face_handles())
-      if(!fh->info()) tris.push_back({{ fh->vertex(0)->info(), fh->vertex(1)->info(), fh->vertex(2)->info() }});
+      if(!fh->info()) { tris.push_back({{ fh->vertex(0)->info(), fh->vertex(1)->info(), fh->vertex(2)->info() }}); tri_src.push_back(f); }
   }
 
   // ---- the triangulation
   Mesh& M = bd.triangulation;
   for(const Vec3& p : gpos) M.add_vertex(Point_3(p.x(), p.y(), p.z()));
-  for(const auto& t : tris)
+  std::vector<std::size_t> mface_src; // input face of each face of M
+  for(std::size_t i = 0; i < tris.size(); ++i)
   {
+    const auto& t = tris[i];
     if(t[0] < 0 || t[1] < 0 || t[2] < 0 || t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) { ++defects; continue; }
     if(M.add_face(VI(std::uint32_t(t[0])), VI(std::uint32_t(t[1])), VI(std::uint32_t(t[2]))) == Mesh::null_face()) ++defects;
+    else mface_src.push_back(tri_src[i]);
   }
   // along-edge pieces
   for(const Along& a : along)
@@ -498,6 +515,56 @@ void build_surface_block_graph(const Tracer& tr, const std::vector<const Sep*>& 
       if(constrained[M.edge(h).idx()]) bhalf[std::size_t(b)].push_back(h);
     }
   }
+  // Cut starts of a non-disk block: on its longest boundary cycle, the middles of the boundary edges at a quarter
+  // and at three quarters of its length (two cuts across an annulus make two disks, where one would leave a block
+  // glued to itself along the cut), heading into the block (left of the cycle, M's faces being oriented like the
+  // input's); a block without boundary gets one interior start in its first face.
+  auto add_cut_starts = [&](std::size_t b, const std::vector<std::pair<HI, double> >& cyc) {
+    auto start_in = [&](FI mf, const Vec3& p, const Vec3& dir, Surface_cut_start& cs) {
+      cs.face = mface_src[mf.idx()];
+      cs.w = tr.bary(cs.face, tr.to_face(cs.face, p));
+      Tracer::normalise(cs.w);
+      cs.direction = dir;
+    };
+    if(cyc.empty())
+    {
+      for(FI f : M.faces())
+        if(bd.face_block[f.idx()] == int(b))
+        {
+          const HI h = M.halfedge(f);
+          const Vec3 c = (vpt(M.source(h)) + vpt(M.target(h)) + vpt(M.target(M.next(h)))) / 3.;
+          Surface_cut_start cs;
+          start_in(f, c, tr.fd[mface_src[f.idx()]].frame.x, cs);
+          cs.interior = true;
+          cut_starts->push_back(cs);
+          return;
+        }
+      return;
+    }
+    std::vector<double> cum(1, 0.);
+    for(const auto& x : cyc) cum.push_back(cum.back() + (vpt(M.target(x.first)) - vpt(M.source(x.first))).norm());
+    for(double frac : { 0.25, 0.75 })
+    {
+      std::size_t k = 0;
+      while(k + 1 < cyc.size() && cum[k + 1] < frac * cum.back()) ++k;
+      const HI h = cyc[k].first;
+      const Vec3 a = vpt(M.source(h)), c = vpt(M.target(h)), o = vpt(M.target(M.next(h)));
+      const Vec3 n = (c - a).cross(o - a);
+      Surface_cut_start cs;
+      start_in(M.face(h), 0.5 * (a + c), n.cross(c - a).normalized(), cs);
+      if(M.is_border(M.opposite(h)))
+      {
+        // on the input border edge: the weight of the opposite corner is exactly 0
+        int kmin = 0;
+        for(int j = 1; j < 3; ++j) if(cs.w[j] < cs.w[kmin]) kmin = j;
+        cs.w[kmin] = 0.;
+        Tracer::normalise(cs.w);
+        cs.loop = tr.border_loop[tr.fd[cs.face].e[(kmin + 1) % 3]];
+      }
+      else cs.separatrix = edge_sep[M.edge(h).idx()];
+      cut_starts->push_back(cs);
+    }
+  };
   std::set<std::size_t> tj_nodes;
   triangular.clear();
   for(int b = 0; b < nblocks; ++b)
@@ -528,6 +595,7 @@ void build_surface_block_graph(const Tracer& tr, const std::vector<const Sep*>& 
       if(cyc.size() > cycle.size()) cycle = cyc;
     }
     B.is_disk = B.boundary_cycles == 1 && !pinch && chi == 1;
+    if(cut_starts && !B.is_disk) add_cut_starts(std::size_t(b), cycle);
     const std::size_t m = cycle.size();
     if(m < 2) continue;
     // the cycle as vertices: cycle[k] ends at vertex target(cycle[k].first); start at a node
@@ -669,7 +737,7 @@ void build_surface_block_decomposition(const TriangleMesh& tm, const VPM& vpm, S
       throw Invalid_input("blocks: a separatrix on a surface has no barycentric coordinates (trace it with trace_separatrices())");
 
   auto build = [&](const std::vector<Sep>& all, const std::vector<std::size_t>& override_ids, const std::vector<const Sep*>& override_seps,
-                   std::size_t skip, BD& out, std::vector<std::vector<std::size_t> >& tri) {
+                   std::size_t skip, BD& out, std::vector<std::vector<std::size_t> >& tri, std::vector<Surface_cut_start>* starts = nullptr) {
     std::vector<const Sep*> use;
     for(const auto& s : all)
     {
@@ -679,42 +747,154 @@ void build_surface_block_decomposition(const TriangleMesh& tm, const VPM& vpm, S
       use.push_back(p);
     }
     out = BD();
-    build_surface_block_graph(tr, use, spos, s_interior, s_quarters, cv, chi, out, tri);
+    build_surface_block_graph(tr, use, spos, s_interior, s_quarters, cv, chi, out, tri, starts);
   };
   const std::size_t none = std::numeric_limits<std::size_t>::max();
+
+  // ---- The cut rule (beyond the paper). A block that is not a topological disk (the open cylinder or a torus
+  // whose field has no singularity: no separatrix at all; an annulus between separatrices) cannot be a four-sided
+  // block. It is cut by field lines, traced along the cross branch that heads into it from the middle of pieces of
+  // its boundary (two per block, see build_surface_block_graph()), until they reach the boundary, cross a curve of
+  // the graph (a T-junction, inserted into that curve) or themselves; a block without boundary gets a field line
+  // closed into a loop first. Following the field, the cuts meet the boundary and the curves at about 90 degrees,
+  // so the pieces get four corners. Repeated (at most 4 rounds) while some block is not a disk and a cut was made.
+  std::size_t cuts = 0;
+  BD first; std::vector<std::vector<std::size_t> > first_tri;
+  bool have_first = false;
+  auto insert_point = [&](Sep& s, std::size_t seg, std::size_t f, const std::array<double, 3>& w) {
+    const Vec3 p = tr.point3(f, w);
+    s.points.insert(s.points.begin() + long(seg) + 1, typename Sep::Point_3(p.x(), p.y(), p.z()));
+    s.faces.insert(s.faces.begin() + long(seg) + 1, tr.face_of[f]);
+    s.barycentric.insert(s.barycentric.begin() + long(seg) + 1, w);
+    s.segment_faces.insert(s.segment_faces.begin() + long(seg), s.segment_faces[seg]);
+  };
+  // the segment of s in face f that the point (f, w) lies on (within 1e-6 of the face size), or -1
+  auto segment_through = [&](const Sep& s, std::size_t f, const std::array<double, 3>& w) -> long {
+    const Vec3 p = tr.point3(f, w);
+    long best = -1; double bd_ = 1e-6 * tr.fd[f].size;
+    for(std::size_t i = 0; i < s.segment_faces.size() && i + 1 < s.points.size(); ++i)
+    {
+      if(tr.face_index(s.segment_faces[i]) != f) continue;
+      const double d = point_segment_distance3(p, to_vec3(s.points[i]), to_vec3(s.points[i + 1]));
+      if(d <= bd_) { bd_ = d; best = long(i); }
+    }
+    return best;
+  };
+  auto add_cut = [&](const Surface_cut_start& cs) -> bool {
+    std::vector<Sep>& all = separatrices.separatrices;
+    if(cs.separatrix >= 0)
+    {
+      const long seg = segment_through(all[std::size_t(cs.separatrix)], cs.face, cs.w);
+      if(seg < 0) return false; // along an input edge, seen from the other face: no start there
+      insert_point(all[std::size_t(cs.separatrix)], std::size_t(seg), cs.face, cs.w);
+    }
+    std::vector<const Sep*> obstacles;
+    for(const Sep& s : all) if(s.kept()) obstacles.push_back(&s);
+    Sep c;
+    c.id = all.size();
+    c.cut = true;
+    long hit = -1; std::size_t hit_segment = 0;
+    const std::array<double, 3> dir = {{ cs.direction.x(), cs.direction.y(), cs.direction.z() }};
+    if(!separatrices.trace_cut(tr.face_of[cs.face], cs.w, dir, cs.interior, obstacles, c, hit, hit_segment)) return false;
+    c.start_kind = cs.separatrix >= 0 || cs.interior ? Separatrix_end_kind::T_JUNCTION : Separatrix_end_kind::BOUNDARY;
+    c.start_index = cs.separatrix >= 0 ? std::size_t(cs.separatrix) : cs.interior ? c.id : std::size_t((std::max)(0L, cs.loop));
+    if(hit >= 0)
+    {
+      Sep& o = all[obstacles[std::size_t(hit)]->id];
+      insert_point(o, hit_segment, tr.face_index(c.faces.back()), c.barycentric.back());
+      c.end_index = o.id;
+    }
+    else if(hit == -2) c.end_index = c.id;
+    all.push_back(c);
+    return true;
+  };
+  if(separatrices.trace_cut)
+    for(int round = 0; round < 4; ++round)
+    {
+      std::vector<Surface_cut_start> starts;
+      build(separatrices.separatrices, {}, {}, none, first, first_tri, &starts);
+      have_first = true;
+      if(starts.empty()) break;
+      const std::size_t before = cuts;
+      for(const Surface_cut_start& cs : starts) if(add_cut(cs)) ++cuts;
+      have_first = false;
+      if(cuts == before) break;
+    }
   std::size_t repaired = 0, continued_count = 0;
   std::vector<std::size_t> removed_ids;
+  // ---- Triangular blocks (Figures 41-42): each candidate repair (continuing one of the block's separatrices past
+  // the singularity it ends at, or removing one) is scored by the invalid blocks of a trial graph, the best one
+  // applied, and the graph built again. A trial is a whole graph build (every touched face re-triangulated), so
+  // the trials are capped (`trial_budget` in all); past the cap every triangular block is repaired in the same
+  // round without trials: its highest-id separatrix that can be continued is, else its highest-id one is removed
+  // (one repair per separatrix and round). The rounds are capped too (`round_cap`). Both caps bound the time on
+  // surfaces with many triangular blocks (a few seconds, where a trial per candidate took minutes).
+  const std::size_t trial_budget = 12, round_cap = 30;
+  std::size_t trials = 0;
   for(std::size_t round = 0;; ++round)
   {
     std::vector<std::vector<std::size_t> > triangular;
-    build(separatrices.separatrices, {}, {}, none, bd, triangular);
-    if(!repair || triangular.empty() || round > separatrices.separatrices.size()) break;
-    auto score = [&](const std::vector<std::size_t>& oi, const std::vector<const Sep*>& os, std::size_t skip) {
-      BD trial; std::vector<std::vector<std::size_t> > t2;
-      build(separatrices.separatrices, oi, os, skip, trial, t2);
-      std::size_t invalid = 0;
-      for(const auto& b : trial.blocks) if(!b.is_valid()) ++invalid;
-      return invalid + trial.stats.singularities_misplaced;
-    };
-    std::size_t victim = triangular.front().back(), best = std::numeric_limits<std::size_t>::max();
-    bool continue_victim = false;
-    Sep continued;
-    if(separatrices.continue_tracing)
+    if(round == 0 && have_first) { bd = std::move(first); triangular = first_tri; }
+    else build(separatrices.separatrices, {}, {}, none, bd, triangular);
+    if(!repair || triangular.empty() || round >= round_cap || round > separatrices.separatrices.size()) break;
+    const std::size_t candidates = 2 * triangular.front().size();
+    if(trials + candidates <= trial_budget)
+    {
+      auto score = [&](const std::vector<std::size_t>& oi, const std::vector<const Sep*>& os, std::size_t skip) {
+        BD trial; std::vector<std::vector<std::size_t> > t2;
+        build(separatrices.separatrices, oi, os, skip, trial, t2);
+        ++trials;
+        std::size_t invalid = 0;
+        for(const auto& b : trial.blocks) if(!b.is_valid()) ++invalid;
+        return invalid + trial.stats.singularities_misplaced;
+      };
+      std::size_t victim = triangular.front().back(), best = std::numeric_limits<std::size_t>::max();
+      bool continue_victim = false;
+      Sep continued;
+      if(separatrices.continue_tracing)
+        for(auto it = triangular.front().rbegin(); it != triangular.front().rend(); ++it)
+        {
+          Sep copy = separatrices.separatrices[*it];
+          if(!separatrices.continue_tracing(copy)) continue;
+          const std::size_t sc = score({ *it }, { &copy }, none);
+          if(sc < best) { best = sc; victim = *it; continue_victim = true; continued = copy; }
+        }
       for(auto it = triangular.front().rbegin(); it != triangular.front().rend(); ++it)
       {
-        Sep copy = separatrices.separatrices[*it];
-        if(!separatrices.continue_tracing(copy)) continue;
-        const std::size_t sc = score({ *it }, { &copy }, none);
-        if(sc < best) { best = sc; victim = *it; continue_victim = true; continued = copy; }
+        const std::size_t sc = score({}, {}, *it);
+        if(sc < best) { best = sc; victim = *it; continue_victim = false; }
       }
-    for(auto it = triangular.front().rbegin(); it != triangular.front().rend(); ++it)
-    {
-      const std::size_t sc = score({}, {}, *it);
-      if(sc < best) { best = sc; victim = *it; continue_victim = false; }
+      if(continue_victim) { separatrices.separatrices[victim] = continued; ++continued_count; }
+      else { separatrices.separatrices[victim].removed = true; removed_ids.push_back(victim); }
+      ++repaired;
+      continue;
     }
-    if(continue_victim) { separatrices.separatrices[victim] = continued; ++continued_count; }
-    else { separatrices.separatrices[victim].removed = true; removed_ids.push_back(victim); }
-    ++repaired;
+    trials = trial_budget; // no partial trials once over budget
+    std::set<std::size_t> touched;
+    for(const auto& tri : triangular)
+    {
+      bool clash = false;
+      for(std::size_t id : tri) if(touched.count(id)) clash = true;
+      if(clash) continue; // a neighbour's repair changed this block: see it again next round
+      bool done = false;
+      if(separatrices.continue_tracing)
+        for(auto it = tri.rbegin(); it != tri.rend() && !done; ++it)
+        {
+          Sep copy = separatrices.separatrices[*it];
+          if(!separatrices.continue_tracing(copy)) continue;
+          separatrices.separatrices[*it] = copy;
+          ++continued_count;
+          touched.insert(*it);
+          done = true;
+        }
+      if(!done)
+      {
+        separatrices.separatrices[tri.back()].removed = true;
+        removed_ids.push_back(tri.back());
+        touched.insert(tri.back());
+      }
+      ++repaired;
+    }
   }
   separatrices.update_counts();
   bd.stats.traced = separatrices.traced;
@@ -724,6 +904,7 @@ void build_surface_block_decomposition(const TriangleMesh& tm, const VPM& vpm, S
   bd.stats.triangular_blocks_repaired = repaired;
   bd.removed_for_repair = removed_ids;
   bd.stats.separatrices_continued = continued_count;
+  bd.stats.non_disk_cuts = cuts;
 }
 
 } // namespace internal

@@ -28,6 +28,7 @@
 #include <array>
 #include <cmath>
 #include <complex>
+#include <functional>
 #include <limits>
 #include <map>
 #include <memory>
@@ -406,9 +407,13 @@ int arrives_along_separatrix(const Tracer& tr, const Surface_tracing_data& D, st
 // Traces from the last point of T, (f, w), in the branch closest to dir until a stop (Heun's scheme, eq. 13-15):
 // u1 the branch closest to the previous direction, P' = P + h u1 (walked on the surface), u2 the branch at P'
 // closest to u1 transported there, and the step direction is u1 turned by half the angle from u1 to u2.
+// `stop`, if given, is called after every step with the index of the first point the step added; it returns true
+// (after truncating T to where it stops and setting its end) when the streamline must end there (the cut rule's
+// crossings, see trace_surface_cut()).
 template <class Tracer>
 void trace_surface_streamline(const Tracer& tr, const Surface_tracing_data& D, Surface_trace& T, std::size_t f,
-                              std::array<double, 3> w, V2 dir, int own_singularity)
+                              std::array<double, 3> w, V2 dir, int own_singularity,
+                              const std::function<bool(Surface_trace&, std::size_t)>* stop = nullptr)
 {
   double len = 0.;
   for(std::size_t i = 1; i < T.pts.size(); ++i) len += (tr.point3(T.pts[i]) - tr.point3(T.pts[i - 1])).norm();
@@ -432,6 +437,7 @@ void trace_surface_streamline(const Tracer& tr, const Surface_tracing_data& D, S
     int side = -1;
     std::size_t nf = f; std::array<double, 3> nw = w; V2 nd = d;
     const auto st = tr.walk(nf, nw, nd, h, &T, true, side);
+    if(stop && (*stop)(T, before)) return;
     // singularities: the step passes closer than the capture radius
     int hit = -1, hit_zero = -1; double best = std::numeric_limits<double>::infinity();
     for(std::size_t k = 0; k < D.spos.size(); ++k)
@@ -542,6 +548,115 @@ inline void dedupe_surface_trace(Surface_trace& T)
     R.pts.push_back(T.pts[i]);
   }
   T = R;
+}
+
+// ---- The cut rule (beyond the paper, see build_surface_block_decomposition()): a block that is not a disk (an
+// annulus, a piece of torus) is cut by extra field lines until it is.
+struct Surface_cut_result
+{
+  long hit = -1;              // index into the obstacles of the polyline the cut ends on, -2 itself, -1 none
+  std::size_t hit_segment = 0; // the segment of that polyline the end point lies in
+  bool closed = false;        // an interior start: the field line came back to its start and was closed there
+};
+
+// Traces a field line from (f, w) along the cross branch closest to dir3 until it reaches the boundary or a corner,
+// or crosses (transversally) a polyline of `obstacles` or its own earlier part: then the crossing is its last point
+// (a T-junction) and `R` tells where it lies, so that the caller can insert it into that polyline too. A start on an
+// obstacle (the start point lies on it) does not count as a crossing. With `interior_start` (a block without any
+// boundary, e.g. a torus field without singularity), the line may also come back within two face sizes of its start
+// heading the way it left: it is closed there (a walk back to the start point) into a loop. Returns false, with T
+// unusable, if it reaches the length bound, is captured by a singularity or, from an interior start, does not close.
+template <class Tracer, class Sep>
+bool trace_surface_cut(const Tracer& tr, const Surface_tracing_data& D, std::size_t f, std::array<double, 3> w, const Vec3& dir3,
+                       const std::vector<const Sep*>& obstacles, bool interior_start, Surface_trace& T, Surface_cut_result& R)
+{
+  struct Oseg { std::size_t k, b; V2 a, c; };
+  std::map<std::size_t, std::vector<Oseg> > by_face;
+  for(std::size_t k = 0; k < obstacles.size(); ++k)
+  {
+    const Sep& o = *obstacles[k];
+    for(std::size_t b = 0; b < o.segment_faces.size() && b + 1 < o.points.size(); ++b)
+    {
+      const std::size_t g = tr.face_index(o.segment_faces[b]);
+      by_face[g].push_back(Oseg{ k, b, tr.to_face(g, to_vec3(o.points[b])), tr.to_face(g, to_vec3(o.points[b + 1])) });
+    }
+  }
+  // w is used as it is (no normalisation): the caller puts the same point into the polyline the cut starts on
+  T = Surface_trace();
+  R = Surface_cut_result();
+  Surface_point s0; s0.f = f; s0.w = w;
+  T.pts.push_back(s0);
+  const V2 d0 = tr.closest_branch(f, w, V2(dir3.dot(tr.fd[f].frame.x), dir3.dot(tr.fd[f].frame.y)));
+  const Vec3 start = tr.point3(f, w), start_dir = tr.to_3d_dir(f, d0);
+  const double close_tol = 2. * tr.fd[f].size;
+  double travelled = 0.;
+  bool closing = false;
+  std::map<std::size_t, std::vector<std::size_t> > own; // own segments by face
+  const std::function<bool(Surface_trace&, std::size_t)> stop = [&](Surface_trace& X, std::size_t before) {
+    for(std::size_t i = before - 1; i < X.seg.size(); ++i)
+    {
+      const std::size_t g = X.seg[i];
+      V2 A, B;
+      surface_segment(tr, X, i, A, B);
+      double best = 2.; long hit = -1; std::size_t hb = 0;
+      auto it = by_face.find(g);
+      if(it != by_face.end())
+        for(const Oseg& o : it->second)
+        {
+          double t, u;
+          if(!segment_intersection(A, B, o.a, o.c, t, u)) continue;
+          if(i == 0 && t < 1e-6) continue; // the start point, on its curve
+          if(t < best) { best = t; hit = long(o.k); hb = o.b; }
+        }
+      auto io = own.find(g);
+      if(io != own.end())
+        for(std::size_t j : io->second)
+        {
+          if(j + 1 >= i) continue; // not the previous segment
+          V2 C, E;
+          surface_segment(tr, X, j, C, E);
+          double t, u;
+          if(!segment_intersection(A, B, C, E, t, u)) continue;
+          if(j == 0 && u < 1e-6) continue;
+          if(t < best) { best = t; hit = -2; hb = j; }
+        }
+      if(hit != -1)
+      {
+        Surface_point P; P.f = g; P.w = tr.bary(g, A + (B - A) * best);
+        Tracer::normalise(P.w);
+        X.pts.resize(i + 1); X.seg.resize(i);
+        X.pts.push_back(P); X.seg.push_back(g);
+        if(hit == -2) { X.pts.insert(X.pts.begin() + long(hb) + 1, P); X.seg.insert(X.seg.begin() + long(hb), g); }
+        X.end_kind = Separatrix_end_kind::T_JUNCTION;
+        R.hit = hit; R.hit_segment = hb;
+        return true;
+      }
+      own[g].push_back(i);
+      const Vec3 a3 = tr.point3(X.pts[i]), b3 = tr.point3(X.pts[i + 1]);
+      travelled += (b3 - a3).norm();
+      if(interior_start && travelled > 4. * close_tol && point_segment_distance3(start, a3, b3) < close_tol &&
+         (b3 - a3).dot(start_dir) > 0.7 * (b3 - a3).norm())
+      {
+        X.pts.resize(i + 2); X.seg.resize(i + 1);
+        closing = true;
+        return true;
+      }
+    }
+    return false;
+  };
+  trace_surface_streamline(tr, D, T, f, w, d0, -1, &stop);
+  if(closing)
+  {
+    const Surface_point last = T.pts.back();
+    if(!tr.walk_to(last.f, last.w, s0, T)) return false;
+    T.end_kind = Separatrix_end_kind::T_JUNCTION;
+    R.closed = true;
+    R.hit = -2; R.hit_segment = 0;
+  }
+  if(T.failed || T.end_kind == Separatrix_end_kind::LENGTH_BOUND || T.end_kind == Separatrix_end_kind::SINGULARITY) return false;
+  if(interior_start && !R.closed) return false;
+  dedupe_surface_trace(T);
+  return T.pts.size() >= 2;
 }
 
 // The surface version of `trace_separatrices()`, see there.
@@ -1011,6 +1126,21 @@ trace_surface_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
     fill_surface_separatrix(t, sp, T);
     sp.end_kind = T.end_kind;
     sp.end_index = T.end_index;
+    return true;
+  };
+  // the cut rule's field lines (used by build_block_decomposition() on surfaces)
+  out.trace_cut = [keep](typename Sep::face_descriptor f, const std::array<double, 3>& w, const std::array<double, 3>& dir, bool interior,
+                         const std::vector<const Sep*>& obstacles, Sep& cut, long& hit, std::size_t& hit_segment) -> bool
+  {
+    const Tracer& t = keep->tr;
+    Surface_trace T;
+    Surface_cut_result R;
+    if(!trace_surface_cut(t, keep->D, t.face_index(f), w, Vec3(dir[0], dir[1], dir[2]), obstacles, interior, T, R)) return false;
+    fill_surface_separatrix(t, cut, T);
+    cut.end_kind = T.end_kind;
+    cut.end_index = T.end_index;
+    hit = R.hit;
+    hit_segment = R.hit_segment;
     return true;
   };
   return out;
