@@ -656,7 +656,8 @@ void run_quad_meshing(const Options& o, Domain& d, const CFQM::Domain_analysis<M
                          {"interior_singularities", r.interior_singularities},
                          {"quality", quality_json(r.summary)},
                          {"quality_before_smoothing", quality_json(r.summary_tfi)},
-                         {"quality_after_winslow", quality_json(r.summary_winslow)}};
+                         {"quality_after_winslow", quality_json(r.summary_winslow)},
+                         {"boundary_curves_refined", r.subdivision.curves_refined}};
   timings["cross_field"] = r.timings.cross_field;
   timings["singularities"] = r.timings.singularities;
   timings["separatrices"] = r.timings.separatrices;

@@ -191,6 +191,44 @@ QC
     if [ "$verdict" = "ok" ]; then ok "quadcheck.py: $pub.poly quad mesh meets every criterion"; else fail "quadcheck.py on $pub.poly: $verdict"; fi
   fi
 done
+# --- mesh on the bench planar domains with curved boundaries (Gmsh triangulations, boundary edges about the quad
+# size): enough boundary nodes on the holes and the ellipse for area within 1e-3 and boundary within h/10, at cfqm's
+# default size and at 0.05, judged by quadcheck.py against the input mesh; the disk at the default size reaches the
+# target of issue 5 (eta min near 2/3, mean >= 0.98, fraction above 0.9 >= 97 %)
+if [ -n "$shared" ] && [ -f "$shared/tools/quadcheck.py" ] && [ -d "$shared/data/bench/planar" ]; then
+  for run in "plate4holes -" "plate7holes -" "plate7holes 0.05" "ellipse_e095 0.05" "ellipse_e095 -" "disk -"; do
+    read -r dom size_arg <<< "$run"; sz=(); [ "$size_arg" != "-" ] && sz=(--size "$size_arg")
+    tag="bench_${dom}_$size_arg"; in="$shared/data/bench/planar/$dom/small.msh"
+    expect_success "mesh bench $dom $size_arg" mesh "$in" -o "$work/$tag.msh" --report "$work/$tag.json" "${sz[@]}" --quiet
+    python3 "$shared/tools/quadcheck.py" "$work/$tag.msh" --domain "$in" --json "$work/qc_$tag.json" >/dev/null 2>&1
+    target=0; [ "$dom" = disk ] && target=1
+    verdict=$(python3 - "$work/qc_$tag.json" "$work/$tag.json" "$target" <<'QC'
+import json, sys
+qc, r, target = json.load(open(sys.argv[1])), json.load(open(sys.argv[2])), sys.argv[3] == "1"
+c, t, v, d, e = qc["counts"], qc["topology"], qc["validity"], qc["domain"], qc["quality"]["eta"]
+h = r["parameters"]["size"]
+ns = sum(1 for s in r["singularities"] if not s["on_boundary"])
+checks = {"all quads": c["all_quad"],
+          "conforming": t["nonmanifold_edges"] == 0 and t["components"] == 1 and t["orientation_consistent"] and t["boundary_vertices_not_deg2"] == 0,
+          "no inverted or degenerate quad": v["inverted_faces"] == 0 and v["bad_quads"] == 0 and c["degenerate_faces"] == 0,
+          "boundary within h/10": d["boundary_hausdorff"] <= h / 10.,
+          "area within 1e-3": abs(d["area_rel_diff"]) <= 1e-3,
+          "interior irregular = singularities": qc["irregular"]["interior_irregular"] == ns,
+          "eta min/mean/0.9": e["min"] >= 0.47 and e["mean"] >= 0.93 and e["frac_gt_0_9"] >= 0.8}
+if target:
+    checks["disk target"] = e["min"] >= 0.66 and e["mean"] >= 0.98 and e["frac_gt_0_9"] >= 0.97
+bad = [k for k, ok in checks.items() if not ok]
+print("ok" if not bad else "failed: " + ", ".join(bad) + " (area %.2e, boundary %.2e, h %.3g, eta %.3f/%.3f/%.3f)" %
+      (d["area_rel_diff"], d["boundary_hausdorff"], h, e["min"], e["mean"], e["frac_gt_0_9"]))
+QC
+)
+    if [ "$verdict" = "ok" ]; then ok "quadcheck.py: bench $dom (size $size_arg) meets every criterion (area, boundary, quality)"
+    else fail "quadcheck.py on bench $dom (size $size_arg): $verdict"; fi
+  done
+else
+  echo "skip - bench planar domains judged by quadcheck.py (no team data folder)"
+fi
+
 # --- mesh on surfaces: a chart per block; all quads, irregular vertices = singularities, judged by quadcheck.py
 # (the cylinder has no singularity: its blocks come from the cut rule's field lines)
 for surf in hemisphere sphere cylinder; do

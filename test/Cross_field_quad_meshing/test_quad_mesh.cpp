@@ -304,11 +304,31 @@ static Result run(const std::string& name, const Mesh& tm, double h, const Expec
   std::size_t grid_quads = 0;
   for(const auto& G : r.mesh.blocks) grid_quads += G.n * G.m;
   check(counts && grid_quads == r.mesh.quads.size(), name + ": opposite sides of every block have equal counts");
+  // the solver alone (no lower bounds): counts close to L_c / h
+  const CFQM::Subdivision plain = CFQM::compute_subdivision(r.decomposition, r.target_edge_length);
   bool seg_ok = true;
-  for(std::size_t c = 0; c < r.subdivision.segments.size(); ++c)
-    if(r.subdivision.segments[c] < 1 || std::abs(r.subdivision.segments[c] - r.subdivision.targets[c]) > 0.5 * r.subdivision.targets[c] + 1.)
+  for(std::size_t c = 0; c < plain.segments.size(); ++c)
+    if(plain.segments[c] < 1 || std::abs(plain.segments[c] - plain.targets[c]) > 0.5 * plain.targets[c] + 1.)
       seg_ok = false;
-  check(seg_ok, name + ": every curve count n_c >= 1 and within 50% (+1) of L_c / h");
+  check(seg_ok, name + ": without boundary bounds, every curve count n_c >= 1 and within 50% (+1) of L_c / h");
+  // the pipeline's counts: at least the boundary bounds, and the straight boundary edges of the TFI mesh (equal
+  // arc-length steps) cut slivers of at most 4e-4 of the area off the domain, each edge within h/20 of the boundary
+  bool bound_ok = r.subdivision.minimum_segments.size() == r.subdivision.segments.size();
+  double sliver = 0., deviation = 0.;
+  for(std::size_t c = 0; bound_ok && c < r.subdivision.segments.size(); ++c)
+  {
+    if(r.subdivision.segments[c] < r.subdivision.minimum_segments[c]) bound_ok = false;
+    if(r.decomposition.curves[c].boundary_loop < 0) continue;
+    const auto e = CFQM::internal::subdivision::chord_error(r.decomposition.curves[c].points, r.subdivision.segments[c]);
+    sliver += e.area;
+    deviation = std::max(deviation, e.deviation);
+  }
+  check(bound_ok, name + ": boundary counts meet their bounds (" + std::to_string(r.subdivision.curves_refined) + " curves refined)");
+  // the budget is met at the bounds themselves; the opposite-side equations may give some curves more segments,
+  // which on a polyline changes the sliver area a little either way (it is not monotone in n): 25 % margin
+  check(sliver <= 5e-4 * r.decomposition.area && deviation <= r.target_edge_length / 20.,
+        name + ": TFI boundary slivers " + num(sliver / r.decomposition.area) + " of the area (budget 4e-4), edges within " +
+        num(deviation / r.target_edge_length) + " h of the boundary");
 
   // quality
   const auto& w = r.summary_winslow;

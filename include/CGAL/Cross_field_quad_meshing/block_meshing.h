@@ -98,7 +98,8 @@ inline void mark_boundary(Planar_quad_mesh& m)
  * Each curve of the block graph is discretised once, by arc length along its polyline, with
  * `sub.segments[c]` segments; the two blocks on either side of a curve use the same vertices, and the nodes of
  * the graph are shared by all blocks meeting there, so the mesh is conforming. Curves of the boundary are
- * resampled on the boundary polyline itself, so boundary vertices lie on the input boundary. Inside a block the
+ * resampled on the boundary polyline itself, so boundary vertices lie on the input boundary (a sample within half
+ * a step of a vertex of the input polygon moves onto it, so a coarse polygon keeps its vertices). Inside a block the
  * grid is the discrete TFI of its four sides (a side may be a chain of curves at T-junctions), with parameters
  * that blend the arc-length fractions of opposite sides. TFI can fold non-convex blocks; `winslow_smoothing()`
  * repairs that.
@@ -134,7 +135,8 @@ Planar_quad_mesh mesh_blocks(const Block_decomposition<TriangleMesh>& bd, const 
     const auto& C = bd.curves[c];
     std::vector<P2> poly;
     for(const auto& p : C.points) poly.push_back(P2{{CGAL::to_double(p.x()), CGAL::to_double(p.y())}});
-    const std::vector<P2> pts = internal::tfi::resample(poly, sub.segments[c]);
+    const std::vector<P2> pts = C.boundary_loop >= 0 ? internal::tfi::resample_on_vertices(poly, sub.segments[c])
+                                                     : internal::tfi::resample(poly, sub.segments[c]);
     ids.push_back(node_vertex(C.source));
     for(std::size_t k = 1; k + 1 < pts.size(); ++k) ids.push_back(new_vertex(pts[k], -1));
     ids.push_back(node_vertex(C.target));

@@ -40,7 +40,8 @@
   X(smoothing_iterations_t,  smoothing_iterations,  smoothing_iterations)    \
   X(smoothing_tolerance_t,   smoothing_tolerance,   smoothing_tolerance)     \
   X(finishing_sweeps_t,      finishing_sweeps,      finishing_sweeps)         \
-  X(finishing_iterations_t,  finishing_iterations,  finishing_iterations)
+  X(finishing_iterations_t,  finishing_iterations,  finishing_iterations)  \
+  X(boundary_area_tolerance_t, boundary_area_tolerance, boundary_area_tolerance)
 
 namespace CGAL {
 namespace Cross_field_quad_meshing {

@@ -196,6 +196,13 @@ public:
  *     \cgalParamType{int}
  *     \cgalParamDefault{2}
  *   \cgalParamNEnd
+ *   \cgalParamNBegin{boundary_area_tolerance}
+ *     \cgalParamDescription{budget, relative to the domain area, for the slivers between the straight boundary
+ *       edges of the quads and a curved input boundary: boundary curves get more segments where needed
+ *       (`boundary_minimum_segments()`, which also keeps every boundary vertex within h/20 of the edges); 0 turns the area bound off}
+ *     \cgalParamType{double}
+ *     \cgalParamDefault{4e-4}
+ *   \cgalParamNEnd
  * \cgalNamedParamsEnd
  *
  * \param tm the triangulated domain (z = constant), e.g. from `triangulate_planar_domain()`
@@ -243,6 +250,9 @@ Quad_mesh_result<TriangleMesh> quad_mesh_planar_domain(const TriangleMesh& tm, Q
   const int iterations = choose_parameter(get_parameter(np, internal_np::smoothing_iterations), 30);
   const int sweeps = choose_parameter(get_parameter(np, internal_np::finishing_sweeps), 2);
   const int lm_iterations = choose_parameter(get_parameter(np, internal_np::finishing_iterations), 25);
+  const double area_tolerance = choose_parameter(get_parameter(np, internal_np::boundary_area_tolerance), 4e-4);
+  if(!(area_tolerance >= 0.) || !std::isfinite(area_tolerance))
+    throw Invalid_input("quad_mesh_planar_domain: boundary_area_tolerance must be a non-negative number");
   if(iterations < 0 || sweeps < 0 || lm_iterations < 0)
     throw Invalid_input("quad_mesh_planar_domain: smoothing_iterations, finishing_iterations and finishing_sweeps must be non-negative");
 
@@ -265,7 +275,11 @@ Quad_mesh_result<TriangleMesh> quad_mesh_planar_domain(const TriangleMesh& tm, Q
     throw std::runtime_error("quad_mesh_planar_domain: invalid block decomposition: " + r.decomposition.message);
 
   // ---- counts and TFI
-  r.subdivision = compute_subdivision(r.decomposition, h);
+  // boundary curves get enough segments for the straight quad edges to follow a curved boundary: within h/20 of
+  // it, and slivers adding up to at most boundary_area_tolerance of the area (issue 5 asks h/10 and 1e-3; the
+  // margin is for the finishing smoother, whose boundary vertices slide)
+  r.subdivision = compute_subdivision(r.decomposition, h,
+                                      boundary_minimum_segments(r.decomposition, h, area_tolerance, h / 20.));
   r.mesh = mesh_blocks(r.decomposition, r.subdivision);
   r.quad_block = r.mesh.quad_block;
   auto qualities = [](const Planar_quad_mesh& m) {

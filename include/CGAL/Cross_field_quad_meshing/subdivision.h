@@ -40,6 +40,8 @@ struct Subdivision
   double objective = 0.;           ///< \f$ \sum_c w_c (n_c - L_c/h)^2 \f$, \f$ w_c = 1/\max(L_c/h, 1) \f$
   double continuous_objective = 0.;///< the same for the real-valued optimum (a lower bound)
   double max_relative_deviation = 0.; ///< \f$ \max_c |n_c h / L_c - 1| \f$ over the curves with \f$ L_c \ge h \f$
+  std::vector<int> minimum_segments; ///< lower bounds \f$ m_c \f$ asked of the counts (empty: 1 for every curve)
+  std::size_t curves_refined = 0;    ///< curves whose lower bound is above \f$ \max(1, \mathrm{round}(L_c/h)) \f$
 };
 
 namespace internal {
@@ -51,6 +53,56 @@ inline void add_to(Row& r, std::size_t v, long c)
 {
   const long x = (r[v] += c);
   if(x == 0) r.erase(v);
+}
+
+// What replacing a planar polyline (x, y of `P`) by the n chords between its n + 1 equal arc-length samples
+// (the boundary nodes `mesh_blocks()` puts on it) costs: the area between each chord and the piece of polyline it
+// cuts off, summed in absolute value, and the largest distance of a polyline vertex from its chord.
+struct Chord_error { double area = 0., deviation = 0.; };
+
+template <class Point>
+Chord_error chord_error(const std::vector<Point>& P, int n)
+{
+  Chord_error e;
+  const std::size_t m = P.size();
+  if(m < 3 || n < 1) return e;
+  std::vector<double> x(m), y(m), s(m, 0.);
+  for(std::size_t k = 0; k < m; ++k) { x[k] = CGAL::to_double(P[k].x()); y[k] = CGAL::to_double(P[k].y()); }
+  for(std::size_t k = 1; k < m; ++k) s[k] = s[k - 1] + std::hypot(x[k] - x[k - 1], y[k] - y[k - 1]);
+  const double L = s.back();
+  if(!(L > 0.)) return e;
+  std::size_t j = 0; // the polyline segment [j, j+1] holding the current sample
+  auto sample = [&](double t, double& px, double& py) {
+    while(j + 2 < m && s[j + 1] < t) ++j;
+    const double l = s[j + 1] - s[j];
+    const double a = l > 0. ? (std::min)(1., (std::max)(0., (t - s[j]) / l)) : 0.;
+    px = (1. - a) * x[j] + a * x[j + 1];
+    py = (1. - a) * y[j] + a * y[j + 1];
+  };
+  double ax, ay;
+  sample(0., ax, ay);
+  for(int i = 1; i <= n; ++i)
+  {
+    const double t0 = L * double(i - 1) / double(n), t1 = L * double(i) / double(n);
+    const std::size_t first = j + 1; // polyline vertices strictly inside (t0, t1)
+    double bx, by;
+    sample(t1, bx, by);
+    // shoelace of the closed polygon: chord start, the vertices inside, chord end
+    double area2 = 0., px = ax, py = ay;
+    const double cx = bx - ax, cy = by - ay, cl = std::hypot(cx, cy);
+    for(std::size_t k = first; k < m && s[k] < t1; ++k)
+    {
+      if(s[k] <= t0) continue;
+      area2 += px * y[k] - py * x[k];
+      px = x[k]; py = y[k];
+      const double d = cl > 0. ? std::abs(cx * (y[k] - ay) - cy * (x[k] - ax)) / cl : std::hypot(x[k] - ax, y[k] - ay);
+      e.deviation = (std::max)(e.deviation, d);
+    }
+    area2 += px * by - py * bx + bx * ay - by * ax;
+    e.area += 0.5 * std::abs(area2);
+    ax = bx; ay = by;
+  }
+  return e;
 }
 
 } // namespace subdivision
@@ -68,16 +120,20 @@ inline void add_to(Row& r, std::size_t v, long c)
  * unknowns gives an integer solution and every integer solution is reached). The quadratic
  * \f$ \sum_c w_c (n_c - L_c/h)^2 \f$ is minimised over the free unknowns in real numbers (normal equations,
  * Eigen LDLT), rounded, then improved by a deterministic local search (moves of \f$ \pm 1 \f$ on one or two
- * free unknowns) that also enforces \f$ n_c \ge 1 \f$. Equations left without a unit pivot are enforced by a
- * penalty. At the end every equation is checked exactly.
+ * free unknowns) that also enforces \f$ n_c \ge m_c \f$ (\f$ m_c \f$ = `minimum_segments[c]`, 1 if not given;
+ * a curve with \f$ m_c > L_c/h \f$ aims at \f$ m_c \f$). Equations left without a unit pivot are enforced by a
+ * penalty. At the end every equation and \f$ n_c \ge 1 \f$ are checked exactly (the bounds \f$ m_c > 1 \f$ are
+ * penalties: the search reaches them whenever some ±1 moves can).
  *
  * \param bd a valid block decomposition (every block four-sided)
  * \param h the target edge length
+ * \param minimum_segments optional lower bounds per curve, e.g. from `boundary_minimum_segments()`
  * \throws Invalid_input if `h` is not a positive finite number
  * \throws std::runtime_error if a block is not four-sided or if no positive integer solution was found
  */
 template <class TriangleMesh>
-Subdivision compute_subdivision(const Block_decomposition<TriangleMesh>& bd, double h)
+Subdivision compute_subdivision(const Block_decomposition<TriangleMesh>& bd, double h,
+                                const std::vector<int>& minimum_segments = std::vector<int>())
 {
   using internal::subdivision::Row;
   using internal::subdivision::add_to;
@@ -97,8 +153,16 @@ Subdivision compute_subdivision(const Block_decomposition<TriangleMesh>& bd, dou
       L += std::sqrt(CGAL::to_double(CGAL::squared_distance(P[k], P[k + 1])));
     sub.lengths[c] = L;
     sub.targets[c] = L / h;
+    // a curve asked for more segments than L / h aims at that bound: its chord (and the opposite sides) follow
+    if(c < minimum_segments.size() && double(minimum_segments[c]) > sub.targets[c]) sub.targets[c] = minimum_segments[c];
     w[c] = 1. / (std::max)(sub.targets[c], 1.);
   }
+  auto lower_bound = [&](std::size_t c) -> long {
+    return c < minimum_segments.size() ? (std::max)(1L, long(minimum_segments[c])) : 1L;
+  };
+  sub.minimum_segments = minimum_segments;
+  for(std::size_t c = 0; c < nc && c < minimum_segments.size(); ++c)
+    if(minimum_segments[c] > (std::max)(1L, std::lround(sub.lengths[c] / h))) ++sub.curves_refined;
 
   // ---- the equations
   std::vector<Row> rows;
@@ -223,7 +287,8 @@ Subdivision compute_subdivision(const Block_decomposition<TriangleMesh>& bd, dou
   for(std::size_t i = 0; i < Rr.size(); ++i) for(const auto& a : Rr[i]) rows_of[a.first].push_back(std::make_pair(i, a.second));
   auto curve_cost = [&](std::size_t c, long value) {
     const double d = double(value) - sub.targets[c];
-    const double low = value < 1 ? double(1 - value) : 0.;
+    const long m = lower_bound(c);
+    const double low = value < m ? double(m - value) : 0.;
     return w[c] * d * d + penalty * low * low;
   };
   // cost change of z[f] += df (and z[g] += dg when g != k)
@@ -294,6 +359,87 @@ Subdivision compute_subdivision(const Block_decomposition<TriangleMesh>& bd, dou
   }
   sub.objective = objective_of(nd);
   return sub;
+}
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingQuadMesh
+ * \brief lower bounds on the segment counts of the boundary curves of a planar decomposition, so that the quad
+ * mesh's straight edges stay close to a curved input boundary.
+ *
+ * `mesh_blocks()` puts \f$ n_c \f$ nodes at equal arc-length steps on boundary curve \f$ c \f$ and joins them by
+ * straight edges: each edge cuts a sliver off the boundary (or adds one, on a hole), of area about
+ * \f$ \kappa s^3 / 12 \f$ for an edge of length \f$ s \f$ on a boundary of curvature \f$ \kappa \f$, and strays up to
+ * its sagitta \f$ \kappa s^2 / 8 \f$ from it. With \f$ n_c = \mathrm{round}(L_c/h) \f$ these add up, on a plate with
+ * a few holes of radius a few \f$ h \f$, to more than \f$ 10^{-3} \f$ of the area (a full circle costs about
+ * \f$ \pi h^2 / 6 \f$ whatever its radius). Two bounds, both measured on the actual polyline
+ * (`internal::subdivision::chord_error()`), not on a curvature estimate:
+ * - deviation: the smallest \f$ n_c \ge \mathrm{round}(L_c/h) \f$ whose chords stay within
+ *   `deviation_tolerance` of every boundary vertex;
+ * - area: if the slivers of all boundary curves add up to more than `area_tolerance` times the domain area
+ *   (`bd.area`), the counts are raised where the slivers are. The sliver area of curve \f$ c \f$ behaves as
+ *   \f$ E_c / n_c^2 \f$; the fewest segments with \f$ \sum_c E_c / n_c^2 \le B \f$ are (Lagrange)
+ *   \f$ n_c = \lambda E_c^{1/3} \f$, \f$ \lambda = (\sum_c E_c^{1/3} / B)^{1/2} \f$, and \f$ \lambda \f$ grows by 10 %
+ *   until the measured areas meet the budget (the \f$ 1/n^2 \f$ law is only asymptotic).
+ *
+ * Separatrix curves get 1 (no bound). The bounds go to `compute_subdivision()`, which keeps opposite sides equal,
+ * so a refined boundary curve refines the chord of blocks it belongs to (\f$ \eta \f$ measures corner angles, so
+ * the stretched quads of that chord lose nothing there).
+ *
+ * \param bd a planar block decomposition (curves in a plane z = constant)
+ * \param h the target edge length
+ * \param area_tolerance budget for the summed sliver areas, relative to the domain area
+ * \param deviation_tolerance largest distance of a boundary vertex from its chord (absolute)
+ */
+template <class TriangleMesh>
+std::vector<int> boundary_minimum_segments(const Block_decomposition<TriangleMesh>& bd, double h,
+                                           double area_tolerance, double deviation_tolerance)
+{
+  using internal::subdivision::chord_error;
+  const std::size_t nc = bd.curves.size();
+  std::vector<int> m(nc, 1);
+  if(!(h > 0.) || !std::isfinite(h)) return m;
+  std::vector<std::size_t> boundary;
+  std::vector<double> length(nc, 0.);
+  for(std::size_t c = 0; c < nc; ++c)
+  {
+    const auto& P = bd.curves[c].points;
+    for(std::size_t k = 0; k + 1 < P.size(); ++k)
+      length[c] += std::sqrt(CGAL::to_double(CGAL::squared_distance(P[k], P[k + 1])));
+    if(bd.curves[c].boundary_loop < 0 || P.size() < 3) continue;
+    boundary.push_back(c);
+    m[c] = int((std::max)(1L, std::lround(length[c] / h)));
+  }
+  // a chord never needs to be shorter than the input's own boundary edges: cap at the polyline's segment count
+  auto cap = [&](std::size_t c) { return int(bd.curves[c].points.size()) - 1; };
+  // ---- deviation
+  if(deviation_tolerance > 0.)
+    for(std::size_t c : boundary)
+      while(m[c] < cap(c) && chord_error(bd.curves[c].points, m[c]).deviation > deviation_tolerance) ++m[c];
+  // ---- area
+  const double budget = area_tolerance * bd.area;
+  if(!(budget > 0.)) return m;
+  std::vector<double> E(nc, 0.);
+  double total = 0., cube_roots = 0.;
+  for(std::size_t c : boundary)
+  {
+    const double a = chord_error(bd.curves[c].points, m[c]).area;
+    total += a;
+    E[c] = a * double(m[c]) * double(m[c]);
+    cube_roots += std::cbrt(E[c]);
+  }
+  if(total <= budget) return m;
+  double lambda = std::sqrt(cube_roots / budget);
+  const std::vector<int> base = m;
+  for(int attempt = 0; attempt < 40 && total > budget; ++attempt, lambda *= 1.1)
+  {
+    total = 0.;
+    for(std::size_t c : boundary)
+    {
+      m[c] = (std::min)(cap(c), (std::max)(base[c], int(std::ceil(lambda * std::cbrt(E[c])))));
+      total += chord_error(bd.curves[c].points, m[c]).area;
+    }
+  }
+  return m;
 }
 
 } // namespace Cross_field_quad_meshing

@@ -374,7 +374,8 @@ smooth_corner_angles(Planar_quad_mesh& m, int iterations = 25,
  * Boundary vertices stay fixed unless `boundary_loops` is given: then a boundary vertex with two incident quads
  * that lies on one of these closed polylines (within \f$ 10^{-9} \f$ of the mean edge length) and is not within
  * that distance of a point of `keep` (the domain corners) slides along its polyline (1D search, same rule), so it
- * stays exactly on the input boundary.
+ * stays exactly on the input boundary; a slide is refused if one of its two boundary edges would then stray from the
+ * polyline (largest distance of a polyline vertex it cuts off) by more than it did or than 5 % of the mean edge length.
  *
  * \param sweeps number of sweeps (named parameter `finishing_sweeps` of `quad_mesh_planar_domain()`)
  * \param boundary_loops the input boundary as closed polylines (last point not repeated), or empty
@@ -410,6 +411,42 @@ optimize_corner_angles(Planar_quad_mesh& m, int sweeps = 10,
       slider.locate(m.points[v], l, s, d);
       if(d <= 1e-9 * h) { slide_loop[v] = long(l); slide_s[v] = s; }
     }
+  // boundary edges of every sliding vertex (an edge of a single quad: it appears once in nbr[v]) and where the
+  // other end sits on the boundary, so that a slide can be refused when it lets the edge stray from the boundary
+  // further than it did or than 5 % of the mean edge length (as in smooth_corner_angles(): sliding must not coarsen
+  // a curved boundary, which would cut slivers off the domain's area)
+  std::vector<long> at_loop(nv, -1);
+  std::vector<double> at_s(nv, 0.);
+  std::vector<std::vector<std::size_t> > boundary_nbr(nv);
+  for(std::size_t v = 0; v < nv; ++v)
+  {
+    if(slide_loop[v] < 0) continue;
+    for(std::size_t w : nbr[v])
+      if(std::count(nbr[v].begin(), nbr[v].end(), w) == 1) boundary_nbr[v].push_back(w);
+    for(std::size_t w : boundary_nbr[v])
+    {
+      if(at_loop[w] >= 0 || !m.fixed[w]) continue;
+      std::size_t l; double s, d;
+      slider.locate(m.points[w], l, s, d);
+      if(d <= 1e-9 * h) { at_loop[w] = long(l); at_s[w] = s; }
+    }
+  }
+  auto arc_of = [&](std::size_t w, long& l, double& s) {
+    if(slide_loop[w] >= 0) { l = slide_loop[w]; s = slide_s[w]; }
+    else { l = at_loop[w]; s = at_s[w]; }
+  };
+  // largest chord deviation of the boundary edges at v, with v at arc length s_v
+  auto boundary_deviation = [&](std::size_t v, double s_v) {
+    double dev = 0.;
+    for(std::size_t w : boundary_nbr[v])
+    {
+      long l; double s;
+      arc_of(w, l, s);
+      if(l != slide_loop[v]) continue;
+      dev = (std::max)(dev, slider.chord_deviation(std::size_t(l), s_v, s, m.points[v], m.points[w]));
+    }
+    return dev;
+  };
   const double dirs[8][2] = {{1, 0}, {0.7071067811865476, 0.7071067811865476}, {0, 1}, {-0.7071067811865476, 0.7071067811865476},
                              {-1, 0}, {-0.7071067811865476, -0.7071067811865476}, {0, -1}, {0.7071067811865476, -0.7071067811865476}};
   for(int sw = 0; sw < sweeps; ++sw)
@@ -425,6 +462,7 @@ optimize_corner_angles(Planar_quad_mesh& m, int sweeps = 10,
       for(std::size_t w : nbr[v]) r += std::hypot(m.points[w][0] - m.points[v][0], m.points[w][1] - m.points[v][1]);
       r /= double(nbr[v].size());
       const std::array<double, 2> start = m.points[v];
+      const double deviation_limit = sliding ? (std::max)(boundary_deviation(v, slide_s[v]), 0.05 * h) : 0.;
       for(double step = 0.2 * r; step >= 0.0125 * r * 0.999; step *= 0.5)
       {
         for(int repeat = 0; repeat < 4; ++repeat)
@@ -442,6 +480,7 @@ optimize_corner_angles(Planar_quad_mesh& m, int sweeps = 10,
             {
               s_c = base_s + (c == 0 ? step : -step);
               m.points[v] = slider.point_at(std::size_t(slide_loop[v]), s_c);
+              if(boundary_deviation(v, s_c) > deviation_limit) continue;
             }
             else m.points[v] = {{base[0] + step * dirs[c][0], base[1] + step * dirs[c][1]}};
             const std::pair<double, double> q = W::local_quality(m.points, m.quads, inc[v]);

@@ -50,6 +50,41 @@ inline std::vector<P2> resample(const std::vector<P2>& poly, int n)
   return out;
 }
 
+// As `resample()`, then every inner sample within half a step (in arc length) of a polyline vertex where the
+// polyline turns by more than `min_turn` radians moves onto the nearest such vertex. For boundary curves: a coarse
+// input polygon (edges about as long as the quads' or longer) has its vertices cut off by straight quad edges that
+// miss them, by up to a quarter step times the turning angle; samples on the vertices leave no such sliver. Vertices
+// where it (nearly) does not turn are left alone: snapping there would only make the spacing uneven (a straight side
+// keeps its uniform grid). Half a step keeps the samples distinct and in order.
+inline std::vector<P2> resample_on_vertices(const std::vector<P2>& poly, int n, double min_turn = 0.04)
+{
+  std::vector<P2> out = resample(poly, n);
+  const std::size_t m = poly.size();
+  if(m < 3 || out.size() < 3) return out;
+  std::vector<double> s(m, 0.);
+  for(std::size_t k = 1; k < m; ++k)
+    s[k] = s[k - 1] + std::hypot(poly[k][0] - poly[k - 1][0], poly[k][1] - poly[k - 1][1]);
+  const double step = s.back() / double(n);
+  std::vector<char> turns(m, 0);
+  for(std::size_t k = 1; k + 1 < m; ++k)
+  {
+    const double ux = poly[k][0] - poly[k - 1][0], uy = poly[k][1] - poly[k - 1][1];
+    const double vx = poly[k + 1][0] - poly[k][0], vy = poly[k + 1][1] - poly[k][1];
+    turns[k] = std::abs(std::atan2(ux * vy - uy * vx, ux * vx + uy * vy)) > min_turn;
+  }
+  std::size_t k = 1; // inner polyline vertices 1 .. m-2
+  for(int i = 1; i < n; ++i)
+  {
+    const double t = step * double(i);
+    while(k + 2 < m && s[k] < t - 0.5 * step) ++k;
+    std::size_t best = m;
+    for(std::size_t j = k; j + 1 < m && s[j] < t + 0.5 * step; ++j)
+      if(turns[j] && std::abs(s[j] - t) < 0.5 * step && (best == m || std::abs(s[j] - t) < std::abs(s[best] - t))) best = j;
+    if(best < m) out[std::size_t(i)] = poly[best];
+  }
+  return out;
+}
+
 // normalised cumulative arc length of a point sequence, 0 .. 1
 inline std::vector<double> arc_fractions(const std::vector<P2>& p)
 {
