@@ -181,9 +181,9 @@ namespace Cross_field_quad_meshing {
  * Following the field, a cut meets the boundary and the curves at about 90 degrees, so the pieces get four corners.
  * At most 4 rounds; `stats.non_disk_cuts` counts the cuts.
  *
- * Triangular blocks are repaired as above, with the number of trial graphs capped at 12 in all (each is a whole
+ * Triangular blocks are repaired as above, with the number of trial graphs capped at 6 in all (each is a whole
  * build): past that, every triangular block is repaired in the same round without trials (its highest-id separatrix
- * that can be continued is, else its highest-id one is removed), and at most 30 rounds are made.
+ * that can be continued is, else its highest-id one is removed), and at most 8 rounds are made.
  *
  * What the surface path fills: every field of `Node` (with `vertex`, the node's vertex of `triangulation`), of
  * `Curve` (with `vertices`: `Mesh::Vertex_index(c.vertices[i])` is at `c.points[i]`, consecutive ones joined by an

@@ -829,7 +829,7 @@ void build_surface_block_decomposition(const TriangleMesh& tm, const VPM& vpm, S
   // round without trials: its highest-id separatrix that can be continued is, else its highest-id one is removed
   // (one repair per separatrix and round). The rounds are capped too (`round_cap`). Both caps bound the time on
   // surfaces with many triangular blocks (a few seconds, where a trial per candidate took minutes).
-  const std::size_t trial_budget = 12, round_cap = 30;
+  const std::size_t trial_budget = 6, round_cap = 8;
   std::size_t trials = 0;
   for(std::size_t round = 0;; ++round)
   {
