@@ -831,6 +831,7 @@ void build_surface_block_decomposition(const TriangleMesh& tm, const VPM& vpm, S
   // surfaces with many triangular blocks (a few seconds, where a trial per candidate took minutes).
   const std::size_t trial_budget = 6, round_cap = 8;
   std::size_t trials = 0;
+  std::set<std::size_t> continued_once;
   for(std::size_t round = 0;; ++round)
   {
     std::vector<std::vector<std::size_t> > triangular;
@@ -877,14 +878,18 @@ void build_surface_block_decomposition(const TriangleMesh& tm, const VPM& vpm, S
       for(std::size_t id : tri) if(touched.count(id)) clash = true;
       if(clash) continue; // a neighbour's repair changed this block: see it again next round
       bool done = false;
+      // a continuation once per separatrix: continued ones that end at a singularity again would be continued
+      // round after round, winding around the surface (many more blocks, slower builds)
       if(separatrices.continue_tracing)
         for(auto it = tri.rbegin(); it != tri.rend() && !done; ++it)
         {
+          if(continued_once.count(*it)) continue;
           Sep copy = separatrices.separatrices[*it];
           if(!separatrices.continue_tracing(copy)) continue;
           separatrices.separatrices[*it] = copy;
           ++continued_count;
           touched.insert(*it);
+          continued_once.insert(*it);
           done = true;
         }
       if(!done)
