@@ -10,7 +10,7 @@
 # input corners, eta min >= 0.47, mean >= 0.93, fraction above 0.9 >= 0.8, mean at least TFI's (better, unless TFI is already exact).
 # Usage: scripts/sweep_planar.sh [CFQM] [OUTDIR] [--quick]   (--quick: no large.msh, no fine Gmsh ellipses)
 set -u
-CFQM=${1:-build-rob/bin/cfqm}
+CFQM=${1:-build/bin/cfqm}
 OUT=${2:-/tmp/cfqm_sweep}
 QUICK=${3:-}
 TIMEOUT=${CFQM_SWEEP_TIMEOUT:-600}

@@ -311,6 +311,10 @@ static Result run(const std::string& name, const Mesh& tm, double h, const Expec
     if(plain.segments[c] < 1 || std::abs(plain.segments[c] - plain.targets[c]) > 0.5 * plain.targets[c] + 1.)
       seg_ok = false;
   check(seg_ok, name + ": without boundary bounds, every curve count n_c >= 1 and within 50% (+1) of L_c / h");
+  bool wrong_size_rejected = false;
+  try { CFQM::compute_subdivision(r.decomposition, r.target_edge_length, std::vector<int>(plain.segments.size() + 1, 1)); }
+  catch(const CFQM::Invalid_input&) { wrong_size_rejected = true; }
+  check(wrong_size_rejected, name + ": lower bounds of the wrong size are an Invalid_input");
   // the pipeline's counts: at least the boundary bounds, and the straight boundary edges of the TFI mesh (equal
   // arc-length steps) cut slivers of at most 4e-4 of the area off the domain, each edge within h/20 of the boundary
   bool bound_ok = r.subdivision.minimum_segments.size() == r.subdivision.segments.size();

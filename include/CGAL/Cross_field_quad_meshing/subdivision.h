@@ -33,7 +33,7 @@ struct Subdivision
 {
   std::vector<int> segments;       ///< \f$ n_c \ge 1 \f$ for every curve (indexed like `Block_decomposition::curves`)
   std::vector<double> lengths;     ///< arc length \f$ L_c \f$ of every curve
-  std::vector<double> targets;     ///< \f$ L_c / h \f$
+  std::vector<double> targets;     ///< \f$ \max(L_c / h, m_c) \f$ (\f$ m_c \f$: `minimum_segments`, when given)
   double target_edge_length = 0.;  ///< \f$ h \f$
   std::size_t equations = 0;       ///< opposite-side equations (two per block, trivial ones included)
   std::size_t free_variables = 0;  ///< integer unknowns left after eliminating the equations
@@ -128,7 +128,8 @@ Chord_error chord_error(const std::vector<Point>& P, int n)
  * \param bd a valid block decomposition (every block four-sided)
  * \param h the target edge length
  * \param minimum_segments optional lower bounds per curve, e.g. from `boundary_minimum_segments()`
- * \throws Invalid_input if `h` is not a positive finite number
+ * \throws Invalid_input if `h` is not a positive finite number, or if `minimum_segments` is neither empty nor
+ *         one bound per curve
  * \throws std::runtime_error if a block is not four-sided or if no positive integer solution was found
  */
 template <class TriangleMesh>
@@ -140,6 +141,9 @@ Subdivision compute_subdivision(const Block_decomposition<TriangleMesh>& bd, dou
   if(!(h > 0.) || !std::isfinite(h))
     throw Invalid_input("subdivision: the target edge length must be a positive number");
   const std::size_t nc = bd.curves.size();
+  if(!minimum_segments.empty() && minimum_segments.size() != nc)
+    throw Invalid_input("subdivision: " + std::to_string(minimum_segments.size()) + " lower bounds given for " +
+                        std::to_string(nc) + " curves");
   Subdivision sub;
   sub.target_edge_length = h;
   sub.lengths.assign(nc, 0.);
@@ -435,7 +439,7 @@ std::vector<int> boundary_minimum_segments(const Block_decomposition<TriangleMes
     total = 0.;
     for(std::size_t c : boundary)
     {
-      m[c] = (std::min)(cap(c), (std::max)(base[c], int(std::ceil(lambda * std::cbrt(E[c])))));
+      m[c] = (std::max)(base[c], (std::min)(cap(c), int(std::ceil(lambda * std::cbrt(E[c])))));
       total += chord_error(bd.curves[c].points, m[c]).area;
     }
   }

@@ -865,7 +865,12 @@ void build_surface_block_decomposition(const TriangleMesh& tm, const VPM& vpm, S
         const std::size_t sc = score({}, {}, *it);
         if(sc < best) { best = sc; victim = *it; continue_victim = false; }
       }
-      if(continue_victim) { separatrices.separatrices[victim] = continued; ++continued_count; }
+      if(continue_victim)
+      {
+        separatrices.separatrices[victim] = continued;
+        ++continued_count;
+        continued_once.insert(victim);
+      }
       else { separatrices.separatrices[victim].removed = true; removed_ids.push_back(victim); }
       ++repaired;
       continue;
@@ -894,9 +899,14 @@ void build_surface_block_decomposition(const TriangleMesh& tm, const VPM& vpm, S
         }
       if(!done)
       {
-        separatrices.separatrices[tri.back()].removed = true;
-        removed_ids.push_back(tri.back());
-        touched.insert(tri.back());
+        // remove the highest-id side that is not a cut: cuts come last (highest ids) but removing one would bring
+        // back the non-disk block it split, and the cut rule does not run again after the repair
+        std::size_t victim = tri.back();
+        for(auto it = tri.rbegin(); it != tri.rend(); ++it)
+          if(!separatrices.separatrices[*it].cut) { victim = *it; break; }
+        separatrices.separatrices[victim].removed = true;
+        removed_ids.push_back(victim);
+        touched.insert(victim);
       }
       ++repaired;
     }

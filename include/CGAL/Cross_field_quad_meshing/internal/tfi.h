@@ -55,7 +55,8 @@ inline std::vector<P2> resample(const std::vector<P2>& poly, int n)
 // input polygon (edges about as long as the quads' or longer) has its vertices cut off by straight quad edges that
 // miss them, by up to a quarter step times the turning angle; samples on the vertices leave no such sliver. Vertices
 // where it (nearly) does not turn are left alone: snapping there would only make the spacing uneven (a straight side
-// keeps its uniform grid). Half a step keeps the samples distinct and in order.
+// keeps its uniform grid). Snaps stay within half a step of their sample and half a step past the previous
+// sample, so the samples stay distinct and in order.
 inline std::vector<P2> resample_on_vertices(const std::vector<P2>& poly, int n, double min_turn = 0.04)
 {
   std::vector<P2> out = resample(poly, n);
@@ -73,14 +74,20 @@ inline std::vector<P2> resample_on_vertices(const std::vector<P2>& poly, int n, 
     turns[k] = std::abs(std::atan2(ux * vy - uy * vx, ux * vx + uy * vy)) > min_turn;
   }
   std::size_t k = 1; // inner polyline vertices 1 .. m-2
+  double previous = 0.; // arc length of the sample before, where it finally went
   for(int i = 1; i < n; ++i)
   {
     const double t = step * double(i);
     while(k + 2 < m && s[k] < t - 0.5 * step) ++k;
     std::size_t best = m;
+    // two turning vertices just either side of the midpoint between two samples would draw both samples onto
+    // them, a nearly degenerate edge: a snap must stay half a step past the previous sample
     for(std::size_t j = k; j + 1 < m && s[j] < t + 0.5 * step; ++j)
-      if(turns[j] && std::abs(s[j] - t) < 0.5 * step && (best == m || std::abs(s[j] - t) < std::abs(s[best] - t))) best = j;
+      if(turns[j] && std::abs(s[j] - t) < 0.5 * step && s[j] - previous >= 0.5 * step &&
+         (best == m || std::abs(s[j] - t) < std::abs(s[best] - t)))
+        best = j;
     if(best < m) out[std::size_t(i)] = poly[best];
+    previous = best < m ? s[best] : t;
   }
   return out;
 }
