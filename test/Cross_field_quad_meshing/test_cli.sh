@@ -156,6 +156,34 @@ for dom in disk lshape plate4holes; do
   fi
 done
 
+# The issue-5 verdict on a planar quad mesh from quadcheck.py's JSON and cfqm's report: "ok" or "failed: <criteria>".
+# Options: corners_and_tfi (boundary irregular vertices only at corners, Winslow not worse than TFI), disk_target
+# (eta min >= 0.66, mean >= 0.98, fraction above 0.9 >= 97 %).
+planar_quadcheck_verdict() {
+  python3 - "$@" <<'QC'
+import json, sys
+qc, r, opts = json.load(open(sys.argv[1])), json.load(open(sys.argv[2])), set(sys.argv[3:])
+c, t, v, d, e = qc["counts"], qc["topology"], qc["validity"], qc["domain"], qc["quality"]["eta"]
+h = r["parameters"]["size"]
+ns = sum(1 for s in r["singularities"] if not s["on_boundary"])
+checks = {"all quads": c["all_quad"],
+          "conforming": t["nonmanifold_edges"] == 0 and t["components"] == 1 and t["orientation_consistent"] and t["boundary_vertices_not_deg2"] == 0,
+          "no inverted or degenerate quad": v["inverted_faces"] == 0 and v["bad_quads"] == 0 and c["degenerate_faces"] == 0,
+          "boundary within h/10": d["boundary_hausdorff"] <= h / 10.,
+          "area within 1e-3": abs(d["area_rel_diff"]) <= 1e-3,
+          "interior irregular = singularities": qc["irregular"]["interior_irregular"] == ns,
+          "eta min/mean/0.9": e["min"] >= 0.47 and e["mean"] >= 0.93 and e["frac_gt_0_9"] >= 0.8}
+if "corners_and_tfi" in opts:
+    checks["boundary irregular only at corners"] = qc["irregular"]["boundary_irregular"] <= len(r["input"]["corners"])
+    checks["better than TFI"] = r["quad_mesh"]["quality"]["mean"] >= r["quad_mesh"]["quality_before_smoothing"]["mean"] - 1e-12
+if "disk_target" in opts:
+    checks["disk target"] = e["min"] >= 0.66 and e["mean"] >= 0.98 and e["frac_gt_0_9"] >= 0.97
+bad = [k for k, ok in checks.items() if not ok]
+print("ok" if not bad else "failed: " + ", ".join(bad) + " (area %.2e, boundary %.2e, h %.3g, eta %.3f/%.3f/%.3f)" %
+      (d["area_rel_diff"], d["boundary_hausdorff"], h, e["min"], e["mean"], e["frac_gt_0_9"]))
+QC
+}
+
 # --- mesh: a public input whose corners lie between multiples of 90 degrees (Triangle's double_hex3.poly: four
 # singularities merged with 240-degree corners): valid blocks, irregular interior vertices = interior singularities,
 # and judged by quadcheck.py against the triangulated domain: all quads, conforming, none inverted, boundary within
@@ -169,25 +197,7 @@ for pub in double_hex3; do
   if [ "$pub" = double_hex3 ] && [ -n "$shared" ] && [ -f "$shared/tools/quadcheck.py" ] && [ -f "$work/q_$pub.msh" ]; then
     "$cfqm" triangulate "$data/public/$pub.poly" -o "$work/dom_$pub.off" --quiet
     python3 "$shared/tools/quadcheck.py" "$work/q_$pub.msh" --domain "$work/dom_$pub.off" --json "$work/qc_$pub.json" >/dev/null 2>&1
-    verdict=$(python3 - "$work/qc_$pub.json" "$work/q_$pub.json" <<'QC'
-import json, sys
-qc, r = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
-c, t, v, d, e = qc["counts"], qc["topology"], qc["validity"], qc["domain"], qc["quality"]["eta"]
-h = r["parameters"]["size"]
-ns = sum(1 for s in r["singularities"] if not s["on_boundary"])
-checks = {"all quads": c["all_quad"],
-          "conforming": t["nonmanifold_edges"] == 0 and t["components"] == 1 and t["orientation_consistent"] and t["boundary_vertices_not_deg2"] == 0,
-          "no inverted or degenerate quad": v["inverted_faces"] == 0 and v["bad_quads"] == 0 and c["degenerate_faces"] == 0,
-          "boundary within h/10": d["boundary_hausdorff"] <= h / 10.,
-          "area within 1e-3": abs(d["area_rel_diff"]) <= 1e-3,
-          "interior irregular = singularities": qc["irregular"]["interior_irregular"] == ns,
-          "boundary irregular only at corners": qc["irregular"]["boundary_irregular"] <= len(r["input"]["corners"]),
-          "eta min/mean/0.9": e["min"] >= 0.47 and e["mean"] >= 0.93 and e["frac_gt_0_9"] >= 0.8,
-          "better than TFI": r["quad_mesh"]["quality"]["mean"] >= r["quad_mesh"]["quality_before_smoothing"]["mean"] - 1e-12}
-bad = [k for k, ok in checks.items() if not ok]
-print("ok" if not bad else "failed: " + ", ".join(bad) + " (eta %.3f/%.3f/%.3f)" % (e["min"], e["mean"], e["frac_gt_0_9"]))
-QC
-)
+    verdict=$(planar_quadcheck_verdict "$work/qc_$pub.json" "$work/q_$pub.json" corners_and_tfi)
     if [ "$verdict" = "ok" ]; then ok "quadcheck.py: $pub.poly quad mesh meets every criterion"; else fail "quadcheck.py on $pub.poly: $verdict"; fi
   fi
 done
@@ -201,27 +211,8 @@ if [ -n "$shared" ] && [ -f "$shared/tools/quadcheck.py" ] && [ -d "$shared/data
     tag="bench_${dom}_$size_arg"; in="$shared/data/bench/planar/$dom/small.msh"
     expect_success "mesh bench $dom $size_arg" mesh "$in" -o "$work/$tag.msh" --report "$work/$tag.json" "${sz[@]}" --quiet
     python3 "$shared/tools/quadcheck.py" "$work/$tag.msh" --domain "$in" --json "$work/qc_$tag.json" >/dev/null 2>&1
-    target=0; [ "$dom" = disk ] && target=1
-    verdict=$(python3 - "$work/qc_$tag.json" "$work/$tag.json" "$target" <<'QC'
-import json, sys
-qc, r, target = json.load(open(sys.argv[1])), json.load(open(sys.argv[2])), sys.argv[3] == "1"
-c, t, v, d, e = qc["counts"], qc["topology"], qc["validity"], qc["domain"], qc["quality"]["eta"]
-h = r["parameters"]["size"]
-ns = sum(1 for s in r["singularities"] if not s["on_boundary"])
-checks = {"all quads": c["all_quad"],
-          "conforming": t["nonmanifold_edges"] == 0 and t["components"] == 1 and t["orientation_consistent"] and t["boundary_vertices_not_deg2"] == 0,
-          "no inverted or degenerate quad": v["inverted_faces"] == 0 and v["bad_quads"] == 0 and c["degenerate_faces"] == 0,
-          "boundary within h/10": d["boundary_hausdorff"] <= h / 10.,
-          "area within 1e-3": abs(d["area_rel_diff"]) <= 1e-3,
-          "interior irregular = singularities": qc["irregular"]["interior_irregular"] == ns,
-          "eta min/mean/0.9": e["min"] >= 0.47 and e["mean"] >= 0.93 and e["frac_gt_0_9"] >= 0.8}
-if target:
-    checks["disk target"] = e["min"] >= 0.66 and e["mean"] >= 0.98 and e["frac_gt_0_9"] >= 0.97
-bad = [k for k, ok in checks.items() if not ok]
-print("ok" if not bad else "failed: " + ", ".join(bad) + " (area %.2e, boundary %.2e, h %.3g, eta %.3f/%.3f/%.3f)" %
-      (d["area_rel_diff"], d["boundary_hausdorff"], h, e["min"], e["mean"], e["frac_gt_0_9"]))
-QC
-)
+    extra=(); [ "$dom" = disk ] && extra=(disk_target)
+    verdict=$(planar_quadcheck_verdict "$work/qc_$tag.json" "$work/$tag.json" "${extra[@]}")
     if [ "$verdict" = "ok" ]; then ok "quadcheck.py: bench $dom (size $size_arg) meets every criterion (area, boundary, quality)"
     else fail "quadcheck.py on bench $dom (size $size_arg): $verdict"; fi
   done
