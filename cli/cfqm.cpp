@@ -95,7 +95,7 @@ const char* const usage_head =
   "  blocks        + separatrices and multi-block decomposition (planar inputs and surfaces)\n"
   "  mesh          + conforming all-quad mesh (planar inputs and surfaces)\n"
   "\n"
-  "INPUT: .poly (Triangle), .msh (Gmsh 2.2/4.1 ASCII), .off, .obj, .ply, .stl\n"
+  "INPUT: .poly (Triangle), .msh (Gmsh 2.2/4.1 ASCII), .off, .obj, .ply, .stl, .mesh (MFEM), .xml (DOLFIN)\n"
   "OUTPUT: .msh (Gmsh 4.1 ASCII), .vtk (legacy VTK), .off, .obj\n";
 
 po::options_description make_option_descriptions(Options& o)

@@ -33,6 +33,7 @@ run() { # input size(or "-") tag
       *.poly) dom="$base.domain.off"
               "$CFQM" triangulate "$in" -o "$dom" --size "$(python3 -c "import json; print(json.load(open('$base.json'))['parameters']['size'])")" --quiet 2>/dev/null ;;
       *.off|*.obj|*.msh) ;;
+      *.mesh|*.xml) dom="$base.domain.off"; "$CFQM" triangulate "$in" -o "$dom" --quiet 2>/dev/null ;;
       *) dom="" ;;
     esac
     python3 "$QC" "$base.msh" ${dom:+--domain "$dom"} --json "$base.qc.json" >/dev/null 2>&1
@@ -121,7 +122,8 @@ for g in $BENCH/*/; do
   run "$g/small.msh" - ${n}_small
   for s in 0.05 0.025; do run "$g/small.msh" $s ${n}_small_$s; done
 done
-for p in triangle/A.poly triangle/double_hex3.poly triangle/face.poly cgal/fish.poly common-3d-test-models/woody.obj Directional/flatmesh.off; do
+for p in triangle/A.poly triangle/double_hex3.poly triangle/face.poly cgal/fish.poly common-3d-test-models/woody.obj Directional/flatmesh.off \
+         mfem/square-disc.mesh mfem/mfem.mesh dolfin/doughnut.xml; do
   run "$PUB/$p" - pub_$(basename "$p" | tr . _)
 done
 for f in plate4holes disk lshape; do

@@ -220,6 +220,20 @@ else
   echo "skip - bench planar domains judged by quadcheck.py (no team data folder)"
 fi
 
+# --- mesh on a public MFEM triangle mesh (square with a 24-gon hole, MFEM's square-disc.mesh read by IO/fem_meshes.h):
+# judged by quadcheck.py against the same mesh converted to OFF by `cfqm triangulate` (no --size: the input unchanged)
+if [ -n "$shared" ] && [ -f "$shared/tools/quadcheck.py" ] && [ -f "$shared/data/public/planar/mfem/square-disc.mesh" ]; then
+  in="$shared/data/public/planar/mfem/square-disc.mesh"
+  expect_success "mesh MFEM square-disc.mesh" mesh "$in" -o "$work/sqd.msh" --report "$work/sqd.json" --quiet
+  expect_success "triangulate MFEM square-disc.mesh to OFF" triangulate "$in" -o "$work/sqd_domain.off" --quiet
+  python3 "$shared/tools/quadcheck.py" "$work/sqd.msh" --domain "$work/sqd_domain.off" --json "$work/qc_sqd.json" >/dev/null 2>&1
+  verdict=$(planar_quadcheck_verdict "$work/qc_sqd.json" "$work/sqd.json" corners_and_tfi)
+  if [ "$verdict" = "ok" ]; then ok "quadcheck.py: square-disc.mesh (MFEM) quad mesh meets every criterion"
+  else fail "quadcheck.py on square-disc.mesh: $verdict"; fi
+else
+  echo "skip - MFEM square-disc.mesh judged by quadcheck.py (no team data folder)"
+fi
+
 # --- mesh on surfaces: a chart per block; all quads, irregular vertices = singularities, judged by quadcheck.py
 # (the cylinder has no singularity: its blocks come from the cut rule's field lines)
 for surf in hemisphere sphere cylinder; do

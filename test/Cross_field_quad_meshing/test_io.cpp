@@ -648,6 +648,129 @@ static void test_writers(const fs::path& tmp)
   }
 }
 
+// ------------------------------------------------------------------------------------------------
+static double mesh_area(const Mesh& m)
+{
+  double area = 0;
+  for(auto f : m.faces())
+  {
+    auto h = m.halfedge(f);
+    area += std::sqrt(CGAL::to_double(CGAL::squared_area(m.point(m.source(h)), m.point(m.target(h)),
+                                                         m.point(m.target(m.next(h))))));
+  }
+  return area;
+}
+
+static void write_text(const fs::path& f, const std::string& text)
+{
+  std::ofstream os(f, std::ios::binary);
+  os << text;
+}
+
+static void test_fem_readers(const fs::path& tmp)
+{
+  std::cout << "== MFEM .mesh and DOLFIN .xml readers\n";
+  // an L of three unit squares, clockwise like MFEM's own mfem.mesh, with comments and a boundary section
+  const std::string l_shape =
+    "MFEM mesh v1.0\n# comment\n\ndimension\n2\n\nelements\n3\n"
+    "1 3 0 3 4 1\n1 3 1 4 5 2\n1 3 3 6 7 4\n\nboundary\n2\n1 1 0 1\n1 1 1 2\n\n"
+    "vertices\n8\n2\n0 0\n1 0\n2 0\n0 1\n1 1\n2 1\n0 2\n1 2\n";
+  const fs::path lf = tmp / "l.mesh";
+  write_text(lf, l_shape);
+  {
+    Mesh m;
+    const auto w = CIO::read_triangle_mesh(lf.string(), m);
+    check(m.number_of_faces() == 6 && m.number_of_vertices() == 8 && std::fabs(mesh_area(m) - 3.0) < 1e-12
+          && CGAL::is_valid_polygon_mesh(m) && w.size() == 1 && w[0].find("triangulated 3 non-triangular") != std::string::npos,
+          "MFEM L-shape of 3 quads: 6 triangles, area 3, one warning: " + (w.empty() ? std::string() : w[0]));
+  }
+  const fs::path tf = tmp / "t.mesh";
+  write_text(tf, "MFEM mesh v1.1\ndimension\n2\nelements\n2\n1 2 0 1 2\n2 2 0 2 3\nboundary\n0\n"
+                 "vertices\n4\n3\n0 0 0\n2 0 0\n2 1 0\n0 1 0\nmfem_mesh_end\n");
+  {
+    Mesh m;
+    const auto w = CIO::read_triangle_mesh(tf.string(), m);
+    check(m.number_of_faces() == 2 && std::fabs(mesh_area(m) - 2.0) < 1e-12 && w.empty(),
+          "MFEM v1.1 triangles with 3D vertices and the end marker: 2 triangles, area 2, no warning");
+  }
+  auto bad_mfem = [&](const std::string& what, const std::string& text, const std::vector<std::string>& parts) {
+    const fs::path f = tmp / "bad.mesh";
+    write_text(f, text);
+    std::vector<std::string> all = parts;
+    all.push_back(f.string());
+    expect_error(what, [&]() { Mesh m; CIO::read_triangle_mesh(f.string(), m); }, all);
+  };
+  bad_mfem("MFEM NURBS mesh", "MFEM NURBS mesh v1.0\ndimension\n2\n", {"line 1", "NURBS", "not supported"});
+  bad_mfem("MFEM 3D mesh", "MFEM mesh v1.0\ndimension\n3\n", {"line 3", "dimension 3"});
+  bad_mfem("MFEM tetrahedron", "MFEM mesh v1.0\ndimension\n2\nelements\n1\n1 4 0 1 2 3\n", {"line 6", "geometry 4"});
+  bad_mfem("MFEM vertex out of range",
+           "MFEM mesh v1.0\ndimension\n2\nelements\n1\n1 2 0 1 7\nvertices\n3\n2\n0 0\n1 0\n0 1\n",
+           {"line 6", "element 0 uses vertex 7", "out of range"});
+  bad_mfem("MFEM truncated vertices", "MFEM mesh v1.0\ndimension\n2\nelements\n1\n1 2 0 1 2\nvertices\n3\n2\n0 0\n1 0\n",
+           {"truncated", "vertices"});
+  bad_mfem("MFEM non-numeric coordinate",
+           "MFEM mesh v1.0\ndimension\n2\nelements\n1\n1 2 0 1 2\nvertices\n3\n2\n0 0\n1 x\n0 1\n",
+           {"line 11", "non-numeric value 'x'"});
+  bad_mfem("not an MFEM file", "hello\n", {"line 1", "not a supported MFEM mesh"});
+
+  const fs::path xf = tmp / "d.xml";
+  write_text(xf, "<?xml version=\"1.0\"?>\n<dolfin xmlns:dolfin=\"http://www.fenicsproject.org\">\n"
+                 "  <mesh celltype=\"triangle\" dim=\"2\">\n    <vertices size=\"4\">\n"
+                 "      <vertex index=\"0\" x=\"0\" y=\"0\"/>\n      <vertex index=\"1\" x=\"3\" y=\"0\"/>\n"
+                 "      <vertex index=\"2\" x=\"3\" y=\"1\"/>\n      <vertex index=\"3\" x=\"0\" y=\"1\"/>\n    </vertices>\n"
+                 "    <cells size=\"2\">\n      <triangle index=\"0\" v0=\"0\" v1=\"1\" v2=\"2\"/>\n"
+                 "      <triangle index=\"1\" v0=\"0\" v1=\"2\" v2=\"3\"/>\n    </cells>\n  </mesh>\n</dolfin>\n");
+  {
+    Mesh m;
+    const auto w = CIO::read_triangle_mesh(xf.string(), m);
+    check(m.number_of_faces() == 2 && m.number_of_vertices() == 4 && std::fabs(mesh_area(m) - 3.0) < 1e-12 && w.empty(),
+          "DOLFIN XML: 2 triangles, area 3, no warning");
+  }
+  auto bad_xml = [&](const std::string& what, const std::string& body, const std::vector<std::string>& parts) {
+    const fs::path f = tmp / "bad.xml";
+    write_text(f, "<?xml version=\"1.0\"?>\n<dolfin>\n" + body + "</dolfin>\n");
+    std::vector<std::string> all = parts;
+    all.push_back(f.string());
+    expect_error(what, [&]() { Mesh m; CIO::read_triangle_mesh(f.string(), m); }, all);
+  };
+  bad_xml("DOLFIN tetrahedra", "<mesh celltype=\"tetrahedron\" dim=\"3\">\n</mesh>\n", {"line 3", "tetrahedron"});
+  bad_xml("DOLFIN missing y", "<mesh celltype=\"triangle\" dim=\"2\">\n<vertex index=\"0\" x=\"0\"/>\n</mesh>\n",
+          {"line 4", "missing attribute y"});
+  bad_xml("DOLFIN vertex out of range",
+          "<mesh celltype=\"triangle\" dim=\"2\">\n<vertex index=\"0\" x=\"0\" y=\"0\"/>\n<vertex index=\"1\" x=\"1\" y=\"0\"/>\n"
+          "<vertex index=\"2\" x=\"0\" y=\"1\"/>\n<triangle index=\"0\" v0=\"0\" v1=\"1\" v2=\"9\"/>\n</mesh>\n",
+          {"line 7", "triangle 0 uses vertex 9"});
+  bad_xml("DOLFIN no cells", "", {"no <mesh"});
+
+  if(!have_shared()) { std::cout << "  skip  public MFEM/DOLFIN files (no team folder)\n"; return; }
+  const std::string pub = shared_dir() + "/data/public/planar/";
+  if(fs::exists(pub + "mfem/square-disc.mesh"))
+  {
+    Mesh m;
+    CIO::read_triangle_mesh(pub + "mfem/square-disc.mesh", m);
+    // unit square minus a 24-gon of radius 0.2 (MANIFEST: 101 vertices, 154 triangles)
+    const double hole = 0.5 * 24 * 0.04 * std::sin(2 * M_PI / 24);
+    check(m.number_of_faces() == 154 && m.number_of_vertices() == 101 && std::fabs(mesh_area(m) - (1.0 - hole)) < 1e-3,
+          "square-disc.mesh: 154 triangles, 101 vertices, area of the square minus the 24-gon");
+  }
+  if(fs::exists(pub + "dolfin/doughnut.xml"))
+  {
+    Mesh m;
+    CIO::read_triangle_mesh(pub + "dolfin/doughnut.xml", m);
+    const double annulus = M_PI * (2.2222 * 2.2222 - 1.2222 * 1.2222);
+    check(m.number_of_faces() == 676 && m.number_of_vertices() == 386 && std::fabs(mesh_area(m) / annulus - 1) < 0.01,
+          "doughnut.xml: 676 triangles, 386 vertices, area of the annulus within 1%");
+  }
+  if(fs::exists(pub + "mfem/mfem.mesh"))
+  {
+    Mesh m;
+    CIO::read_triangle_mesh(pub + "mfem/mfem.mesh", m);
+    check(m.number_of_faces() == 320 && CGAL::is_valid_polygon_mesh(m), "mfem.mesh (160 clockwise quads): 320 triangles");
+  }
+  expect_error("disc-nurbs.mesh", [&]() { Mesh m; CIO::read_triangle_mesh(pub + "mfem/disc-nurbs.mesh", m); },
+               {"disc-nurbs.mesh", "NURBS", "not supported"});
+}
+
 int main()
 {
   std::cout << std::boolalpha;
@@ -664,6 +787,7 @@ int main()
     test_poly();
     test_msh_reader();
     test_surface_reader();
+    test_fem_readers(tmp);
     test_writers(tmp);
   }
   catch(const std::exception& e)

@@ -13,6 +13,7 @@
 #include <CGAL/Cross_field_quad_meshing/errors.h>
 #include <CGAL/Cross_field_quad_meshing/IO/atomic_file.h>
 #include <CGAL/Cross_field_quad_meshing/IO/Mesh_attachments.h>
+#include <CGAL/Cross_field_quad_meshing/IO/fem_meshes.h>
 #include <CGAL/Cross_field_quad_meshing/IO/msh.h>
 #include <CGAL/Cross_field_quad_meshing/IO/poly.h>
 #include <CGAL/Cross_field_quad_meshing/IO/vtk.h>
@@ -662,7 +663,9 @@ bool is_polygon_file(const std::string& filename)
  * oriented, manifold triangle mesh.
  *
  * The format is chosen by the (case-insensitive) extension: `.msh` (Gmsh 2.2 or 4.1 ASCII, see
- * `read_msh()`), `.off`, `.obj`, `.ply`, `.stl` (read as a polygon soup with `CGAL::IO::read_polygon_soup()`).
+ * `read_msh()`), `.off`, `.obj`, `.ply`, `.stl` (read as a polygon soup with `CGAL::IO::read_polygon_soup()`),
+ * `.mesh` (MFEM, see `read_mfem_mesh()`; its quadrilaterals are split into triangles) and `.xml` (DOLFIN, see
+ * `read_dolfin_xml()`).
  * The soup is then validated; every error message names the file and, where it applies, the element
  * (vertices and faces are numbered from 0 in OFF/PLY/STL, from 1 in OBJ; `.msh` files use node and element tags):
  * - errors: missing or empty file, unknown extension, a file CGAL cannot parse ("cannot parse OFF
@@ -696,9 +699,9 @@ std::vector<std::string> read_triangle_mesh(const std::string& filename, Triangl
   const std::string ext = S::lower_extension(filename);
   if(ext == "poly")
     S::fail(filename, "is a planar domain (.poly), not a triangle mesh: read it with read_poly()");
-  if(ext != "msh" && ext != "off" && ext != "obj" && ext != "ply" && ext != "stl")
-    S::fail(filename, ext.empty() ? std::string("no file extension (expected .msh, .off, .obj, .ply or .stl)")
-                                  : "unknown extension '." + ext + "' (expected .msh, .off, .obj, .ply or .stl)");
+  if(ext != "msh" && ext != "off" && ext != "obj" && ext != "ply" && ext != "stl" && ext != "mesh" && ext != "xml")
+    S::fail(filename, ext.empty() ? std::string("no file extension (expected .msh, .off, .obj, .ply, .stl, .mesh or .xml)")
+                                  : "unknown extension '." + ext + "' (expected .msh, .off, .obj, .ply, .stl, .mesh or .xml)");
   {
     std::error_code ec;
     if(!std::filesystem::exists(filename, ec)) S::fail(filename, "cannot open file (it does not exist)");
@@ -732,6 +735,13 @@ std::vector<std::string> read_triangle_mesh(const std::string& filename, Triangl
                          " 3-node triangles (element type 2)");
     if(faces.empty())
       S::fail(filename, "no triangles (element type 2) in $Elements");
+  }
+  else if(ext == "mesh" || ext == "xml")
+  {
+    const Fem_polygon_soup fem = ext == "mesh" ? read_mfem_mesh(filename) : read_dolfin_xml(filename);
+    for(const auto& p : fem.points) points.push_back(Point_3(p[0], p[1], p[2]));
+    faces = fem.faces;
+    labels.face_word = "element";
   }
   else
   {
