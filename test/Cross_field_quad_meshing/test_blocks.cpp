@@ -748,6 +748,77 @@ int main()
     }
   }
 
+  // ---------------------------------------------------------------- surface starts and repairs
+  // Start directions when the sampled field does not show 4 - k radial branches: the fitted ideal singularity's
+  // 4 - k directions, 2 pi / (4 - k) apart, keeping a sampled zero that is close to one of them.
+  {
+    const int M = 720;
+    for(const int kq : { 1, -1, 2 })
+    {
+      const double theta0 = 0.3;
+      std::vector<double> gv(M + 1);
+      for(int j = 0; j <= M; ++j)
+      {
+        const double phi = 2. * CGAL_PI * j / M;
+        gv[j] = CFQM::internal::wrap_quarter(theta0 + (kq / 4. - 1.) * phi + 0.15 * std::sin(7. * phi));
+      }
+      const int n = 4 - kq;
+      const double ideal0 = 4. * theta0 / n, kept_zero = ideal0 + 2. * CGAL_PI / n + 0.05;
+      const std::vector<double> z = CFQM::internal::ideal_start_angles(gv, kq, { kept_zero, ideal0 + 2.5 * 2. * CGAL_PI / n });
+      bool spaced = int(z.size()) == n;
+      for(int j = 0; j < n && spaced; ++j)
+      {
+        const double want = j == 1 ? kept_zero : std::fmod(ideal0 + 2. * CGAL_PI * j / n, 2. * CGAL_PI);
+        bool found = false;
+        for(double x : z) if(std::abs(x - want) < 1e-6) found = true;
+        spaced = found;
+      }
+      check(spaced, "ideal start angles of a " + std::to_string(kq) + "/4 singularity: " + std::to_string(n) +
+                    " directions 2 pi / " + std::to_string(n) + " apart, the close sampled zero kept, the stray one dropped");
+    }
+  }
+  // A coarse public surface (geometry-central's cat_head, 248 triangles, read from the team folder when it is
+  // there), where the sampled field shows 4 or 5 radial branches at +1/4 singularities: every interior singularity
+  // still starts 4 - k separatrices, and the triangular-block repair never leaves more invalid blocks plus
+  // misplaced singularities than it found (a removal takes a curve from a singularity; a worse round is undone).
+#ifdef CFQM_SHARED_DIR
+  {
+    const std::filesystem::path cat = std::filesystem::path(CFQM_SHARED_DIR) / "data" / "public" / "surfaces" / "geometry-central" / "cat_head.obj";
+    Mesh m;
+    if(std::filesystem::exists(cat)) CFQM::IO::read_triangle_mesh(cat.string(), m);
+    if(!m.is_empty())
+    {
+      std::cout << "== public surface cat_head.obj" << std::endl;
+      Field_map field = m.add_property_map<Edge_index, std::complex<double> >("e:cross", std::complex<double>(0., 0.)).first;
+      CFQM::compute_cross_field(m, field);
+      const auto sings = CFQM::detect_singularities(m, field);
+      const auto dom = CFQM::analyze_domain(m);
+      const auto seps = CFQM::trace_separatrices(m, field, sings, dom.corners);
+      // (a singularity detected on the border is not traced from)
+      bool starts = seps.start_anomalies > 0;
+      for(std::size_t k = 0; k < sings.size() && starts; ++k)
+      {
+        int count = 0;
+        for(const auto& s : seps.separatrices)
+          if(s.start_kind == CFQM::Separatrix_end_kind::SINGULARITY && s.start_index == k) ++count;
+        if(count != 4 - sings[k].index_quarters && !(count == 0 && sings[k].on_boundary)) starts = false;
+      }
+      check(starts, "cat_head: " + std::to_string(seps.start_anomalies) + " singularities without 4 - k sampled radial branches, yet each starts 4 - k separatrices");
+      auto defects = [](const BD& bd) {
+        std::size_t d = bd.stats.singularities_misplaced;
+        for(const auto& b : bd.blocks) if(!b.is_valid()) ++d;
+        return d;
+      };
+      const BD raw = CFQM::build_block_decomposition(m, seps, sings, dom.corners, CFQM::parameters::repair_triangular_blocks(false));
+      const BD rep = CFQM::build_block_decomposition(m, seps, sings, dom.corners);
+      check(defects(rep) <= defects(raw) && rep.stats.triangular_blocks_repaired > 0,
+            "cat_head: the repair (" + std::to_string(rep.stats.triangular_blocks_repaired) + " triangular blocks) leaves " +
+            std::to_string(defects(rep)) + " invalid blocks and misplaced singularities, it found " + std::to_string(defects(raw)));
+    }
+    else std::cout << "(cat_head.obj: no team data folder, skipped)" << std::endl;
+  }
+#endif
+
   // ---------------------------------------------------------------- public inputs
   // Real inputs whose corners lie between two multiples of 90 degrees (Triangle's double_hex3.poly: 240-degree hexagon
   // corners; face.poly: 127-, 224- and 333-degree corners): the field puts a singularity within the critical patch of

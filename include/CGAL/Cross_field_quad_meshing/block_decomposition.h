@@ -183,7 +183,8 @@ namespace Cross_field_quad_meshing {
  *
  * Triangular blocks are repaired as above, with the number of trial graphs capped at 6 in all (each is a whole
  * build): past that, every triangular block is repaired in the same round without trials (its highest-id separatrix
- * that can be continued, and was not continued before, is; else its highest-id one is removed), and at most 8 rounds are made.
+ * that can be continued, and was not continued before, is; else its highest-id one is removed), and at most 8 rounds are made. The round
+ * with the fewest invalid blocks plus misplaced singularities is the result (a later, worse one is undone).
  *
  * What the surface path fills: every field of `Node` (with `vertex`, the node's vertex of `triangulation`), of
  * `Curve` (with `vertices`: `Mesh::Vertex_index(c.vertices[i])` is at `c.points[i]`, consecutive ones joined by an

@@ -367,7 +367,8 @@ namespace Cross_field_quad_meshing {
  * singularity has \f$ 4 - k \f$ of them (only the zeros where \f$ \mathrm{wrap}_{\pi/2}(\theta - \varphi) \f$ has the slope
  * of \f$ (k - 4)\varphi/4 \f$ count, and zeros closer than a quarter of the ideal spacing are merged: the
  * Crouzeix–Raviart field jumps slightly across edges). Another count is an anomaly: it is counted in `start_anomalies`,
- * described in `warnings`, and the zeros found are used. At each corner of valence \f$ n > 1 \f$
+ * described in `warnings`, and the zeros found are used (on surfaces: the 4 - k directions of the ideal singularity
+ * fitted to the samples, each replaced by a found zero within a quarter of their spacing). At each corner of valence \f$ n > 1 \f$
  * (`corner_valence`: its ideal valence, interior angle about \f$ 90 n \f$ degrees, changed by the merged
  * singularities, see below), \f$ n - 1 \f$ separatrices start along the branches closest to
  * the directions that split the corner angle in \f$ n \f$ equal parts.

@@ -832,11 +832,31 @@ void build_surface_block_decomposition(const TriangleMesh& tm, const VPM& vpm, S
   const std::size_t trial_budget = 6, round_cap = 8;
   std::size_t trials = 0;
   std::set<std::size_t> continued_once;
+  auto defect_count = [](const BD& g) {
+    std::size_t invalid = g.stats.singularities_misplaced;
+    for(const auto& b : g.blocks) if(!b.is_valid()) ++invalid;
+    return invalid;
+  };
+  std::size_t best_score = std::numeric_limits<std::size_t>::max(), best_round = 0, last_round = 0;
+  std::size_t best_repaired = 0, best_continued = 0;
+  std::vector<std::size_t> best_removed;
+  std::vector<Sep> best_seps;
   for(std::size_t round = 0;; ++round)
   {
+    last_round = round;
     std::vector<std::vector<std::size_t> > triangular;
     if(round == 0 && have_first) { bd = std::move(first); triangular = first_tri; }
     else build(separatrices.separatrices, {}, {}, none, bd, triangular);
+    // a round that leaves the graph worse than the best one seen (removals take curves from singularities) is
+    // undone at the end: the repair never makes the decomposition worse by this count
+    {
+      const std::size_t sc = defect_count(bd);
+      if(sc < best_score)
+      {
+        best_score = sc; best_round = round;
+        best_seps = separatrices.separatrices; best_repaired = repaired; best_continued = continued_count; best_removed = removed_ids;
+      }
+    }
     if(!repair || triangular.empty() || round >= round_cap || round > separatrices.separatrices.size()) break;
     const std::size_t candidates = 2 * triangular.front().size();
     if(trials + candidates <= trial_budget)
@@ -910,6 +930,13 @@ void build_surface_block_decomposition(const TriangleMesh& tm, const VPM& vpm, S
       }
       ++repaired;
     }
+  }
+  if(best_round != last_round)
+  {
+    separatrices.separatrices = best_seps;
+    repaired = best_repaired; continued_count = best_continued; removed_ids = best_removed;
+    std::vector<std::vector<std::size_t> > triangular;
+    build(separatrices.separatrices, {}, {}, none, bd, triangular);
   }
   separatrices.update_counts();
   bd.stats.traced = separatrices.traced;

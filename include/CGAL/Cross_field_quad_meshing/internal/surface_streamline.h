@@ -659,6 +659,48 @@ bool trace_surface_cut(const Tracer& tr, const Surface_tracing_data& D, std::siz
   return T.pts.size() >= 2;
 }
 
+// Start angles of a singularity of index k/4 whose sampled zeros are not 4 - k (a coarse or strongly curved
+// neighbourhood: the field on the sampling circle is far from the ideal one, and a wrong number of separatrices
+// can never make the singularity a corner of exactly 4 - k blocks). Around an ideal singularity the angle from the
+// radial direction to the cross, g(phi) = wrap_quarter(theta(phi) - phi), is theta0 + (k/4 - 1) phi modulo pi/2 (eq. 11-12),
+// so theta0 is the circular mean, with period pi/2, of g(phi) + (1 - k/4) phi over the M + 1 samples `gv` (at
+// phi = 2 pi j / M), and the zeros are phi_j = 4 (theta0 + j pi/2) / (4 - k), j = 0 .. 3 - k, 2 pi / (4 - k) apart.
+// Each of them is replaced by the closest sampled zero (`found`) within a quarter of the spacing, if any, so the
+// directions the field does show are kept.
+inline std::vector<double> ideal_start_angles(const std::vector<double>& gv, int index_quarters, const std::vector<double>& found)
+{
+  const int n = 4 - index_quarters;
+  const std::size_t M = gv.size() - 1;
+  double c = 0., s = 0.;
+  for(std::size_t j = 0; j < M; ++j)
+  {
+    const double phi = 2. * CGAL_PI * double(j) / double(M);
+    const double a = 4. * (gv[j] + (1. - index_quarters / 4.) * phi);
+    c += std::cos(a); s += std::sin(a);
+  }
+  const double theta0 = 0.25 * std::atan2(s, c);
+  const double spacing = 2. * CGAL_PI / n;
+  std::vector<double> z;
+  std::vector<char> used(found.size(), 0);
+  for(int j = 0; j < n; ++j)
+  {
+    double phi = 4. * (theta0 + j * 0.5 * CGAL_PI) / n;
+    phi = std::fmod(phi, 2. * CGAL_PI); if(phi < 0.) phi += 2. * CGAL_PI;
+    long best = -1; double bd = 0.25 * spacing;
+    for(std::size_t i = 0; i < found.size(); ++i)
+    {
+      if(used[i]) continue;
+      double d = std::fmod(std::abs(found[i] - phi), 2. * CGAL_PI);
+      if(d > CGAL_PI) d = 2. * CGAL_PI - d;
+      if(d < bd) { bd = d; best = long(i); }
+    }
+    if(best >= 0) { used[std::size_t(best)] = 1; phi = found[std::size_t(best)]; }
+    z.push_back(phi);
+  }
+  std::sort(z.begin(), z.end());
+  return z;
+}
+
 // The surface version of `trace_separatrices()`, see there.
 template <class TriangleMesh, class EdgeCrossMap, class VPM>
 Separatrix_set<TriangleMesh>
@@ -773,7 +815,9 @@ trace_surface_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
       ++out.start_anomalies;
       out.warnings.push_back("singularity " + std::to_string(k) + " of index " + std::to_string(S.index_quarters) +
                              "/4: " + std::to_string(zeros.size()) + " radial branches found, " +
-                             std::to_string(expected) + " expected");
+                             std::to_string(expected) + " expected (the " + std::to_string(expected) +
+                             " directions of the fitted ideal singularity are used)");
+      if(expected > 0) zeros = ideal_start_angles(gv, S.index_quarters, zeros);
     }
     D.zeros[k] = zeros;
   }
