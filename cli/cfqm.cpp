@@ -371,6 +371,22 @@ struct Blocks_data
   CFQM::Block_decomposition<Mesh> decomposition;
 };
 
+// One entry per traced separatrix of `cfqm blocks`: where it starts and ends and whether the decomposition kept
+// it, so that a lost separatrix (redundant, removed by a triangular-block repair, an uncut limit cycle) can be found.
+json separatrix_list_json(const CFQM::Separatrix_set<Mesh>& set)
+{
+  auto end_json = [](CFQM::Separatrix_end_kind k, std::size_t i) {
+    static const char* names[] = {"singularity", "corner", "boundary", "t_junction", "length_bound"};
+    return json::array({names[int(k)], i});
+  };
+  json list = json::array();
+  for(const auto& s : set.separatrices)
+    list.push_back({{"id", s.id}, {"start", end_json(s.start_kind, s.start_index)}, {"end", end_json(s.end_kind, s.end_index)},
+                    {"length", s.length}, {"kept", s.kept()}, {"redundant", s.redundant}, {"removed", s.removed},
+                    {"limit_cycle", s.limit_cycle}});
+  return list;
+}
+
 // The outline of a four-sided block: its side curves, end to end, counterclockwise.
 std::vector<Point_3> block_outline(const CFQM::Block_decomposition<Mesh>& bd,
                                    const CFQM::Block_decomposition<Mesh>::Block& b)
@@ -811,7 +827,10 @@ int run(const Options& o, json& report, Written_outputs& written)
     report["separatrices"] = {{"traced", bd.stats.traced},
                               {"kept", bd.stats.kept},
                               {"redundant_removed", bd.stats.redundant_removed},
-                              {"limit_cycles", bd.stats.limit_cycles}};
+                              {"limit_cycles", bd.stats.limit_cycles},
+                              {"removed_for_repair", bd.removed_for_repair},
+                              {"continued_for_repair", bd.stats.separatrices_continued},
+                              {"list", separatrix_list_json(blocks->separatrices)}};
     std::size_t four_sided = 0;
     for(const auto& b : bd.blocks) four_sided += b.is_valid() ? 1 : 0;
     report["blocks"] = {{"count", bd.blocks.size()},

@@ -109,15 +109,20 @@ if [ -s "$work/hemi.vtk" ] && [ "$(json_get "$work/hemi.json" "r['blocks']['vali
   ok "blocks hemisphere: output written, report says valid"; else fail "blocks hemisphere: $(json_get "$work/hemi.json" "r.get('blocks')")"; fi
 expect_success "blocks hemisphere to .msh" blocks "$data/bench/surfaces/hemisphere/small.off" -o "$work/hemi.msh" --quiet
 if grep -q '\$Entities' "$work/hemi.msh"; then ok "blocks hemisphere: .msh written"; else fail "blocks hemisphere: no .msh"; fi
-# an invalid decomposition is an error unless --allow-invalid-blocks. Triangle's face.poly has a 5-sided block today
-# (README's known limits); should it become valid, the plain run must succeed instead.
-expect_success "blocks face.poly, invalid allowed" blocks "$data/public/face.poly" -o "$work/facep.vtk" --report "$work/facep.json" --allow-invalid-blocks --quiet
-if [ "$(json_get "$work/facep.json" "r['blocks']['valid']")" = "False" ]; then
-  expect_error "blocks on an invalid decomposition (face.poly)" "invalid block decomposition" "$work/facep2.vtk" blocks "$data/public/face.poly" -o "$work/facep2.vtk"
-  if [ -s "$work/facep.vtk" ]; then ok "blocks face.poly: written with --allow-invalid-blocks, report says invalid"; else fail "blocks face.poly: nothing written"; fi
-else
-  expect_success "blocks face.poly (valid)" blocks "$data/public/face.poly" -o "$work/facep2.vtk"
-fi
+# an invalid decomposition is an error unless --allow-invalid-blocks: the L-shape with its corners ignored
+# (--feature-angle 100: no boundary vertex turns by more) is one block with no corner
+expect_success "blocks lshape without corners, invalid allowed" blocks "$examples/lshape.poly" -o "$work/nocorner.vtk" --report "$work/nocorner.json" --feature-angle 100 --allow-invalid-blocks --quiet
+if [ "$(json_get "$work/nocorner.json" "(r['blocks']['valid'], len(r['input']['corners']), r['blocks']['four_sided'])")" = "(False, 0, 0)" ] && [ -s "$work/nocorner.vtk" ]; then
+  ok "blocks lshape without corners: written with --allow-invalid-blocks, report says invalid"
+else fail "blocks lshape without corners: $(json_get "$work/nocorner.json" "r.get('blocks')")"; fi
+expect_error "blocks on an invalid decomposition (lshape without corners)" "invalid block decomposition" "$work/nocorner2.vtk" blocks "$examples/lshape.poly" -o "$work/nocorner2.vtk" --feature-angle 100
+# Triangle's face.poly (dangling segments, isolated points, corners between multiples of 90 degrees, a singularity
+# merged with a convex corner): valid since separatrices end at a corner only along one of its own directions;
+# the report lists every traced separatrix with its ends and whether the decomposition kept it
+expect_success "blocks face.poly" blocks "$data/public/face.poly" -o "$work/facep.vtk" --report "$work/facep.json" --quiet
+if [ "$(json_get "$work/facep.json" "r['blocks']['valid'] and r['blocks']['count'] == r['blocks']['four_sided'] and r['blocks']['euler_relation_holds'] and len(r['separatrices']['list']) == r['separatrices']['traced'] and sum(1 for s in r['separatrices']['list'] if s['kept']) == r['separatrices']['kept']")" = "True" ]; then
+  ok "blocks face.poly: valid, four-sided blocks, Euler's relation; the separatrix list matches the counts"
+else fail "blocks face.poly: $(json_get "$work/facep.json" "(r.get('blocks'), r.get('separatrices', {}).get('kept'))")"; fi
 # the cylinder has no singularity and no separatrix: the cut rule's field lines make its annulus four-sided disks
 expect_success "blocks cylinder (no singularity)" blocks "$data/bench/surfaces/cylinder/small.off" -o "$work/cyl.vtk" --report "$work/cyl.json" --quiet
 if [ -s "$work/cyl.vtk" ] && [ "$(json_get "$work/cyl.json" "r['blocks']['valid'] and r['blocks']['euler_relation_holds'] and r['blocks']['count'] == r['blocks']['four_sided'] >= 2 and r['blocks']['non_disk_cuts'] >= 2 and len(r['singularities']) == 0")" = "True" ]; then
@@ -188,13 +193,14 @@ QC
 # singularities merged with 240-degree corners): valid blocks, irregular interior vertices = interior singularities,
 # and judged by quadcheck.py against the triangulated domain: all quads, conforming, none inverted, boundary within
 # h/10, area within 1e-3, interior irregular vertices = the interior singularities, boundary irregular vertices at
-# most the corners, quality at least the paper's Table 1 (face.poly is not yet there: see scripts/sweep_planar.sh)
+# most the corners, quality at least the paper's Table 1 (face.poly's blocks are valid, but its quad mesh is not yet
+# there: an inverted quad; see scripts/sweep_planar.sh)
 for pub in double_hex3; do
   expect_success "mesh public $pub.poly" mesh "$data/public/$pub.poly" -o "$work/q_$pub.msh" --report "$work/q_$pub.json" --quiet
   if [ "$(json_get "$work/q_$pub.json" "r['blocks']['valid'] and r['quad_mesh']['irregular_interior_vertices'] == sum(1 for s in r['singularities'] if not s['on_boundary'])")" = "True" ]; then
     ok "$pub.poly: valid blocks; irregular interior vertices are the singularities"
   else fail "$pub.poly: $(json_get "$work/q_$pub.json" "(r.get('blocks'), r.get('quad_mesh'), r.get('error'))" 2>&1 | head -c 400)"; fi
-  if [ "$pub" = double_hex3 ] && [ -n "$shared" ] && [ -f "$shared/tools/quadcheck.py" ] && [ -f "$work/q_$pub.msh" ]; then
+  if [ -n "$shared" ] && [ -f "$shared/tools/quadcheck.py" ] && [ -f "$work/q_$pub.msh" ]; then
     "$cfqm" triangulate "$data/public/$pub.poly" -o "$work/dom_$pub.off" --quiet
     python3 "$shared/tools/quadcheck.py" "$work/q_$pub.msh" --domain "$work/dom_$pub.off" --json "$work/qc_$pub.json" >/dev/null 2>&1
     verdict=$(planar_quadcheck_verdict "$work/qc_$pub.json" "$work/q_$pub.json" corners_and_tfi)

@@ -201,7 +201,37 @@ struct Tracing_data
   std::vector<double> capture;
   std::vector<char> active;
   std::vector<int> merged_corner; // per singularity: the corner it is merged with, or -1
+  // per corner: the directions of the separatrices that start from it (none for a corner of valence 1); empty: no
+  // record, every corner accepts every end
+  std::vector<std::vector<V2> > corner_dirs;
+  std::vector<double> corner_tolerance; // per corner: the largest angle (radians) between an arrival and a start direction
+  std::vector<double> corner_start, corner_alpha; // per corner: direction angle of the edge the interior sector starts from (ccw), its angle (0: unknown)
 };
+
+// A separatrix may end exactly at a domain corner of valence n > 1 only as a copy of one of the corner's own
+// separatrices: it comes from P along one of their start directions (within a quarter of their angular spacing, at
+// most 25 degrees). Such a corner is shared by n blocks and has n - 1 curves into the domain: any other end would
+// cut an extra sliver off the corner (a three-sided block there, or a block with the corner on its side). A convex
+// corner (valence 1) may take a separatrix that splits it into two blocks with angles of at least a quarter of its
+// angle each (a diagonal into a square's corner), not one that comes in along one of its edges.
+inline bool corner_accepts(const Tracing_data& D, std::size_t c, const V2& P)
+{
+  if(D.corner_dirs.size() != D.cpos.size()) return true;
+  const V2 r = P - D.cpos[c];
+  if(!(norm(r) > 0.)) return false;
+  if(D.corner_dirs[c].empty())
+  {
+    const double alpha = D.corner_alpha[c];
+    if(!(alpha > 0.)) return true;
+    double a = angle_of(r) - D.corner_start[c];
+    while(a < 0.) a += 2. * CGAL_PI;
+    while(a >= 2. * CGAL_PI) a -= 2. * CGAL_PI;
+    return a >= 0.25 * alpha && a <= 0.75 * alpha;
+  }
+  for(const V2& d : D.corner_dirs[c])
+    if(std::acos((std::max)(-1., (std::min)(1., dot(unit(r), d)))) < D.corner_tolerance[c]) return true;
+  return false;
+}
 
 // traces from P (the last point of T) in the direction closest to dir until a stop; see trace_separatrices()
 template <class Tracer>
@@ -231,7 +261,8 @@ void trace_streamline(const Tracer& tr, const Tracing_data& D, Trace& T, V2 P, V
       if(norm(X - bs.a) < 1e-6 * hl) X = bs.a;
       else if(norm(X - bs.b) < 1e-6 * hl) X = bs.b;
       for(std::size_t c = 0; c < D.cpos.size(); ++c)
-        if(norm(X - D.cpos[c]) < 0.25 * hl) { X = D.cpos[c]; T.end_kind = Separatrix_end_kind::CORNER; T.end_index = c; break; }
+        if(norm(X - D.cpos[c]) < 0.25 * hl && corner_accepts(D, c, P))
+        { X = D.cpos[c]; T.end_kind = Separatrix_end_kind::CORNER; T.end_index = c; break; }
       T.pts.push_back(X);
       return;
     }
@@ -242,6 +273,7 @@ void trace_streamline(const Tracer& tr, const Tracing_data& D, Trace& T, V2 P, V
     {
       const int mc = D.merged_corner.empty() ? -1 : D.merged_corner[k];
       if(!D.active[k] && mc < 0) continue;
+      if(mc >= 0 && !corner_accepts(D, std::size_t(mc), P)) continue;
       if(int(k) == own_singularity && !left_own) continue;
       // from a corner: no capture before the step is 2 r away from it (a merged or close singularity's patch may
       // cover the corner itself, or a neighbouring corner)
@@ -385,10 +417,15 @@ namespace Cross_field_quad_meshing {
  * \f$ P_{i+1} = P_i + h (u_i + u_j)/|u_i + u_j| \f$. Points are located by walking across edges from the face of
  * the previous point (with `PMP::locate_with_AABB_tree()` when a walk leaves the mesh). A separatrix stops
  * - at the boundary: the end point is the intersection of the last step with the boundary edge it crosses
- *   (snapped to a corner closer than a quarter of the local edge length, to a boundary vertex closer than 1e-6 of it);
+ *   (snapped to a boundary vertex closer than 1e-6 of the local edge length, and to a corner closer than a quarter of
+ *   it only when the separatrix comes in along one of the corner's own start directions, within a quarter of their
+ *   spacing and at most 25 degrees: a corner of valence \f$ n \f$ is shared by \f$ n \f$ blocks, and any other end
+ *   there would cut an extra sliver off it; a convex corner, of valence 1, takes a separatrix only when it splits the
+ *   corner's angle into two parts of at least a quarter of it each);
  * - when a step passes closer than \f$ r \f$ to a singularity (its own one only after it went farther than \f$ 2r \f$;
  *   from a corner, none before it went farther than \f$ 2r \f$ from the corner):
- *   it then ends exactly at that singularity's position, or at the corner the singularity is merged with;
+ *   it then ends exactly at that singularity's position, or at the corner the singularity is merged with (only
+ *   when it comes in along one of that corner's start directions, as above; otherwise it goes on);
  * - at the length bound: the separatrix is a limit cycle. It is cut at its first crossing, after a length of
  *   10 steps, with a separatrix that is not a limit cycle or with an already cut one (or with itself), and ends
  *   there at a T-junction (the crossing point is inserted into the other polyline). If it crosses none, it is `removed`.
@@ -506,6 +543,45 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   ctx->D.capture = capture;
   ctx->D.active = active;
 
+  // ---- start directions at the corners of valence n > 1 (traced below, after the singularities' separatrices)
+  std::vector<std::vector<V2> > corner_dirs(corners.size());
+  std::vector<double> corner_tolerance(corners.size(), 0.);
+  std::vector<double> corner_start(corners.size(), 0.), corner_alpha(corners.size(), 0.);
+  for(std::size_t ci = 0; ci < corners.size(); ++ci)
+  {
+    const auto& C = corners[ci];
+    const V2 v = cpos[ci];
+    std::vector<V2> nb;
+    for(auto h : halfedges_around_target(halfedge(C.vertex, tm), tm))
+      if(is_border(h, tm) || is_border(opposite(h, tm), tm)) nb.push_back(to_v2(get(vpm, source(h, tm))));
+    if(nb.size() != 2)
+    {
+      if(out.corner_valence[ci] >= 2) out.warnings.push_back("corner " + std::to_string(ci) + " is not on a single boundary fan: skipped");
+      continue;
+    }
+    const double alpha = C.angle_degrees * CGAL_PI / 180.;
+    double a0 = angle_of(nb[0] - v), a1 = angle_of(nb[1] - v);
+    double ccw01 = a1 - a0; while(ccw01 < 0.) ccw01 += 2. * CGAL_PI; while(ccw01 >= 2. * CGAL_PI) ccw01 -= 2. * CGAL_PI;
+    // the interior is the ccw sector of size alpha from one of the two edges
+    const double start = std::abs(ccw01 - alpha) < std::abs((2. * CGAL_PI - ccw01) - alpha) ? a0 : a1;
+    corner_start[ci] = start;
+    corner_alpha[ci] = alpha;
+    if(out.corner_valence[ci] < 2) continue;
+    const double hl = tr.local_size(v);
+    const int n = out.corner_valence[ci];
+    for(int j = 1; j < n; ++j)
+    {
+      const double a = start + alpha * j / n;
+      const V2 ideal(std::cos(a), std::sin(a));
+      corner_dirs[ci].push_back(tr.closest_branch(v + ideal * (0.3 * hl), ideal));
+    }
+    corner_tolerance[ci] = (std::min)(25. * CGAL_PI / 180., 0.25 * alpha / n);
+  }
+  ctx->D.corner_dirs = corner_dirs;
+  ctx->D.corner_tolerance = corner_tolerance;
+  ctx->D.corner_start = corner_start;
+  ctx->D.corner_alpha = corner_alpha;
+
   std::vector<Trace> traces;
 
   // ---- the tracer
@@ -589,34 +665,15 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
 
   // ---- starts at concave corners
   for(std::size_t ci = 0; ci < corners.size(); ++ci)
-  {
-    const auto& C = corners[ci];
-    if(out.corner_valence[ci] < 2) continue;
-    const V2 v = cpos[ci];
-    std::vector<V2> nb;
-    for(auto h : halfedges_around_target(halfedge(C.vertex, tm), tm))
-      if(is_border(h, tm) || is_border(opposite(h, tm), tm)) nb.push_back(to_v2(get(vpm, source(h, tm))));
-    if(nb.size() != 2) { out.warnings.push_back("corner " + std::to_string(ci) + " is not on a single boundary fan: skipped"); continue; }
-    const double alpha = C.angle_degrees * CGAL_PI / 180.;
-    double a0 = angle_of(nb[0] - v), a1 = angle_of(nb[1] - v);
-    double ccw01 = a1 - a0; while(ccw01 < 0.) ccw01 += 2. * CGAL_PI; while(ccw01 >= 2. * CGAL_PI) ccw01 -= 2. * CGAL_PI;
-    // the interior is the ccw sector of size alpha from one of the two edges
-    const double start = std::abs(ccw01 - alpha) < std::abs((2. * CGAL_PI - ccw01) - alpha) ? a0 : a1;
-    const double hl = tr.local_size(v);
-    const int n = out.corner_valence[ci];
-    for(int j = 1; j < n; ++j)
+    for(const V2& dir : corner_dirs[ci])
     {
-      const double a = start + alpha * j / n;
-      const V2 ideal(std::cos(a), std::sin(a));
-      const V2 dir = tr.closest_branch(v + ideal * (0.3 * hl), ideal);
       Trace T;
-      T.pts.push_back(v);
+      T.pts.push_back(cpos[ci]);
       T.start_kind = Separatrix_end_kind::CORNER;
       T.start_index = ci;
-      trace(T, v, dir, -1);
+      trace(T, cpos[ci], dir, -1);
       traces.push_back(T);
     }
-  }
 
   // ---- limit cycles: cut at the first crossing
   const double tol = 1e-9 * (std::max)(1e-300, tr.diagonal);
@@ -732,10 +789,13 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
     {
       if(out.separatrices[ids[a]].redundant) continue;
       for(std::size_t b = a + 1; b < ids.size(); ++b)
+      {
+        const double copy_distance =
+          (std::max)(3. * tr.mean_edge_length, 0.1 * (std::min)(out.separatrices[ids[a]].length, out.separatrices[ids[b]].length));
         if(!out.separatrices[ids[b]].redundant && sets[a] == sets[b] &&
-           hausdorff(traces[ids[a]].pts, traces[ids[b]].pts) <
-             (std::max)(3. * tr.mean_edge_length, 0.1 * (std::min)(out.separatrices[ids[a]].length, out.separatrices[ids[b]].length)))
+           hausdorff(traces[ids[a]].pts, traces[ids[b]].pts) < copy_distance)
           out.separatrices[ids[b]].redundant = true; // ids are increasing: the lower id is kept
+      }
     }
   }
   out.update_counts();
