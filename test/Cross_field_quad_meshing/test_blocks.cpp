@@ -529,6 +529,12 @@ int main()
   const Mesh sqh = make_mesh({ rectangle(0, 0, 1, 1), circle(0.5, 0.5, 0.2, 0.2, 48, true) }, 0.05);
   run("square with hole", sqh, -1, -1, -1);
 
+  // an annulus: the field turns with the boundary and has no singularity, so no separatrix starts anywhere and the
+  // domain is one ring-shaped block; the planar cut rule adds two field lines from the outer circle to the inner one
+  std::cout << "== annulus (cut rule)" << std::endl;
+  const Mesh ring = make_mesh({ circle(0, 0, 1, 1, 96), circle(0, 0, 0.5, 0.5, 48, true) }, 0.06);
+  run("annulus", ring, 2, 0, 2);
+
   std::cout << "== plate with 4 holes" << std::endl;
   const Mesh plate = make_mesh({ rectangle(0, 0, 4, 2), circle(0.80, 0.70, 0.30, 0.30, 40, true), circle(1.90, 1.25, 0.40, 0.40, 48, true),
                                  circle(2.95, 0.60, 0.25, 0.25, 36, true), circle(3.30, 1.40, 0.30, 0.30, 40, true) }, 0.1);

@@ -98,7 +98,7 @@ struct Block_decomposition
     std::size_t separatrices_continued = 0;      ///< repairs that continued a separatrix past the singularity it ended at
     std::size_t separatrices_used = 0;           ///< separatrices in the final graph
     std::size_t singularities_misplaced = 0;     ///< interior singularities that are not a corner of exactly 4 - k blocks (k/4 the index)
-    std::size_t non_disk_cuts = 0;               ///< surfaces: field lines added by the cut rule to make non-disk blocks disks
+    std::size_t non_disk_cuts = 0;               ///< field lines added by the cut rule to make non-disk blocks disks
   };
 
   std::vector<Node> nodes;
@@ -133,6 +133,7 @@ struct Block_decomposition
 // the construction, which needs the types above
 #include <CGAL/Cross_field_quad_meshing/internal/block_graph.h>
 #include <CGAL/Cross_field_quad_meshing/internal/surface_block_graph.h>
+#include <CGAL/Cross_field_quad_meshing/internal/planar_cut_rule.h>
 
 namespace CGAL {
 namespace Cross_field_quad_meshing {
@@ -158,6 +159,14 @@ namespace Cross_field_quad_meshing {
  * (`stats.singularities_misplaced`) is applied (ties: continuations
  * first, then the highest id). Repairs are counted in `stats.triangular_blocks_repaired` (of which
  * `stats.separatrices_continued` continuations; the removed ids are in `removed_for_repair`).
+ *
+ * <b>Cut rule</b> (planar domains, beyond the paper; internal/planar_cut_rule.h). Before the repairs, a block with
+ * several boundary cycles — an annulus whose field has no singularity has no separatrix at all — is cut by field
+ * lines (`Separatrix_set::trace_planar_cut`, kept in `separatrices` with `Separatrix::cut`): from the middle of the
+ * edges at a quarter and three quarters of the length of its longest boundary cycle, along the cross branch that
+ * heads into the block, to the domain boundary (crossing other curves on the way, which the graph makes nodes). A
+ * line that ends elsewhere (at a singularity, or at the length bound) is dropped. At most 4 rounds;
+ * `stats.non_disk_cuts` counts the lines.
  *
  * <b>Surfaces</b> (internal/surface_block_graph.h). The kept separatrix polylines are cut into the input mesh:
  * each face they meet is re-triangulated in its plane by a constrained Delaunay triangulation (exact predicates) of
@@ -242,6 +251,9 @@ build_block_decomposition(const TriangleMesh& tm, Separatrix_set<TriangleMesh>& 
   for(const auto& c : corners)
     cpos.push_back(internal::V2(CGAL::to_double(c.position.x()), CGAL::to_double(c.position.y())));
 
+  // blocks that are not disks (an annulus without singularity) are cut by field lines first
+  const std::size_t cuts =
+    internal::apply_planar_cut_rule<Block_decomposition<TriangleMesh> >(tr, separatrices, spos, s_interior, s_quarters, cpos);
   const bool repair = choose_parameter(get_parameter(np, internal_np::repair_triangular_blocks), true);
   Block_decomposition<TriangleMesh> bd;
   std::size_t repaired = 0;
@@ -322,6 +334,7 @@ build_block_decomposition(const TriangleMesh& tm, Separatrix_set<TriangleMesh>& 
   bd.stats.triangular_blocks_repaired = repaired;
   bd.removed_for_repair = removed_ids;
   bd.stats.separatrices_continued = continued_count;
+  bd.stats.non_disk_cuts = cuts;
   return bd;
 }
 

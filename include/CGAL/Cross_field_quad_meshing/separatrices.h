@@ -67,7 +67,7 @@ struct Separatrix
   bool limit_cycle = false;              ///< reached the length bound while tracing (then cut at a T-junction, or `removed`)
   bool redundant = false;                ///< removed by the cleaning (Algorithm 1): another separatrix has the same ends and crossings
   bool removed = false;                  ///< removed for another reason (an uncuttable limit cycle, or a triangular-block repair)
-  /// not a separatrix but a field line added by the cut rule of `build_block_decomposition()` on surfaces, so that
+  /// not a separatrix but a field line added by the cut rule of `build_block_decomposition()`, so that
   /// a block that is not a disk (an annulus, a piece of torus) becomes disks (its ends are T-junctions or on the boundary)
   bool cut = false;
   std::vector<std::size_t> crossed;      ///< ids of the separatrices it crosses (computed for the cleaning)
@@ -117,6 +117,11 @@ struct Separatrix_set
   std::function<bool(typename Separatrix<TriangleMesh>::face_descriptor f, const std::array<double, 3>& w, const std::array<double, 3>& dir,
                      bool interior, const std::vector<const Separatrix<TriangleMesh>*>& obstacles, Separatrix<TriangleMesh>& cut,
                      long& hit, std::size_t& hit_segment)> trace_cut;
+  /// planar domains: traces a field line from the point `(x, y)` on the boundary of a block (the domain boundary or
+  /// a separatrix) along the cross branch closest to the direction `(dx, dy)`, until the domain boundary. Fills `cut`'s
+  /// geometry and end; returns false if the line ends anywhere else (a singularity's patch, the length bound). Set by
+  /// `trace_separatrices()` on planar domains; used by the cut rule of `build_block_decomposition()`.
+  std::function<bool(double x, double y, double dx, double dy, Separatrix<TriangleMesh>& cut)> trace_planar_cut;
 
   /// counts `kept`
   void update_counts()
@@ -818,6 +823,27 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
     fill_separatrix_geometry(keep->tr, sp, p);
     sp.end_kind = T.end_kind;
     sp.end_index = T.end_index;
+    return true;
+  };
+  // field lines of the cut rule (non-disk blocks, see build_block_decomposition()); keeps the mesh by reference
+  out.trace_planar_cut = [keep](double x, double y, double dx, double dy, Separatrix<TriangleMesh>& cut) -> bool
+  {
+    const V2 P(x, y), ideal = unit(V2(dx, dy));
+    const V2 dir = keep->tr.closest_branch(P + ideal * (0.3 * keep->tr.local_size(P)), ideal);
+    Trace T;
+    T.pts.push_back(P);
+    T.start_kind = Separatrix_end_kind::BOUNDARY;
+    T.start_index = 0;
+    trace_streamline(keep->tr, keep->D, T, P, dir, -1);
+    if(T.end_kind != Separatrix_end_kind::BOUNDARY) return false;
+    std::vector<V2> p;
+    for(const V2& q : T.pts) if(p.empty() || q != p.back()) p.push_back(q);
+    if(p.size() < 2) return false;
+    fill_separatrix_geometry(keep->tr, cut, p);
+    cut.start_kind = Separatrix_end_kind::BOUNDARY;
+    cut.end_kind = T.end_kind;
+    cut.end_index = T.end_index;
+    cut.cut = true;
     return true;
   };
   return out;

@@ -435,7 +435,7 @@ optimize_corner_angles(Planar_quad_mesh& m, int sweeps = 10,
     if(slide_loop[w] >= 0) { l = slide_loop[w]; s = slide_s[w]; }
     else { l = at_loop[w]; s = at_s[w]; }
   };
-  // largest chord deviation of the boundary edges at v, with v at arc length s_v
+  // largest chord deviation and largest sliver area of the boundary edges at v, with v at arc length s_v
   auto boundary_deviation = [&](std::size_t v, double s_v) {
     double dev = 0.;
     for(std::size_t w : boundary_nbr[v])
@@ -447,6 +447,32 @@ optimize_corner_angles(Planar_quad_mesh& m, int sweeps = 10,
     }
     return dev;
   };
+  auto boundary_slivers = [&](std::size_t v, double s_v) {
+    double area = 0.;
+    for(std::size_t w : boundary_nbr[v])
+    {
+      long l; double s;
+      arc_of(w, l, s);
+      if(l != slide_loop[v]) continue;
+      area += slider.chord_area(std::size_t(l), s_v, s, m.points[v], m.points[w]);
+    }
+    return area;
+  };
+  // how much the slides may still grow the slivers of the boundary edges, in all: up to sliding_area_cap of the
+  // area (as in smooth_corner_angles())
+  double slivers_total = 0.;
+  for(std::size_t v = 0; v < nv; ++v)
+    if(slide_loop[v] >= 0)
+      for(std::size_t w : boundary_nbr[v])
+      {
+        long l; double s;
+        arc_of(w, l, s);
+        if(l != slide_loop[v]) continue;
+        // an edge between two sliding vertices is seen from both ends
+        slivers_total += (slide_loop[w] >= 0 ? 0.5 : 1.) * slider.chord_area(std::size_t(l), slide_s[v], s, m.points[v], m.points[w]);
+      }
+  double sliver_budget = (std::max)(0., internal::angle_smoothing::sliding_area_cap *
+                                        internal::angle_smoothing::quads_area(m.points, m.quads) - slivers_total);
   const double dirs[8][2] = {{1, 0}, {0.7071067811865476, 0.7071067811865476}, {0, 1}, {-0.7071067811865476, 0.7071067811865476},
                              {-1, 0}, {-0.7071067811865476, -0.7071067811865476}, {0, -1}, {0.7071067811865476, -0.7071067811865476}};
   for(int sw = 0; sw < sweeps; ++sw)
@@ -463,6 +489,7 @@ optimize_corner_angles(Planar_quad_mesh& m, int sweeps = 10,
       r /= double(nbr[v].size());
       const std::array<double, 2> start = m.points[v];
       const double deviation_limit = sliding ? (std::max)(boundary_deviation(v, slide_s[v]), 0.05 * h) : 0.;
+      const double slivers_before = sliding ? boundary_slivers(v, slide_s[v]) : 0.;
       for(double step = 0.2 * r; step >= 0.0125 * r * 0.999; step *= 0.5)
       {
         for(int repeat = 0; repeat < 4; ++repeat)
@@ -480,7 +507,8 @@ optimize_corner_angles(Planar_quad_mesh& m, int sweeps = 10,
             {
               s_c = base_s + (c == 0 ? step : -step);
               m.points[v] = slider.point_at(std::size_t(slide_loop[v]), s_c);
-              if(boundary_deviation(v, s_c) > deviation_limit) continue;
+              if(boundary_deviation(v, s_c) > deviation_limit ||
+                 boundary_slivers(v, s_c) - slivers_before > sliver_budget) continue;
             }
             else m.points[v] = {{base[0] + step * dirs[c][0], base[1] + step * dirs[c][1]}};
             const std::pair<double, double> q = W::local_quality(m.points, m.quads, inc[v]);
@@ -495,6 +523,7 @@ optimize_corner_angles(Planar_quad_mesh& m, int sweeps = 10,
           cur = best_q;
         }
       }
+      if(sliding) sliver_budget -= boundary_slivers(v, slide_s[v]) - slivers_before;
       if(m.points[v] != start) ++moves;
     }
     ++res.sweeps;

@@ -44,6 +44,27 @@ namespace angle_smoothing {
 typedef std::array<double, 2> P2;
 typedef std::array<std::size_t, 4> Quad;
 
+// Sliding boundary vertices may grow the slivers between the boundary edges and the input boundary (their areas
+// summed over the edges) up to this fraction of the mesh area, or keep them as they were if they were larger: the
+// quad mesh's area then stays within 1e-3 of the domain's. The 5 % h deviation bound alone is not enough where the
+// quads are coarse for the domain (few quads across it): every edge slides off the input vertices it was snapped
+// to, each cuts a sliver of about s h theta / 2 (s the slide, theta the boundary's turn at the vertex, which sums to
+// 2 pi per loop), and on a coarse annulus they added up to 1.3e-3. Below the cap sliding is free, as before.
+constexpr double sliding_area_cap = 8e-4;
+
+// sum of the (absolute) areas of the quads
+inline double quads_area(const std::vector<P2>& x, const std::vector<Quad>& quads)
+{
+  double a = 0.;
+  for(const Quad& q : quads)
+  {
+    double t = 0.;
+    for(int k = 0; k < 4; ++k) t += x[q[k]][0] * x[q[(k + 1) % 4]][1] - x[q[(k + 1) % 4]][0] * x[q[k]][1];
+    a += 0.5 * std::abs(t);
+  }
+  return a;
+}
+
 // closed polylines with arc-length positions: where a boundary vertex sits and where it can slide
 struct Boundary_slider
 {
@@ -129,6 +150,33 @@ struct Boundary_slider
       k = k1;
     }
     return dev;
+  }
+  // area between the chord AB and the polyline from arc length sa to sb of loop l (the shorter way round), in
+  // absolute value: the sliver the straight edge AB cuts off the domain or adds to it
+  double chord_area(std::size_t l, double sa, double sb, const P2& A, const P2& B) const
+  {
+    const double L = length(l);
+    double fwd = std::fmod(sb - sa, L);
+    if(fwd < 0.) fwd += L;
+    P2 first = A, last = B;
+    if(fwd > 0.5 * L) { std::swap(sa, sb); std::swap(first, last); fwd = L - fwd; }
+    const std::size_t m = loops[l].size();
+    std::size_t k = (segment(l, sa) + 1) % m;
+    double s = cum[l][k] - sa;
+    if(s < 0.) s += L;
+    // shoelace over first, the polyline vertices, last (closed by the chord), relative to `first`
+    double twice = 0.;
+    P2 prev = first;
+    for(std::size_t steps = 0; s < fwd && steps < m; ++steps)
+    {
+      const P2& p = loops[l][k];
+      twice += (prev[0] - first[0]) * (p[1] - first[1]) - (prev[1] - first[1]) * (p[0] - first[0]);
+      prev = p;
+      s += cum[l][k + 1] - cum[l][k];
+      k = (k + 1) % m;
+    }
+    twice += (prev[0] - first[0]) * (last[1] - first[1]) - (prev[1] - first[1]) * (last[0] - first[0]);
+    return 0.5 * std::abs(twice);
   }
   // unit tangent (direction of increasing s) at arc length s
   P2 tangent_at(std::size_t l, double s) const
@@ -320,9 +368,11 @@ inline Result smooth(std::vector<P2>& x, const std::vector<Quad>& quads, const s
   if(n == 0) return res;
 
   // ---- boundary edges with a sliding end, and how far each may stray from the boundary: as far as at the start,
-  // or 5 % of the mean edge length (so sliding cannot coarsen the boundary where it is curved)
+  // or 5 % of the mean edge length (so sliding cannot coarsen the boundary where it is curved); and how much their
+  // slivers may grow in all (sliding_area_cap)
   std::vector<std::array<std::size_t, 2> > bedges;
   std::vector<double> bedge_limit;
+  double sliver_limit = 0.;
   {
     std::vector<std::array<std::size_t, 2> > e;
     for(const Quad& q : quads)
@@ -335,7 +385,9 @@ inline Result smooth(std::vector<P2>& x, const std::vector<Quad>& quads, const s
       if(!single || !located[a] || !located[b] || loop[a] != loop[b] || !(sliding[a] || sliding[b])) continue;
       bedges.push_back(e[i]);
       bedge_limit.push_back((std::max)(slider.chord_deviation(loop[a], arc[a], arc[b], x[a], x[b]), 0.05 * h));
+      sliver_limit += slider.chord_area(loop[a], arc[a], arc[b], x[a], x[b]);
     }
+    sliver_limit = (std::max)(sliver_limit, sliding_area_cap * quads_area(x, quads));
   }
 
   // ---- the terms of E, the pattern of H = J^T J (lower triangle), and for each term the slots of its 6 x 6 block
@@ -507,11 +559,14 @@ inline Result smooth(std::vector<P2>& x, const std::vector<Quad>& quads, const s
     bool folds = false;
     for(std::size_t qi = 0; qi < nq && !folds; ++qi)
       if(valid[qi] && !quad_is_valid(trial, quads[qi])) folds = true;
+    double slivers = 0.;
     for(std::size_t i = 0; i < bedges.size() && !folds; ++i)
     {
       const std::size_t a = bedges[i][0], b = bedges[i][1];
       if(slider.chord_deviation(loop[a], trial_arc[a], trial_arc[b], trial[a], trial[b]) > bedge_limit[i]) folds = true;
+      slivers += slider.chord_area(loop[a], trial_arc[a], trial_arc[b], trial[a], trial[b]);
     }
+    if(slivers > sliver_limit) folds = true;
     const double Et = folds ? E : energy(trial);
     if(folds || !(Et < E))
     {
