@@ -23,6 +23,7 @@
 #include <CGAL/property_map.h>
 
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <complex>
 #include <cstddef>
@@ -365,6 +366,9 @@ Cross_field_result compute_cross_field(const TriangleMesh& tm, EdgeCrossMap cros
   for(std::size_t i = 0; i < edges_v.size(); ++i) put(eidx, edges_v[i], i);
   for(std::size_t i = 0; i < faces_v.size(); ++i) put(fidx, faces_v[i], i);
 
+  typedef std::chrono::steady_clock Clock;
+  const auto t_start = Clock::now();
+  auto elapsed = [&t_start]() { return std::chrono::duration<double>(Clock::now() - t_start).count(); };
   const internal::Cr_mesh_data d = internal::build_cr_mesh_data(tm, vpm, edges_v, faces_v, eidx, fidx);
 
   const double eps = choose_parameter(get_parameter(np, internal_np::coherence_length), d.mean_edge_length);
@@ -402,7 +406,9 @@ Cross_field_result compute_cross_field(const TriangleMesh& tm, EdgeCrossMap cros
   // interleaved real form of A)
   const internal::Sp_matrix A = d.planar ? internal::cr_laplacian(d) : internal::real_connection_laplacian(d);
   internal::Ginzburg_landau_solver solver(A, d.edge_mass, fixed, penalty, target, eps, d.planar);
+  if(verbose) std::cerr << "[cross field] setup done at " << elapsed() << " s\n";
   Eigen::VectorXd x = solver.initial_guess(verbose);
+  if(verbose) std::cerr << "[cross field] initial guess done at " << elapsed() << " s\n";
   // Continuation in eps: singularities travel about one core size per Newton step, so on fine
   // meshes they first find their places with larger cores (eps_k = 2^k eps, as long as eps_k stays
   // below a 1/20 of the domain's size, sqrt(area)), each stage solved loosely, then the final
@@ -421,7 +427,10 @@ Cross_field_result compute_cross_field(const TriangleMesh& tm, EdgeCrossMap cros
     const internal::Gl_report r = solver.newton(x, stage_budget, 1e-4, verbose);
     stage_iterations += r.iterations;
     if(verbose)
-      std::cerr << "[cross field] continuation stage eps = " << e << ": " << r.iterations << " Newton steps\n";
+      std::cerr << "[cross field] continuation stage eps = " << e << ": " << r.iterations << " Newton steps, "
+                << r.factorizations << " factorisations (" << r.factor_seconds << " s), " << r.cg_iterations
+                << " CG iterations (" << r.cg_seconds << " s), line search " << r.line_search_seconds << " s, done at "
+                << elapsed() << " s\n";
   }
   solver.set_epsilon(eps);
   if(max_iterations > 0 && stages.empty())
@@ -433,7 +442,9 @@ Cross_field_result compute_cross_field(const TriangleMesh& tm, EdgeCrossMap cros
               << ", " << internal::Sparse_spd_solver::backend_name() << ": " << rep.iterations
               << " Newton steps (" << rep.modified_hessian_steps << " shifted, " << rep.inexact_steps
               << " by preconditioned CG, " << rep.cg_iterations << " CG iterations" << (rep.planar_path ? ", planar path" : "")
-              << "), " << rep.factorizations << " factorisations, residual " << rep.residual << "\n";
+              << "), " << rep.factorizations << " factorisations, residual " << rep.residual << ", final stage: factorisations "
+              << rep.factor_seconds << " s, CG " << rep.cg_seconds << " s, line search " << rep.line_search_seconds
+              << " s, done at " << elapsed() << " s\n";
 
   // back from the gauge frame to the edge frames
   for(std::size_t i = 0; i < d.n_edges; ++i)
