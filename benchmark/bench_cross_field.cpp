@@ -6,6 +6,9 @@
 // usage: bench_cross_field [max_triangles [min_triangles [domain [verbose]]]]
 //   max_triangles  default 150000: larger targets are skipped; min_triangles (default 0): smaller ones too
 //   domain         "all" (default), "disk" or "plate4holes"; verbose: any fourth argument prints the solver's log
+// environment: CFQM_BENCH_TARGET=N runs only meshes of about N triangles (e.g. 30000 for quick experiments).
+// Wall times suffer when other processes share the cores: the cpu columns (process CPU time, std::clock)
+// and their ratio are the steadier comparison then.
 
 #include "bench_domains.h"
 
@@ -16,6 +19,7 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <ctime>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
@@ -54,6 +58,10 @@ double seconds_since(std::chrono::steady_clock::time_point t0)
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+double cpu_seconds_since(std::clock_t c0) { return double(std::clock() - c0) / CLOCKS_PER_SEC; }
+
+double floor_cpu_s = 0.; // CPU time of the last floor_time()
+
 // one factorisation + solve of the real CR Laplacian restricted to interior edges
 double floor_time(const Mesh& m)
 {
@@ -79,8 +87,10 @@ double floor_time(const Mesh& m)
   Eigen::VectorXd x;
   CFQM::internal::Sparse_spd_solver solver;
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
   const bool ok = solver.solve_once(Kf, b, x);
   const double s = seconds_since(t0);
+  floor_cpu_s = cpu_seconds_since(c0);
   if(!ok) std::cerr << "floor: factorisation failed\n";
   return s;
 }
@@ -92,11 +102,13 @@ int main(int argc, char** argv)
   const std::string only = argc > 3 ? argv[3] : "all";
   const bool verbose = argc > 4;
   std::cout << "# backend: " << CFQM::internal::Sparse_spd_solver::backend_name() << "\n";
-  std::cout << "# domain      triangles  edges     newton  conv  field_s   floor_s  ratio   peak_MiB  KiB/tri  singular\n";
+  std::cout << "# domain      triangles  edges     newton  conv  field_s   floor_s  ratio   cpu_s     fl_cpu_s cpu_ratio  peak_MiB  KiB/tri  singular\n";
   struct Case { std::string name; double faces_per_inv_h2; };
   // Mesh_2 with the size bound h gives about c / h^2 triangles (c measured on these domains)
   const Case cases[] = { { "disk", 15.75 }, { "plate4holes", 33.8 } };
-  for(long target : { 10000L, 100000L, 1000000L })
+  std::vector<long> targets = { 10000L, 100000L, 1000000L };
+  if(std::getenv("CFQM_BENCH_TARGET")) targets = { std::atol(std::getenv("CFQM_BENCH_TARGET")) };
+  for(long target : targets)
   {
     if(target > max_triangles || target < min_triangles) continue;
     for(const Case& c : cases)
@@ -109,14 +121,16 @@ int main(int argc, char** argv)
       reset_peak();
       const long rss0 = status_kib("VmRSS:");
       const auto t0 = std::chrono::steady_clock::now();
+      const std::clock_t c0 = std::clock();
       const CFQM::Cross_field_result r = CFQM::compute_cross_field(m, field, CFQMP::max_newton_iterations(200).verbose(verbose));
-      const double field_s = seconds_since(t0);
+      const double field_s = seconds_since(t0), field_cpu_s = cpu_seconds_since(c0);
       const long peak = status_kib("VmHWM:") - rss0;
       const auto sing = CFQM::detect_singularities(m, field);
-      char line[256];
-      std::snprintf(line, sizeof line, "%-13s %9zu  %8zu  %6d  %4s  %8.2f  %7.3f  %6.1f  %8.1f  %7.2f  %zu\n",
+      char line[320];
+      std::snprintf(line, sizeof line, "%-13s %9zu  %8zu  %6d  %4s  %8.2f  %7.3f  %6.1f  %8.2f  %7.3f  %8.1f  %8.1f  %7.2f  %zu\n",
                     c.name.c_str(), std::size_t(num_faces(m)), std::size_t(num_edges(m)), r.newton_iterations,
-                    r.converged ? "yes" : "no", field_s, floor_s, field_s / floor_s, peak / 1024.,
+                    r.converged ? "yes" : "no", field_s, floor_s, field_s / floor_s, field_cpu_s, floor_cpu_s,
+                    field_cpu_s / floor_cpu_s, peak / 1024.,
                     double(peak) / double(num_faces(m)), sing.size());
       std::cout << line << std::flush;
     }

@@ -18,5 +18,6 @@ fi
 cmake --build "$build" --target bench_cross_field -j2 >/dev/null
 echo "Cross field (Ginzburg-Landau, CR edges, Newton) vs one Cholesky factorisation+solve of the real CR Laplacian"
 echo "field_s: compute_cross_field wall time; floor_s: analyse+factorise+solve of K (interior edges); ratio = field_s/floor_s"
+echo "cpu_s, fl_cpu_s, cpu_ratio: the same in process CPU time (steadier when other jobs share the cores)"
 echo "peak: VmHWM increase during compute_cross_field; target (issue 3): ratio <= 3 and < 1 KiB/tri at ~100k triangles"
 "$build/bin/bench_cross_field" "$max" "$min" "$domain" ${5:+"$5"}
