@@ -257,8 +257,10 @@ void compute_face_cross_directions(const TriangleMesh& tm, const EdgeCrossMap& c
  * first tries conjugate gradients preconditioned by that factorisation (inexact Newton), and factorises
  * again only when they fail. On a planar mesh (real operator) the Newton steps are truncated-Newton
  * conjugate-gradient steps instead, without any 2n x 2n matrix: each edge's residual is rotated into the frame of
- * its current value and preconditioned by two real n x n factorisations per \f$ \varepsilon \f$ (the CR Laplacian
- * plus \f$ 2 m_e/\varepsilon^2 \f$ for the amplitude, plus \f$ 0.02\, m_e/\varepsilon^2 \f$ for the phase); the general
+ * its current value and preconditioned by two real n x n operators per \f$ \varepsilon \f$ (the CR Laplacian
+ * plus \f$ 2 m_e/\varepsilon^2 \f$ for the amplitude, plus \f$ 0.02\, m_e/\varepsilon^2 \f$ for the phase), factorised,
+ * except the amplitude one when \f$ \varepsilon \f$ is about the mesh size: its shift then makes it diagonally
+ * dominant enough for two symmetric Gauss-Seidel sweeps (one factorisation less, cheaper CG iterations); the general
  * path takes over if that fails. All the real n x n factorisations of a planar solve (start, smoothing,
  * preconditioners) share one symbolic analysis, and with CHOLMOD their factors are made simplicial,
  * whose single right-hand-side solves are faster.

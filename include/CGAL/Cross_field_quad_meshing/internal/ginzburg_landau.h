@@ -167,6 +167,13 @@ struct Gl_planar_options
   double max_forcing = 0.3;       // eta_k = min(max_forcing, sqrt(|g_k| / g_0))
   double radial_shift = 2.;       // amplitude block of the preconditioner: K + radial_shift m/eps^2
   double tangential_shift = 0.02; // phase block: K + tangential_shift m/eps^2
+  // The amplitude block K + radial_shift m/eps^2 is approximated by radial_sweeps symmetric
+  // Gauss-Seidel sweeps instead of a factorisation when radial_shift sum m/eps^2 is at least
+  // radial_sweep_min_shift_ratio times its trace (at eps = mean edge length the ratio is about 0.1,
+  // at 2 eps about 0.025): one factorisation less and a cheaper preconditioner, for about the same
+  // number of CG iterations. radial_sweeps = 0 always factorises.
+  int radial_sweeps = 2;
+  double radial_sweep_min_shift_ratio = 0.05;
 };
 
 class Ginzburg_landau_solver
@@ -539,6 +546,9 @@ private:
   // gradients on H d = -g are preconditioned by rotating each edge's residual into that frame and
   // solving its radial part with K + 2 m/eps^2 and its tangential part with K: two real n x n
   // factorisations per value of eps, none per Newton step (the 2n x 2n Hessian is never formed).
+  // When eps is about the mesh size, 2 m/eps^2 is a sizeable part of the diagonal of K + 2 m/eps^2
+  // and symmetric Gauss-Seidel sweeps replace its factorisation (Gl_planar_options::radial_sweeps):
+  // measured on the 100k-triangle disk and plate, about as many CG iterations, each cheaper.
   // Steihaug truncation: CG stops at the forcing tolerance, on negative curvature (returning the
   // last iterate, or the preconditioned gradient at the first iteration) or after
   // max_cg_iterations; every such d is a descent direction, and Armijo backtracking on E follows.
@@ -553,19 +563,42 @@ private:
     const Sp_matrix& K = m_K;
     Vector c(nf);
     for(Eigen::Index k = 0; k < nf; ++k) c[k] = m_mass[m_free_edges[std::size_t(k)]] * m_inv_eps2;
+    Sp_matrix S_rad;          // K + radial_shift m/eps^2, when swept instead of factorised
+    Vector rad_inv_diag, zr; // 1 / diagonal of S_rad; the amplitude part of a preconditioned residual
+    bool sweep_radial = false;
     Sparse_spd_solver& radial = m_scalar_a;
     Sparse_spd_solver& tangential = m_scalar_b;
     {
       const auto tf = Clock::now();
       Sp_matrix S = K;
       for(Eigen::Index k = 0; k < nf; ++k) S.coeffRef(int(k), int(k)) += o.radial_shift * c[k];
-      bool ok = radial.factorize(S);
+      // the amplitude block is diagonally dominant enough when its shift is a sizeable part of its
+      // diagonal (eps about the mesh size): then a few Gauss-Seidel sweeps replace its factorisation
+      double shift_sum = 0., diag_sum = 0.;
+      for(Eigen::Index k = 0; k < nf; ++k) { shift_sum += o.radial_shift * c[k]; diag_sum += S.coeff(int(k), int(k)); }
+      sweep_radial = o.radial_sweeps > 0 && shift_sum >= o.radial_sweep_min_shift_ratio * diag_sum;
+      bool ok = true;
+      if(sweep_radial)
+      {
+        S_rad = S;
+        S_rad.makeCompressed();
+        rad_inv_diag.resize(nf);
+        for(Eigen::Index k = 0; k < nf; ++k) rad_inv_diag[k] = 1. / S_rad.coeff(int(k), int(k));
+      }
+      else
+      {
+        ok = radial.factorize(S);
+        rep.factorizations += 1;
+      }
+      if(verbose)
+        std::cerr << "[cross field] amplitude preconditioner: shift / diagonal = " << shift_sum / diag_sum << ", "
+                  << (sweep_radial ? "Gauss-Seidel sweeps" : "factorisation") << "\n";
       if(ok)
       {
         for(Eigen::Index k = 0; k < nf; ++k) S.coeffRef(int(k), int(k)) += (o.tangential_shift - o.radial_shift) * c[k];
         ok = tangential.factorize(S);
       }
-      rep.factorizations += 2;
+      rep.factorizations += 1;
       rep.factor_seconds += std::chrono::duration<double>(Clock::now() - tf).count();
       if(!ok) return false;
     }
@@ -590,12 +623,14 @@ private:
         vr[k] = ua[k] * r[2 * k] + ub[k] * r[2 * k + 1];
         vi[k] = -ub[k] * r[2 * k] + ua[k] * r[2 * k + 1];
       }
-      const Vector yr = radial.solve(vr), yt = tangential.solve(vi);
+      if(sweep_radial) symmetric_gauss_seidel(S_rad, rad_inv_diag, vr, o.radial_sweeps, zr);
+      else zr = radial.solve(vr);
+      const Vector yt = tangential.solve(vi);
       z.resize(2 * nf);
       for(Eigen::Index k = 0; k < nf; ++k)
       {
-        z[2 * k] = ua[k] * yr[k] - ub[k] * yt[k];
-        z[2 * k + 1] = ub[k] * yr[k] + ua[k] * yt[k];
+        z[2 * k] = ua[k] * zr[k] - ub[k] * yt[k];
+        z[2 * k + 1] = ub[k] * zr[k] + ua[k] * yt[k];
       }
     };
     Vector d, r, z, p, Hp, xt;
@@ -665,6 +700,29 @@ private:
                   << g.norm() / g0 << ", step " << t << ", CG " << k << "\n";
     }
     return true;
+  }
+
+  // z = M^-1 r: `sweeps` steps of symmetric Gauss-Seidel (a forward then a backward sweep) on
+  // S z = r from z = 0, S symmetric with both triangles stored (compressed) and inv_diag = 1/S_ii.
+  // For a fixed number of sweeps this is a fixed symmetric positive definite linear operator, so
+  // it can serve as (part of) a CG preconditioner. Each update is z_i += (r_i - (S z)_i) / S_ii.
+  static void symmetric_gauss_seidel(const Sp_matrix& S, const Vector& inv_diag, const Vector& r, int sweeps, Vector& z)
+  {
+    const Eigen::Index n = S.cols();
+    const int* outer = S.outerIndexPtr();
+    const int* inner = S.innerIndexPtr();
+    const double* val = S.valuePtr();
+    z.setZero(n);
+    auto relax = [&](Eigen::Index i) {
+      double acc = r[i];
+      for(int p = outer[i]; p < outer[i + 1]; ++p) acc -= val[p] * z[inner[p]];
+      z[i] += acc * inv_diag[i];
+    };
+    for(int s = 0; s < sweeps; ++s)
+    {
+      for(Eigen::Index i = 0; i < n; ++i) relax(i);
+      for(Eigen::Index i = n - 1; i >= 0; --i) relax(i);
+    }
   }
 
   // the scalar block of A_ff (+ weak penalty): the operator of each component on planar meshes
