@@ -232,6 +232,18 @@ static void test_msh_reader()
 }
 
 // ------------------------------------------------------------------------------------------------
+static double mesh_area(const Mesh& m)
+{
+  double area = 0;
+  for(auto f : m.faces())
+  {
+    auto h = m.halfedge(f);
+    area += std::sqrt(CGAL::to_double(CGAL::squared_area(m.point(m.source(h)), m.point(m.target(h)),
+                                                         m.point(m.target(m.next(h))))));
+  }
+  return area;
+}
+
 static void test_surface_reader()
 {
   std::cout << "== OFF/OBJ/PLY/STL reader and soup validation\n";
@@ -266,13 +278,7 @@ static void test_surface_reader()
   {
     Mesh m;
     const auto w = CIO::read_triangle_mesh("data/handmade/polygons.obj", m);
-    double area = 0;
-    for(auto f : m.faces())
-    {
-      auto h = m.halfedge(f);
-      area += std::sqrt(CGAL::to_double(CGAL::squared_area(m.point(m.source(h)), m.point(m.target(h)),
-                                                           m.point(m.target(m.next(h))))));
-    }
+    const double area = mesh_area(m);
     check(m.number_of_faces() == 6 && m.number_of_vertices() == 8 && std::fabs(area - 4.0) < 1e-12 && w.size() == 1
           && w[0].find("triangulated 2 non-triangular faces") != std::string::npos,
           "OBJ with a non-convex hexagon and a quad: triangulated into 6 triangles of total area 4, warning");
@@ -649,18 +655,6 @@ static void test_writers(const fs::path& tmp)
 }
 
 // ------------------------------------------------------------------------------------------------
-static double mesh_area(const Mesh& m)
-{
-  double area = 0;
-  for(auto f : m.faces())
-  {
-    auto h = m.halfedge(f);
-    area += std::sqrt(CGAL::to_double(CGAL::squared_area(m.point(m.source(h)), m.point(m.target(h)),
-                                                         m.point(m.target(m.next(h))))));
-  }
-  return area;
-}
-
 static void write_text(const fs::path& f, const std::string& text)
 {
   std::ofstream os(f, std::ios::binary);

@@ -160,8 +160,8 @@ namespace Cross_field_quad_meshing {
  * first, then the highest id). Repairs are counted in `stats.triangular_blocks_repaired` (of which
  * `stats.separatrices_continued` continuations; the removed ids are in `removed_for_repair`).
  *
- * <b>Cut rule</b> (planar domains, beyond the paper; internal/planar_cut_rule.h). Before the repairs, a block with
- * several boundary cycles — an annulus whose field has no singularity has no separatrix at all — is cut by field
+ * <b>Cut rule</b> (planar domains, beyond the paper; internal/planar_cut_rule.h). Each time the graph is built, a
+ * block with several boundary cycles — an annulus whose field has no singularity has no separatrix at all — is cut by field
  * lines (`Separatrix_set::trace_planar_cut`, kept in `separatrices` with `Separatrix::cut`): from the middle of the
  * edges at a quarter and three quarters of the length of its longest boundary cycle, along the cross branch that
  * heads into the block, to the domain boundary (crossing other curves on the way, which the graph makes nodes). A
@@ -251,9 +251,7 @@ build_block_decomposition(const TriangleMesh& tm, Separatrix_set<TriangleMesh>& 
   for(const auto& c : corners)
     cpos.push_back(internal::V2(CGAL::to_double(c.position.x()), CGAL::to_double(c.position.y())));
 
-  // blocks that are not disks (an annulus without singularity) are cut by field lines first
-  const std::size_t cuts =
-    internal::apply_planar_cut_rule<Block_decomposition<TriangleMesh> >(tr, separatrices, spos, s_interior, s_quarters, cpos);
+  std::size_t cuts = 0, cut_rounds = 0;
   const bool repair = choose_parameter(get_parameter(np, internal_np::repair_triangular_blocks), true);
   Block_decomposition<TriangleMesh> bd;
   std::size_t repaired = 0;
@@ -274,6 +272,9 @@ build_block_decomposition(const TriangleMesh& tm, Separatrix_set<TriangleMesh>& 
     bd = Block_decomposition<TriangleMesh>();
     std::vector<std::vector<std::size_t> > triangular; // separatrix ids around each triangular block
     internal::build_block_graph(tr, polylines, ids, spos, s_interior, s_quarters, cpos, bd, triangular);
+    // blocks that are not disks (an annulus without singularity, or one left by a repair) are cut by field lines
+    if(cut_rounds < 4)
+      if(const std::size_t added = internal::add_planar_cuts(bd, separatrices)) { cuts += added; ++cut_rounds; continue; }
     if(!repair || triangular.empty() || round > separatrices.separatrices.size()) break;
     // candidate repairs of the first triangular block, for each separatrix on its boundary: continue tracing it
     // past the singularity it ends at (paper Fig. 41), or remove it (Fig. 42). The candidate that leaves the

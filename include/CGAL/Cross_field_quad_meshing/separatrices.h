@@ -807,7 +807,17 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
 
   // continuation past a singularity end (used by the triangular-block repair); keeps the mesh by reference
   std::shared_ptr<Tracing_context<Tracer> > keep = ctx;
-  out.continue_tracing = [keep](Separatrix<TriangleMesh>& sp) -> bool
+  // a new trace `T` into `sp`: its polyline without repeated points, the faces it crosses, its end
+  auto store = [](const Tracer& tr, const Trace& T, Separatrix<TriangleMesh>& sp) {
+    std::vector<V2> p;
+    for(const V2& q : T.pts) if(p.empty() || q != p.back()) p.push_back(q);
+    if(p.size() < 2) return false;
+    fill_separatrix_geometry(tr, sp, p);
+    sp.end_kind = T.end_kind;
+    sp.end_index = T.end_index;
+    return true;
+  };
+  out.continue_tracing = [keep, store](Separatrix<TriangleMesh>& sp) -> bool
   {
     if(sp.end_kind != Separatrix_end_kind::SINGULARITY || sp.points.size() < 3) return false;
     Trace T;
@@ -818,15 +828,10 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
     T.start_kind = sp.start_kind; T.start_index = sp.start_index;
     trace_streamline(keep->tr, keep->D, T, P, dir, int(sp.end_index));
     if(T.end_kind == Separatrix_end_kind::LENGTH_BOUND) return false;
-    std::vector<V2> p;
-    for(const V2& q : T.pts) if(p.empty() || q != p.back()) p.push_back(q);
-    fill_separatrix_geometry(keep->tr, sp, p);
-    sp.end_kind = T.end_kind;
-    sp.end_index = T.end_index;
-    return true;
+    return store(keep->tr, T, sp);
   };
   // field lines of the cut rule (non-disk blocks, see build_block_decomposition()); keeps the mesh by reference
-  out.trace_planar_cut = [keep](double x, double y, double dx, double dy, Separatrix<TriangleMesh>& cut) -> bool
+  out.trace_planar_cut = [keep, store](double x, double y, double dx, double dy, Separatrix<TriangleMesh>& cut) -> bool
   {
     const V2 P(x, y), ideal = unit(V2(dx, dy));
     const V2 dir = keep->tr.closest_branch(P + ideal * (0.3 * keep->tr.local_size(P)), ideal);
@@ -835,14 +840,8 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
     T.start_kind = Separatrix_end_kind::BOUNDARY;
     T.start_index = 0;
     trace_streamline(keep->tr, keep->D, T, P, dir, -1);
-    if(T.end_kind != Separatrix_end_kind::BOUNDARY) return false;
-    std::vector<V2> p;
-    for(const V2& q : T.pts) if(p.empty() || q != p.back()) p.push_back(q);
-    if(p.size() < 2) return false;
-    fill_separatrix_geometry(keep->tr, cut, p);
+    if(T.end_kind != Separatrix_end_kind::BOUNDARY || !store(keep->tr, T, cut)) return false;
     cut.start_kind = Separatrix_end_kind::BOUNDARY;
-    cut.end_kind = T.end_kind;
-    cut.end_index = T.end_index;
     cut.cut = true;
     return true;
   };

@@ -435,42 +435,30 @@ optimize_corner_angles(Planar_quad_mesh& m, int sweeps = 10,
     if(slide_loop[w] >= 0) { l = slide_loop[w]; s = slide_s[w]; }
     else { l = at_loop[w]; s = at_s[w]; }
   };
-  // largest chord deviation and largest sliver area of the boundary edges at v, with v at arc length s_v
-  auto boundary_deviation = [&](std::size_t v, double s_v) {
-    double dev = 0.;
-    for(std::size_t w : boundary_nbr[v])
-    {
-      long l; double s;
-      arc_of(w, l, s);
-      if(l != slide_loop[v]) continue;
-      dev = (std::max)(dev, slider.chord_deviation(std::size_t(l), s_v, s, m.points[v], m.points[w]));
-    }
-    return dev;
+  typedef W::Boundary_slider::Chord_error Chord_error;
+  // how the boundary edge from v (at arc length s_v) to w strays from the boundary (nothing if w is on another loop)
+  auto edge_chord = [&](std::size_t v, double s_v, std::size_t w) {
+    long l; double s;
+    arc_of(w, l, s);
+    return l == slide_loop[v] ? slider.chord_error(std::size_t(l), s_v, s, m.points[v], m.points[w]) : Chord_error();
   };
-  auto boundary_slivers = [&](std::size_t v, double s_v) {
-    double area = 0.;
+  // largest chord deviation and summed sliver area of the boundary edges at v, with v at arc length s_v
+  auto boundary_chords = [&](std::size_t v, double s_v) {
+    Chord_error all;
     for(std::size_t w : boundary_nbr[v])
     {
-      long l; double s;
-      arc_of(w, l, s);
-      if(l != slide_loop[v]) continue;
-      area += slider.chord_area(std::size_t(l), s_v, s, m.points[v], m.points[w]);
+      const Chord_error e = edge_chord(v, s_v, w);
+      all.deviation = (std::max)(all.deviation, e.deviation);
+      all.area += e.area;
     }
-    return area;
+    return all;
   };
   // how much the slides may still grow the slivers of the boundary edges, in all: up to sliding_area_cap of the
-  // area (as in smooth_corner_angles())
+  // area (as in smooth_corner_angles()); an edge between two sliding vertices is seen from both ends
   double slivers_total = 0.;
   for(std::size_t v = 0; v < nv; ++v)
     if(slide_loop[v] >= 0)
-      for(std::size_t w : boundary_nbr[v])
-      {
-        long l; double s;
-        arc_of(w, l, s);
-        if(l != slide_loop[v]) continue;
-        // an edge between two sliding vertices is seen from both ends
-        slivers_total += (slide_loop[w] >= 0 ? 0.5 : 1.) * slider.chord_area(std::size_t(l), slide_s[v], s, m.points[v], m.points[w]);
-      }
+      for(std::size_t w : boundary_nbr[v]) slivers_total += (slide_loop[w] >= 0 ? 0.5 : 1.) * edge_chord(v, slide_s[v], w).area;
   double sliver_budget = (std::max)(0., internal::angle_smoothing::sliding_area_cap *
                                         internal::angle_smoothing::quads_area(m.points, m.quads) - slivers_total);
   const double dirs[8][2] = {{1, 0}, {0.7071067811865476, 0.7071067811865476}, {0, 1}, {-0.7071067811865476, 0.7071067811865476},
@@ -488,8 +476,8 @@ optimize_corner_angles(Planar_quad_mesh& m, int sweeps = 10,
       for(std::size_t w : nbr[v]) r += std::hypot(m.points[w][0] - m.points[v][0], m.points[w][1] - m.points[v][1]);
       r /= double(nbr[v].size());
       const std::array<double, 2> start = m.points[v];
-      const double deviation_limit = sliding ? (std::max)(boundary_deviation(v, slide_s[v]), 0.05 * h) : 0.;
-      const double slivers_before = sliding ? boundary_slivers(v, slide_s[v]) : 0.;
+      const Chord_error before = sliding ? boundary_chords(v, slide_s[v]) : Chord_error();
+      const double deviation_limit = (std::max)(before.deviation, 0.05 * h);
       for(double step = 0.2 * r; step >= 0.0125 * r * 0.999; step *= 0.5)
       {
         for(int repeat = 0; repeat < 4; ++repeat)
@@ -507,8 +495,8 @@ optimize_corner_angles(Planar_quad_mesh& m, int sweeps = 10,
             {
               s_c = base_s + (c == 0 ? step : -step);
               m.points[v] = slider.point_at(std::size_t(slide_loop[v]), s_c);
-              if(boundary_deviation(v, s_c) > deviation_limit ||
-                 boundary_slivers(v, s_c) - slivers_before > sliver_budget) continue;
+              const Chord_error e = boundary_chords(v, s_c);
+              if(e.deviation > deviation_limit || e.area - before.area > sliver_budget) continue;
             }
             else m.points[v] = {{base[0] + step * dirs[c][0], base[1] + step * dirs[c][1]}};
             const std::pair<double, double> q = W::local_quality(m.points, m.quads, inc[v]);
@@ -523,7 +511,7 @@ optimize_corner_angles(Planar_quad_mesh& m, int sweeps = 10,
           cur = best_q;
         }
       }
-      if(sliding) sliver_budget -= boundary_slivers(v, slide_s[v]) - slivers_before;
+      if(sliding) sliver_budget -= boundary_chords(v, slide_s[v]).area - before.area;
       if(m.points[v] != start) ++moves;
     }
     ++res.sweeps;

@@ -15,15 +15,14 @@
 // Both give a polygon soup; `read_triangle_mesh()` validates it like any other soup.
 
 #include <CGAL/Cross_field_quad_meshing/errors.h>
+#include <CGAL/Cross_field_quad_meshing/IO/msh.h>
 
 #include <array>
 #include <cctype>
-#include <cerrno>
 #include <cmath>
 #include <cstddef>
 #include <cstdlib>
 #include <fstream>
-#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -48,78 +47,22 @@ struct Fem_polygon_soup
 namespace internal {
 namespace fem {
 
-// Lines of a text file split into tokens, with '#' comments removed and line numbers kept for messages.
-class Token_lines
+typedef msh::Reader Token_reader; // line reader with line numbers for messages (here with '#' comments)
+
+// a non-negative count on a line of its own
+inline std::size_t section_size(Token_reader& in, const std::string& section)
 {
-public:
-  Token_lines(const std::string& filename) : m_name(filename), m_is(filename, std::ios::in | std::ios::binary) {}
+  std::vector<std::string> t;
+  in.expect(t, "section '" + section + "'");
+  const long long n = in.integer(t[0], "the size of section '" + section + "'");
+  if(n < 0) in.fail("negative size " + t[0] + " of section '" + section + "'");
+  return static_cast<std::size_t>(n);
+}
 
-  bool good() const { return bool(m_is); }
-
-  // next line with at least one token; false at the end of the file
-  bool next(std::vector<std::string>& tokens)
-  {
-    std::string s;
-    while(std::getline(m_is, s))
-    {
-      ++m_line;
-      const std::size_t hash = s.find('#');
-      if(hash != std::string::npos) s.erase(hash);
-      tokens.clear();
-      std::istringstream ls(s);
-      std::string t;
-      while(ls >> t) tokens.push_back(t);
-      if(!tokens.empty()) return true;
-    }
-    return false;
-  }
-
-  void expect(std::vector<std::string>& tokens, const std::string& where)
-  {
-    if(!next(tokens)) fail("truncated file: end of file reached in " + where);
-  }
-
-  [[noreturn]] void fail(const std::string& msg) const { fail_at(m_line, msg); }
-  [[noreturn]] void fail_at(std::size_t line, const std::string& msg) const
-  {
-    throw Invalid_input(Cross_field_quad_meshing::internal::located_message(m_name, line, msg));
-  }
-  std::size_t line() const { return m_line; }
-
-  long long integer(const std::string& t, const std::string& where) const
-  {
-    errno = 0;
-    char* end = nullptr;
-    const long long v = std::strtoll(t.c_str(), &end, 10);
-    if(end == t.c_str() || *end != '\0' || errno == ERANGE)
-      fail("non-numeric value '" + t + "' in " + where + " (expected an integer)");
-    return v;
-  }
-
-  double real(const std::string& t, const std::string& where) const
-  {
-    char* end = nullptr;
-    const double v = std::strtod(t.c_str(), &end);
-    if(end == t.c_str() || *end != '\0') fail("non-numeric value '" + t + "' in " + where);
-    if(!std::isfinite(v)) fail("non-finite value '" + t + "' in " + where);
-    return v;
-  }
-
-  // a non-negative count on a line of its own
-  std::size_t count(const std::string& section)
-  {
-    std::vector<std::string> t;
-    expect(t, "section '" + section + "'");
-    const long long n = integer(t[0], "the size of section '" + section + "'");
-    if(n < 0) fail("negative size " + t[0] + " of section '" + section + "'");
-    return static_cast<std::size_t>(n);
-  }
-
-private:
-  std::string m_name;
-  std::ifstream m_is;
-  std::size_t m_line = 0;
-};
+[[noreturn]] inline void fail_at(const std::string& file, std::size_t line, const std::string& msg)
+{
+  throw Invalid_input(Cross_field_quad_meshing::internal::located_message(file, line, msg));
+}
 
 // Value of attribute `name` in an XML start tag (the text between '<' and '>'); false if absent.
 inline bool xml_attribute(const std::string& tag, const std::string& name, std::string& value)
@@ -168,10 +111,12 @@ inline bool xml_attribute(const std::string& tag, const std::string& name, std::
  */
 inline Fem_polygon_soup read_mfem_mesh(const std::string& filename)
 {
-  internal::fem::Token_lines in(filename);
-  if(!in.good()) in.fail_at(0, "cannot open file");
+  namespace F = internal::fem;
+  std::ifstream is(filename, std::ios::in | std::ios::binary);
+  if(!is) F::fail_at(filename, 0, "cannot open file");
+  F::Token_reader in(is, filename, true);
   std::vector<std::string> t;
-  if(!in.next(t)) in.fail_at(0, "empty file");
+  if(!in.next(t)) F::fail_at(filename, 0, "empty file");
   const std::string header = t.size() >= 3 ? t[0] + " " + t[1] + " " + t[2] : t[0];
   if(t.size() >= 2 && t[0] == "MFEM" && (t[1] == "NURBS" || t[1] == "NC"))
     in.fail("MFEM " + t[1] + " meshes are not supported (only plain 'MFEM mesh v1.0' or 'v1.1' with straight elements); "
@@ -195,7 +140,7 @@ inline Fem_polygon_soup read_mfem_mesh(const std::string& filename)
     }
     else if(section == "elements")
     {
-      const std::size_t n = in.count("elements");
+      const std::size_t n = F::section_size(in, "elements");
       for(std::size_t i = 0; i < n; ++i)
       {
         in.expect(t, "section 'elements' (" + std::to_string(n) + " announced, " + std::to_string(i) + " read)");
@@ -217,12 +162,12 @@ inline Fem_polygon_soup read_mfem_mesh(const std::string& filename)
     }
     else if(section == "boundary")
     {
-      const std::size_t n = in.count("boundary");
+      const std::size_t n = F::section_size(in, "boundary");
       for(std::size_t i = 0; i < n; ++i) in.expect(t, "section 'boundary'");
     }
     else if(section == "vertices")
     {
-      const std::size_t n = in.count("vertices");
+      const std::size_t n = F::section_size(in, "vertices");
       std::vector<std::string> d;
       in.expect(d, "section 'vertices'");
       if(d.size() != 1)
@@ -246,15 +191,15 @@ inline Fem_polygon_soup read_mfem_mesh(const std::string& filename)
     else
       in.fail("unknown MFEM section '" + section.substr(0, 40) + "'");
   }
-  if(raw.empty()) in.fail_at(0, "no elements (section 'elements' missing or empty)");
-  if(!has_vertices) in.fail_at(0, "no 'vertices' section");
+  if(raw.empty()) F::fail_at(filename, 0, "no elements (section 'elements' missing or empty)");
+  if(!has_vertices) F::fail_at(filename, 0, "no 'vertices' section");
   for(std::size_t i = 0; i < raw.size(); ++i)
   {
     std::vector<std::size_t> f;
     for(long long v : raw[i])
     {
       if(v < 0 || static_cast<std::size_t>(v) >= soup.points.size())
-        in.fail_at(raw_line[i], "element " + std::to_string(i) + " uses vertex " + std::to_string(v) + ", out of range 0.."
+        F::fail_at(filename, raw_line[i], "element " + std::to_string(i) + " uses vertex " + std::to_string(v) + ", out of range 0.."
                 + std::to_string(static_cast<long long>(soup.points.size()) - 1));
       f.push_back(static_cast<std::size_t>(v));
     }

@@ -57,10 +57,12 @@ namespace internal {
 namespace msh {
 
 // Line-by-line reader of an ASCII .msh file, with line numbers for messages.
+// (Also the line reader of IO/fem_meshes.h, with `hash_comments`: text from '#' to the end of a line is ignored.)
 class Reader
 {
 public:
-  Reader(std::istream& is, const std::string& name) : m_is(is), m_name(name) {}
+  Reader(std::istream& is, const std::string& name, bool hash_comments = false)
+    : m_is(is), m_name(name), m_hash_comments(hash_comments) {}
 
   // next non-blank line split into tokens; false at end of input
   bool next(std::vector<std::string>& tokens)
@@ -70,6 +72,7 @@ public:
     {
       ++m_line;
       if(!s.empty() && s.back() == '\r') s.pop_back();
+      if(m_hash_comments && s.find('#') != std::string::npos) s.erase(s.find('#'));
       tokens.clear();
       std::istringstream ls(s);
       std::string t;
@@ -141,6 +144,7 @@ public:
 private:
   std::istream& m_is;
   std::string m_name;
+  bool m_hash_comments = false;
   std::size_t m_line = 0;
 };
 

@@ -125,58 +125,38 @@ struct Boundary_slider
     const double t = len > 0. ? (std::min)(1., (std::max)(0., (s - cum[l][k]) / len)) : 0.;
     return {{(1. - t) * a[0] + t * b[0], (1. - t) * a[1] + t * b[1]}};
   }
-  // largest distance from the chord AB of the polyline vertices strictly between arc lengths sa and sb of loop l
-  // (the shorter way round): how far the straight edge AB strays from the boundary it stands for
-  double chord_deviation(std::size_t l, double sa, double sb, const P2& A, const P2& B) const
+  // how far the straight edge AB, its ends at arc lengths sa and sb of loop l, strays from the boundary it stands for
+  // (the polyline between them, the shorter way round): the largest distance from AB of the polyline vertices strictly
+  // between, and the area between AB and the polyline (absolute value: the sliver AB cuts off the domain or adds)
+  struct Chord_error { double deviation = 0., area = 0.; };
+  Chord_error chord_error(std::size_t l, double sa, double sb, P2 A, P2 B) const
   {
     const double L = length(l);
     double fwd = std::fmod(sb - sa, L);
     if(fwd < 0.) fwd += L;
-    if(fwd > 0.5 * L) { std::swap(sa, sb); fwd = L - fwd; }
+    if(fwd > 0.5 * L) { std::swap(sa, sb); std::swap(A, B); fwd = L - fwd; } // walk from A to B
     const std::size_t m = loops[l].size();
     std::size_t k = (segment(l, sa) + 1) % m;
     double s = cum[l][k] - sa; // arc length from sa to vertex k
     if(s < 0.) s += L;
     const double dx = B[0] - A[0], dy = B[1] - A[1], l2 = dx * dx + dy * dy;
-    double dev = 0.;
+    Chord_error e;
+    double twice = 0.; // shoelace over A, the polyline vertices, B (closed by the chord), relative to A
+    P2 prev = A;
     for(std::size_t steps = 0; s < fwd && steps < m; ++steps)
     {
       const P2& p = loops[l][k];
       double t = l2 > 0. ? ((p[0] - A[0]) * dx + (p[1] - A[1]) * dy) / l2 : 0.;
       t = (std::max)(0., (std::min)(1., t));
-      dev = (std::max)(dev, std::hypot(A[0] + t * dx - p[0], A[1] + t * dy - p[1]));
-      const std::size_t k1 = (k + 1) % m;
-      s += cum[l][k + 1] - cum[l][k];
-      k = k1;
-    }
-    return dev;
-  }
-  // area between the chord AB and the polyline from arc length sa to sb of loop l (the shorter way round), in
-  // absolute value: the sliver the straight edge AB cuts off the domain or adds to it
-  double chord_area(std::size_t l, double sa, double sb, const P2& A, const P2& B) const
-  {
-    const double L = length(l);
-    double fwd = std::fmod(sb - sa, L);
-    if(fwd < 0.) fwd += L;
-    P2 first = A, last = B;
-    if(fwd > 0.5 * L) { std::swap(sa, sb); std::swap(first, last); fwd = L - fwd; }
-    const std::size_t m = loops[l].size();
-    std::size_t k = (segment(l, sa) + 1) % m;
-    double s = cum[l][k] - sa;
-    if(s < 0.) s += L;
-    // shoelace over first, the polyline vertices, last (closed by the chord), relative to `first`
-    double twice = 0.;
-    P2 prev = first;
-    for(std::size_t steps = 0; s < fwd && steps < m; ++steps)
-    {
-      const P2& p = loops[l][k];
-      twice += (prev[0] - first[0]) * (p[1] - first[1]) - (prev[1] - first[1]) * (p[0] - first[0]);
+      e.deviation = (std::max)(e.deviation, std::hypot(A[0] + t * dx - p[0], A[1] + t * dy - p[1]));
+      twice += (prev[0] - A[0]) * (p[1] - A[1]) - (prev[1] - A[1]) * (p[0] - A[0]);
       prev = p;
       s += cum[l][k + 1] - cum[l][k];
       k = (k + 1) % m;
     }
-    twice += (prev[0] - first[0]) * (last[1] - first[1]) - (prev[1] - first[1]) * (last[0] - first[0]);
-    return 0.5 * std::abs(twice);
+    twice += (prev[0] - A[0]) * dy - (prev[1] - A[1]) * dx;
+    e.area = 0.5 * std::abs(twice);
+    return e;
   }
   // unit tangent (direction of increasing s) at arc length s
   P2 tangent_at(std::size_t l, double s) const
@@ -384,8 +364,9 @@ inline Result smooth(std::vector<P2>& x, const std::vector<Quad>& quads, const s
       const std::size_t a = e[i][0], b = e[i][1];
       if(!single || !located[a] || !located[b] || loop[a] != loop[b] || !(sliding[a] || sliding[b])) continue;
       bedges.push_back(e[i]);
-      bedge_limit.push_back((std::max)(slider.chord_deviation(loop[a], arc[a], arc[b], x[a], x[b]), 0.05 * h));
-      sliver_limit += slider.chord_area(loop[a], arc[a], arc[b], x[a], x[b]);
+      const Boundary_slider::Chord_error ce = slider.chord_error(loop[a], arc[a], arc[b], x[a], x[b]);
+      bedge_limit.push_back((std::max)(ce.deviation, 0.05 * h));
+      sliver_limit += ce.area;
     }
     sliver_limit = (std::max)(sliver_limit, sliding_area_cap * quads_area(x, quads));
   }
@@ -563,8 +544,9 @@ inline Result smooth(std::vector<P2>& x, const std::vector<Quad>& quads, const s
     for(std::size_t i = 0; i < bedges.size() && !folds; ++i)
     {
       const std::size_t a = bedges[i][0], b = bedges[i][1];
-      if(slider.chord_deviation(loop[a], trial_arc[a], trial_arc[b], trial[a], trial[b]) > bedge_limit[i]) folds = true;
-      slivers += slider.chord_area(loop[a], trial_arc[a], trial_arc[b], trial[a], trial[b]);
+      const Boundary_slider::Chord_error ce = slider.chord_error(loop[a], trial_arc[a], trial_arc[b], trial[a], trial[b]);
+      if(ce.deviation > bedge_limit[i]) folds = true;
+      slivers += ce.area;
     }
     if(slivers > sliver_limit) folds = true;
     const double Et = folds ? E : energy(trial);

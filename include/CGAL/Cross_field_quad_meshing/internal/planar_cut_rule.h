@@ -15,8 +15,6 @@
 // boundary, every index is 0): no separatrix starts anywhere and the whole domain is one ring-shaped block. Included by
 // block_decomposition.h after the definition of `Block_decomposition`: do not include it directly.
 
-#include <CGAL/Cross_field_quad_meshing/internal/block_graph.h>
-
 #include <array>
 #include <cstddef>
 #include <map>
@@ -89,47 +87,29 @@ std::vector<std::array<double, 4> > planar_cut_starts(const BD& bd, std::size_t 
   return starts;
 }
 
-// Applies the cut rule before the triangular-block repair: builds the graph, and while some block is not a disk (at
-// most 4 rounds) adds the field lines of planar_cut_starts() that reach the domain boundary to `separatrices` (as
-// `cut` separatrices). A line that would end at a singularity or run into the length bound is not added: it would
-// give that singularity a curve too many. Returns the number of lines added.
-template <class BD, class Tracer, class TriangleMesh>
-std::size_t apply_planar_cut_rule(const Tracer& tr, Separatrix_set<TriangleMesh>& separatrices,
-                                  const std::vector<V2>& spos, const std::vector<char>& s_interior,
-                                  const std::vector<int>& s_quarters, const std::vector<V2>& cpos)
+// The cut rule on the graph `bd` just built: for every block with several boundary cycles, adds the field lines of
+// planar_cut_starts() that reach the domain boundary to `separatrices` (as `cut` separatrices). A line that would end
+// at a singularity or run into the length bound is not added: it would give that singularity a curve too many.
+// Returns the number of lines added (the caller rebuilds the graph when it is not 0).
+template <class BD, class TriangleMesh>
+std::size_t add_planar_cuts(const BD& bd, Separatrix_set<TriangleMesh>& separatrices)
 {
   if(!separatrices.trace_planar_cut) return 0;
   std::size_t added = 0;
-  for(int round = 0; round < 4; ++round)
+  for(std::size_t b = 0; b < bd.blocks.size(); ++b)
   {
-    std::vector<std::vector<V2> > polylines;
-    std::vector<std::size_t> ids;
-    for(const auto& s : separatrices.separatrices)
+    if(bd.blocks[b].boundary_cycles < 2) continue; // a disk, or pinched (not something a cut mends)
+    for(const auto& st : planar_cut_starts(bd, b))
     {
-      if(!s.kept()) continue;
-      std::vector<V2> p;
-      for(const auto& q : s.points) p.push_back(V2(CGAL::to_double(q.x()), CGAL::to_double(q.y())));
-      polylines.push_back(p);
-      ids.push_back(s.id);
+      Separatrix<TriangleMesh> cut;
+      if(!separatrices.trace_planar_cut(st[0], st[1], st[2], st[3], cut)) continue;
+      cut.id = separatrices.separatrices.size();
+      separatrices.separatrices.push_back(cut);
+      ++added;
     }
-    BD bd;
-    std::vector<std::vector<std::size_t> > triangular;
-    build_block_graph(tr, polylines, ids, spos, s_interior, s_quarters, cpos, bd, triangular);
-    std::size_t added_now = 0;
-    for(std::size_t b = 0; b < bd.blocks.size(); ++b)
-    {
-      if(bd.blocks[b].boundary_cycles < 2) continue; // a disk, or pinched (not something a cut mends)
-      for(const auto& st : planar_cut_starts(bd, b))
-      {
-        Separatrix<TriangleMesh> cut;
-        if(!separatrices.trace_planar_cut(st[0], st[1], st[2], st[3], cut)) continue;
-        cut.id = separatrices.separatrices.size();
-        separatrices.separatrices.push_back(cut);
-        ++added_now;
-      }
-    }
-    if(added_now == 0) break;
-    added += added_now;
+  }
+  if(added > 0)
+  {
     separatrices.traced = separatrices.separatrices.size();
     separatrices.update_counts();
   }
