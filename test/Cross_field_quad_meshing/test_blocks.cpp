@@ -357,6 +357,15 @@ static Surface_summary run_surface(const std::string& name, const Mesh& mesh, bo
     }
   }
   check(on_surface, name + ": every separatrix point is on the surface at its recorded barycentric coordinates");
+  // the singularities the separatrices start from are recorded (the quad-mesh stage counts them as irregular vertices)
+  bool recorded = seps.singularity_interior.size() == sings.size();
+  for(std::size_t k = 0; k < sings.size() && recorded; ++k)
+  {
+    std::size_t starts = 0;
+    for(const auto& s : seps.separatrices) if(s.start_kind == CFQM::Separatrix_end_kind::SINGULARITY && s.start_index == k) ++starts;
+    recorded = (seps.singularity_interior[k] != 0) == (starts > 0);
+  }
+  check(recorded, name + ": singularity_interior marks exactly the singularities separatrices start from");
   std::size_t lc_ok = 0;
   for(const auto& s : seps.separatrices)
     if(s.limit_cycle && s.end_kind == CFQM::Separatrix_end_kind::T_JUNCTION)

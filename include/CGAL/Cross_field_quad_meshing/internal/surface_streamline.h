@@ -749,6 +749,9 @@ trace_surface_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
     D.active.push_back(!near_border);
   }
   out.patch_radius = D.capture;
+  // the singularities separatrices start from (not those measured on the border): corners of 4 - k blocks, and the
+  // interior irregular vertices the quad-mesh stage counts (Separatrix_set::singularity_interior)
+  out.singularity_interior = D.active;
   for(const auto& c : corners)
   {
     D.corner_vertex.push_back(long(tr.vertex_index(c.vertex)));
