@@ -333,6 +333,7 @@ json analysis_json(const Options& o, const Domain& d, const CFQM::Domain_analysi
   in["vertices"] = a.vertices;
   in["triangles"] = a.faces;
   in["boundary_loops"] = a.boundary_loops;
+  in["connected_components"] = a.connected_components;
   in["euler_characteristic"] = a.euler_characteristic;
   in["area"] = a.area;
   in["boundary_length"] = a.boundary_length;
@@ -750,9 +751,12 @@ int run(const Options& o, json& report, Written_outputs& written)
   const CFQM::Domain_analysis<Mesh> analysis =
     CFQM::analyze_domain(d.mesh, QMP::feature_angle(o.feature_angle));
   report["input"] = analysis_json(o, d, analysis);
-  if(analysis.connected_components != 1)
+  // `mesh` on a planar domain meshes each connected component on its own (quad_mesh_planar_domain()); the
+  // other stages and surfaces compute one field on one connected mesh
+  if(analysis.connected_components != 1 && !(o.stage == Stage::MESH && d.planar))
     throw CFQM::Invalid_input(o.input + ": the mesh has " + std::to_string(analysis.connected_components) +
-                              " connected components; give one component at a time");
+                              " connected components; give one component at a time" +
+                              (d.planar ? " (cfqm mesh meshes each component of a planar domain)" : ""));
 
   if(o.stage == Stage::MESH) {
     run_quad_meshing(o, d, analysis, report, timings, progress, written);

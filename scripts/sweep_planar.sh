@@ -4,8 +4,8 @@
 # rotated copies of the .poly examples. One line per run, tab-separated:
 #   verdict  input  size  rc  blocks.valid  #singularities(interior)  irregular_interior  quadcheck  message
 # verdict OK needs: exit 0, a valid decomposition, irregular interior vertices = interior singularities, and (when
-# /work/shared/tools/quadcheck.py is there) quadcheck's verdict "qc:ok": all quads, conforming (manifold, one
-# consistently oriented component), no inverted/degenerate/non-convex quad, boundary within h/10 of the input's,
+# /work/shared/tools/quadcheck.py is there) quadcheck's verdict "qc:ok": all quads, conforming (manifold, consistently
+# oriented, as many components as the domain), no inverted/degenerate/non-convex quad, boundary within h/10 of the input's,
 # area within 1e-3, quadcheck's interior irregular count = the singularities, boundary irregular vertices only at
 # input corners, eta min >= 0.47, mean >= 0.93, fraction above 0.9 >= 0.8, mean at least TFI's (better, unless TFI is already exact).
 # Usage: scripts/sweep_planar.sh [CFQM] [OUTDIR] [--quick]   (--quick: no large.msh, no fine Gmsh ellipses)
@@ -55,7 +55,9 @@ if qc is not None:
     bad = []
     c, t, v, d = qc["counts"], qc["topology"], qc["validity"], qc.get("domain", {})
     if not c["all_quad"]: bad.append("not all quads")
-    if t["nonmanifold_edges"] or t["components"] != 1 or not t["orientation_consistent"] or t["boundary_vertices_not_deg2"]: bad.append("not conforming")
+    # one component per connected component of the domain (each is meshed on its own)
+    ncomp = r.get("input", {}).get("connected_components", 1)
+    if t["nonmanifold_edges"] or t["components"] != ncomp or not t["orientation_consistent"] or t["boundary_vertices_not_deg2"]: bad.append("not conforming")
     if v["inverted_faces"] or v["bad_quads"] or v["nonconvex_quads"] or c["degenerate_faces"]: bad.append("inverted/degenerate")
     h = r.get("parameters", {}).get("size", 0.)
     if d and d.get("boundary_hausdorff", 1e300) > h / 10.: bad.append("boundary %.3g > h/10" % d.get("boundary_hausdorff"))

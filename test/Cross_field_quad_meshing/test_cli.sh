@@ -172,7 +172,7 @@ c, t, v, d, e = qc["counts"], qc["topology"], qc["validity"], qc["domain"], qc["
 h = r["parameters"]["size"]
 ns = sum(1 for s in r["singularities"] if not s["on_boundary"])
 checks = {"all quads": c["all_quad"],
-          "conforming": t["nonmanifold_edges"] == 0 and t["components"] == 1 and t["orientation_consistent"] and t["boundary_vertices_not_deg2"] == 0,
+          "conforming": t["nonmanifold_edges"] == 0 and t["components"] == r["input"].get("connected_components", 1) and t["orientation_consistent"] and t["boundary_vertices_not_deg2"] == 0,
           "no inverted or degenerate quad": v["inverted_faces"] == 0 and v["bad_quads"] == 0 and c["degenerate_faces"] == 0,
           "boundary within h/10": d["boundary_hausdorff"] <= h / 10.,
           "area within 1e-3": abs(d["area_rel_diff"]) <= 1e-3,
@@ -207,6 +207,20 @@ for pub in double_hex3; do
     if [ "$verdict" = "ok" ]; then ok "quadcheck.py: $pub.poly quad mesh meets every criterion"; else fail "quadcheck.py on $pub.poly: $verdict"; fi
   fi
 done
+# --- mesh on a planar domain of two connected components (two squares touching at a corner, like the body and the
+# tail of CGAL's fish.poly): each component is meshed on its own into one output mesh with two components, the two
+# 10 x 10 grids; the stages that compute one field still ask for one component
+expect_success "mesh two touching squares (2 components)" mesh "$data/handmade/two_squares_touching.poly" -o "$work/two_sq.msh" --report "$work/two_sq.json" --size 0.1 --quiet
+if [ "$(json_get "$work/two_sq.json" "(r['input']['connected_components'], r['blocks']['count'], r['blocks']['valid'], r['quad_mesh']['quads'], r['quad_mesh']['quality']['min'] > 0.999)")" = "(2, 2, True, 200, True)" ]; then
+  ok "mesh two touching squares: two components, two blocks, 200 square quads"
+else fail "mesh two touching squares: $(json_get "$work/two_sq.json" "(r.get('input'), r.get('blocks'), r.get('quad_mesh'), r.get('error'))" 2>&1 | head -c 400)"; fi
+if [ -n "$shared" ] && [ -f "$shared/tools/quadcheck.py" ] && [ -f "$work/two_sq.msh" ]; then
+  python3 "$shared/tools/quadcheck.py" "$work/two_sq.msh" --json "$work/qc_two_sq.json" >/dev/null 2>&1
+  if [ "$(json_get "$work/qc_two_sq.json" "(r['counts']['all_quad'], r['topology']['components'], r['topology']['nonmanifold_edges'], r['validity']['inverted_faces'], abs(r['area'] - 2.) < 1e-9)")" = "(True, 2, 0, 0, True)" ]; then
+    ok "quadcheck.py: two touching squares give two conforming all-quad components of area 2"
+  else fail "quadcheck.py on two touching squares: $(head -c 300 "$work/qc_two_sq.json")"; fi
+fi
+expect_error "field on two components" "2 connected components" "$work/two_sq.vtk" field "$data/handmade/two_squares_touching.poly" -o "$work/two_sq.vtk"
 # --- mesh on the bench planar domains with curved boundaries (Gmsh triangulations, boundary edges about the quad
 # size): enough boundary nodes on the holes and the ellipse for area within 1e-3 and boundary within h/10, at cfqm's
 # default size and at 0.05, judged by quadcheck.py against the input mesh; the disk at the default size reaches the

@@ -880,6 +880,49 @@ int main()
                                  circle(2.95, 0.60, 0.25, 0.25, 36, true), circle(3.30, 1.40, 0.30, 0.30, 40, true) }, 0.1);
   run("plate4holes", plate, 0.05);
 
+  // several connected components (issue 5, CGAL's fish.poly): a square and a rectangle that touch at one point (the
+  // triangulation gives each its own vertex there) and a disk apart. Each is meshed on its own (a cross field, its
+  // singularities and blocks per component) and the quad meshes are joined: run() checks the joined result as one
+  // (its node -> singularity -> vertex numbering included); here, that it is made of the three
+  {
+    CFQM::Planar_domain<K> dom;
+    dom.points = { Point_2(0, 0), Point_2(1, 0), Point_2(1, 1), Point_2(0, 1), Point_2(2.4, 1), Point_2(2.4, 1.6), Point_2(1, 1.6) };
+    dom.segments = { {{0, 1}}, {{1, 2}}, {{2, 3}}, {{3, 0}}, {{2, 4}}, {{4, 5}}, {{5, 6}}, {{6, 2}} };
+    const std::size_t first = dom.points.size();
+    for(const Point_2& p : circle(4.5, 0.3, 1.5, 1.5, 200)) dom.points.push_back(p);
+    for(std::size_t k = 0; k < 200; ++k) dom.segments.push_back({{first + k, first + (k + 1) % 200}});
+    Mesh parts;
+    CFQM::triangulate_planar_domain(dom, parts, CFQMP::target_edge_length(0.08));
+    const Result r = run("three components (two touching at a point)", parts, 0.1);
+    std::size_t quads = 0, blocks = 0, sings = 0;
+    bool inside = true; // every quad of component i lies in shape i
+    for(std::size_t i = 0; i < r.components.size(); ++i)
+    {
+      const Result& c = r.components[i];
+      for(std::size_t q = 0; q < c.mesh.quads.size(); ++q)
+        for(std::size_t v : r.mesh.quads[quads + q])
+        {
+          const double x = r.mesh.points[v][0], y = r.mesh.points[v][1], e = 1e-9;
+          const bool in_shape[3] = { x <= 1 + e && y <= 1 + e, x >= 1 - e && x <= 2.4 + e && y >= 1 - e,
+                                     std::hypot(x - 4.5, y - 0.3) <= 1.5 + e };
+          if(!in_shape[i] || r.quad_block[quads + q] != c.quad_block[q] + int(blocks)) inside = false;
+        }
+      quads += c.mesh.quads.size();
+      blocks += c.decomposition.blocks.size();
+      sings += c.singularities.size();
+    }
+    check(r.components.size() == 3 && quads == r.mesh.quads.size() && blocks == r.decomposition.blocks.size() &&
+          sings == r.singularities.size() && inside,
+          "three components: meshed one by one (" + std::to_string(r.components.size()) + " results), quads, blocks and "
+          "singularities joined in order, each component's quads in its own shape");
+    std::size_t at_pinch = 0;
+    for(const auto& p : r.mesh.points) if(std::hypot(p[0] - 1, p[1] - 1) < 1e-12) ++at_pinch;
+    check(at_pinch == 2 && r.components.size() == 3 && r.components[2].interior_singularities == 4 &&
+          r.interior_singularities == 4 && r.decomposition.valid,
+          "three components: the touching point is a vertex of each part (" + std::to_string(at_pinch) +
+          "), the disk's 4 singularities are the joined result's");
+  }
+
   // rotated and translated copy of the disk: same numbers of quads and blocks, similar quality
   {
     const Result d2 = run("disk rotated", rotated(disk, 0.7, 3., -1.), 0.06, disk_ex);

@@ -23,13 +23,18 @@
 #include <CGAL/Cross_field_quad_meshing/quality.h>
 #include <CGAL/Cross_field_quad_meshing/surface_block_meshing.h>
 
+#include <CGAL/boost/graph/Face_filtered_graph.h>
+#include <CGAL/boost/graph/copy_face_graph.h>
 #include <CGAL/boost/graph/helpers.h>
 #include <CGAL/boost/graph/properties.h>
 
 #include <chrono>
 #include <cmath>
 #include <complex>
+#include <iterator>
+#include <map>
 #include <stdexcept>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -91,6 +96,9 @@ struct Quad_mesh_result
   std::size_t irregular_boundary_vertices = 0;               ///< boundary vertices whose valence is not the ideal one
   std::size_t interior_singularities = 0;                    ///< singularities the separatrices start from (`Separatrix_set::singularity_interior`)
   Timings timings;
+  /// a domain of several connected components: the result of each, meshed on its own (see `quad_mesh_planar_domain()`);
+  /// empty for a connected domain
+  std::vector<Quad_mesh_result> components;
 };
 
 namespace internal {
@@ -153,112 +161,17 @@ public:
   }
 };
 
-} // namespace quad_mesh
-} // namespace internal
-
-/*!
- * \ingroup PkgCrossFieldQuadMeshingQuadMesh
- * \brief meshes a planar domain, given as a triangle mesh in a plane z = constant, with a conforming all-quad
- * mesh following a Ginzburg–Landau cross field (paper §8).
- *
- * The stages, each callable alone: `analyze_domain()` → `compute_cross_field()` → `detect_singularities()` →
- * `trace_separatrices()` → `build_block_decomposition()` → `compute_subdivision()` → `mesh_blocks()` (TFI) →
- * `winslow_smoothing()` (boundary fixed) → `smooth_corner_angles()` then `optimize_corner_angles()` (boundary
- * vertices slide on the input boundary, corners stay) → `copy_to_quad_mesh()`. `np` is passed on to every stage,
- * so their parameters (`coherence_length`, `feature_angle`, `tracing_step`, ...) can be given here.
- *
- * \tparam TriangleMesh a model of `FaceListGraph`, as for `compute_cross_field()`
- * \tparam QuadMesh a model of `MutableFaceGraph` whose points are constructible from three doubles (e.g. `Surface_mesh<Point_3>`)
- *
- * \cgalNamedParamsBegin
- *   \cgalParamNBegin{target_edge_length}
- *     \cgalParamDescription{the target size \f$ h \f$ of the quads}
- *     \cgalParamType{double}
- *     \cgalParamDefault{the mean edge length of `tm`}
- *   \cgalParamNEnd
- *   \cgalParamNBegin{smoothing_iterations}
- *     \cgalParamDescription{maximal number of Winslow (Picard) iterations; 0 keeps the TFI mesh}
- *     \cgalParamType{int}
- *     \cgalParamDefault{30}
- *   \cgalParamNEnd
- *   \cgalParamNBegin{smoothing_tolerance}
- *     \cgalParamDescription{Winslow stops when no vertex moves by more than this times the mean edge length}
- *     \cgalParamType{double}
- *     \cgalParamDefault{1e-4}
- *   \cgalParamNEnd
- *   \cgalParamNBegin{finishing_iterations}
- *     \cgalParamDescription{maximal Levenberg–Marquardt iterations of `smooth_corner_angles()` after Winslow; 0 for none}
- *     \cgalParamType{int}
- *     \cgalParamDefault{25}
- *   \cgalParamNEnd
- *   \cgalParamNBegin{finishing_sweeps}
- *     \cgalParamDescription{sweeps of `optimize_corner_angles()` after that (a local polish of the smallest \f$ \eta \f$); 0 for none}
- *     \cgalParamType{int}
- *     \cgalParamDefault{2}
- *   \cgalParamNEnd
- *   \cgalParamNBegin{boundary_area_tolerance}
- *     \cgalParamDescription{budget, relative to the domain area, for the slivers between the straight boundary
- *       edges of the quads and a curved input boundary: boundary curves get more segments where needed
- *       (`boundary_minimum_segments()`, which also keeps every boundary vertex within h/20 of the edges); 0 turns the area bound off}
- *     \cgalParamType{double}
- *     \cgalParamDefault{4e-4}
- *   \cgalParamNEnd
- * \cgalNamedParamsEnd
- *
- * \param tm the triangulated domain (z = constant), e.g. from `triangulate_planar_domain()`
- * \param out receives the quad mesh (cleared first); face `i` is quad `i` of the result
- * \throws Invalid_input if `tm` is empty, not planar, or `target_edge_length` is not positive and finite, or is
- *         larger than the diagonal of the bounding box of `tm`
- * \throws std::runtime_error if the block decomposition is not valid (a block is not four-sided, a singularity
- *         lies inside a block) or the opposite-side equations have no positive integer solution
- */
-template <class TriangleMesh, class QuadMesh, class NamedParameters = parameters::Default_named_parameters>
-Quad_mesh_result<TriangleMesh> quad_mesh_planar_domain(const TriangleMesh& tm, QuadMesh& out,
-                                                       const NamedParameters& np = parameters::default_values())
+// The stages on one connected domain, from the cross field on (`r.analysis` and `r.target_edge_length` are set;
+// `quad_mesh_planar_domain()` has checked the parameters); `clock` times each stage.
+template <class TriangleMesh, class VPM, class NamedParameters>
+void mesh_connected_domain(const TriangleMesh& tm, const VPM& vpm, double h, const NamedParameters& np,
+                           Quad_mesh_result<TriangleMesh>& r, Stopwatch& clock)
 {
   using parameters::choose_parameter;
   using parameters::get_parameter;
-  typedef typename GetVertexPointMap<TriangleMesh, NamedParameters>::const_type VPM;
-  const VPM vpm = choose_parameter(get_parameter(np, internal_np::vertex_point), get_const_property_map(CGAL::vertex_point, tm));
-
-  internal::quad_mesh::Stopwatch total, clock;
-  Quad_mesh_result<TriangleMesh> r;
-  if(faces(tm).empty()) throw Invalid_input("quad_mesh_planar_domain: the triangle mesh is empty");
-
-  // ---- the target size
-  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300, esum = 0.;
-  std::size_t ecount = 0;
-  for(auto v : vertices(tm))
-  {
-    const auto& p = get(vpm, v);
-    xmin = (std::min)(xmin, CGAL::to_double(p.x())); xmax = (std::max)(xmax, CGAL::to_double(p.x()));
-    ymin = (std::min)(ymin, CGAL::to_double(p.y())); ymax = (std::max)(ymax, CGAL::to_double(p.y()));
-  }
-  for(auto e : edges(tm))
-  {
-    esum += std::sqrt(CGAL::to_double(CGAL::squared_distance(get(vpm, source(e, tm)), get(vpm, target(e, tm)))));
-    ++ecount;
-  }
-  const double diagonal = std::hypot(xmax - xmin, ymax - ymin);
-  const double h = choose_parameter(get_parameter(np, internal_np::target_edge_length), ecount ? esum / double(ecount) : 0.);
-  if(!(h > 0.) || !std::isfinite(h))
-    throw Invalid_input("quad_mesh_planar_domain: the target edge length must be a positive number, got " + std::to_string(h));
-  if(h > diagonal)
-    throw Invalid_input("quad_mesh_planar_domain: target edge length " + std::to_string(h) +
-                        " larger than the domain (bounding-box diagonal " + std::to_string(diagonal) + ")");
-  r.target_edge_length = h;
-  const int iterations = choose_parameter(get_parameter(np, internal_np::smoothing_iterations), 30);
   const int sweeps = choose_parameter(get_parameter(np, internal_np::finishing_sweeps), 2);
   const int lm_iterations = choose_parameter(get_parameter(np, internal_np::finishing_iterations), 25);
   const double area_tolerance = choose_parameter(get_parameter(np, internal_np::boundary_area_tolerance), 4e-4);
-  if(!(area_tolerance >= 0.) || !std::isfinite(area_tolerance))
-    throw Invalid_input("quad_mesh_planar_domain: boundary_area_tolerance must be a non-negative number");
-  if(iterations < 0 || sweeps < 0 || lm_iterations < 0)
-    throw Invalid_input("quad_mesh_planar_domain: smoothing_iterations, finishing_iterations and finishing_sweeps must be non-negative");
-
-  // ---- field, singularities, separatrices, blocks
-  r.analysis = analyze_domain(tm, np);
-  r.timings.analysis = clock.lap();
   auto cross = get(CGAL::dynamic_edge_property_t<std::complex<double> >(), tm);
   r.cross_field = compute_cross_field(tm, cross, np);
   r.timings.cross_field = clock.lap();
@@ -339,10 +252,428 @@ Quad_mesh_result<TriangleMesh> quad_mesh_planar_domain(const TriangleMesh& tm, Q
     if(iv.on_boundary) ++r.irregular_boundary_vertices;
     else ++r.irregular_interior_vertices;
   }
+}
+
+// a domain of several connected components, meshed one component at a time (defined below)
+template <class TriangleMesh, class VPM, class NamedParameters>
+void mesh_components(const TriangleMesh& tm, const VPM& vpm, double h, const NamedParameters& np,
+                     Quad_mesh_result<TriangleMesh>& r);
+
+} // namespace quad_mesh
+} // namespace internal
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingQuadMesh
+ * \brief meshes a planar domain, given as a triangle mesh in a plane z = constant, with a conforming all-quad
+ * mesh following a Ginzburg–Landau cross field (paper §8).
+ *
+ * The stages, each callable alone: `analyze_domain()` → `compute_cross_field()` → `detect_singularities()` →
+ * `trace_separatrices()` → `build_block_decomposition()` → `compute_subdivision()` → `mesh_blocks()` (TFI) →
+ * `winslow_smoothing()` (boundary fixed) → `smooth_corner_angles()` then `optimize_corner_angles()` (boundary
+ * vertices slide on the input boundary, corners stay) → `copy_to_quad_mesh()`. `np` is passed on to every stage,
+ * so their parameters (`coherence_length`, `feature_angle`, `tracing_step`, ...) can be given here.
+ *
+ * \tparam TriangleMesh a model of `FaceListGraph`, as for `compute_cross_field()`
+ * \tparam QuadMesh a model of `MutableFaceGraph` whose points are constructible from three doubles (e.g. `Surface_mesh<Point_3>`)
+ *
+ * \cgalNamedParamsBegin
+ *   \cgalParamNBegin{target_edge_length}
+ *     \cgalParamDescription{the target size \f$ h \f$ of the quads}
+ *     \cgalParamType{double}
+ *     \cgalParamDefault{the mean edge length of `tm`}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{smoothing_iterations}
+ *     \cgalParamDescription{maximal number of Winslow (Picard) iterations; 0 keeps the TFI mesh}
+ *     \cgalParamType{int}
+ *     \cgalParamDefault{30}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{smoothing_tolerance}
+ *     \cgalParamDescription{Winslow stops when no vertex moves by more than this times the mean edge length}
+ *     \cgalParamType{double}
+ *     \cgalParamDefault{1e-4}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{finishing_iterations}
+ *     \cgalParamDescription{maximal Levenberg–Marquardt iterations of `smooth_corner_angles()` after Winslow; 0 for none}
+ *     \cgalParamType{int}
+ *     \cgalParamDefault{25}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{finishing_sweeps}
+ *     \cgalParamDescription{sweeps of `optimize_corner_angles()` after that (a local polish of the smallest \f$ \eta \f$); 0 for none}
+ *     \cgalParamType{int}
+ *     \cgalParamDefault{2}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{boundary_area_tolerance}
+ *     \cgalParamDescription{budget, relative to the domain area, for the slivers between the straight boundary
+ *       edges of the quads and a curved input boundary: boundary curves get more segments where needed
+ *       (`boundary_minimum_segments()`, which also keeps every boundary vertex within h/20 of the edges); 0 turns the area bound off}
+ *     \cgalParamType{double}
+ *     \cgalParamDefault{4e-4}
+ *   \cgalParamNEnd
+ * \cgalNamedParamsEnd
+ *
+ * <b>Several connected components</b> (e.g. the parts of a .poly that touch at a single point, which the
+ * triangulation splits there): each component is copied (`copy_face_graph()`) and meshed on its own, with the
+ * same \f$ h \f$, so each gets its own cross field, singularities, separatrices and blocks (a field is only
+ * defined per component; the counts of one component do not constrain another's). `components[i]` is the result of
+ * component `i` (components numbered by their first face in `faces(tm)`); its descriptors refer to its copy, which
+ * does not outlive the call, and its tracing callbacks are cleared. The other members join them, component after
+ * component, and refer to `tm`: `mesh` (one quad mesh; where components touch at a point, each keeps its own vertex
+ * there), `quad_block` and the blocks of `decomposition`, the qualities and summaries, irregular vertices,
+ * `singularities` and `separatrices` (faces of `tm`; corner indices into `analysis.corners`; boundary loops
+ * numbered component after component), `subdivision`, and sums of the counters and timings. `analysis` is that
+ * of `tm`. `TriangleMesh` must then also be a default-constructible model of `MutableFaceGraph`.
+ *
+ * \param tm the triangulated domain (z = constant), e.g. from `triangulate_planar_domain()`
+ * \param out receives the quad mesh (cleared first); face `i` is quad `i` of the result
+ * \throws Invalid_input if `tm` is empty, not planar, or `target_edge_length` is not positive and finite, or is
+ *         larger than the diagonal of the bounding box of `tm`
+ * \throws std::runtime_error if the block decomposition is not valid (a block is not four-sided, a singularity
+ *         lies inside a block) or the opposite-side equations have no positive integer solution
+ */
+template <class TriangleMesh, class QuadMesh, class NamedParameters = parameters::Default_named_parameters>
+Quad_mesh_result<TriangleMesh> quad_mesh_planar_domain(const TriangleMesh& tm, QuadMesh& out,
+                                                       const NamedParameters& np = parameters::default_values())
+{
+  using parameters::choose_parameter;
+  using parameters::get_parameter;
+  typedef typename GetVertexPointMap<TriangleMesh, NamedParameters>::const_type VPM;
+  const VPM vpm = choose_parameter(get_parameter(np, internal_np::vertex_point), get_const_property_map(CGAL::vertex_point, tm));
+
+  internal::quad_mesh::Stopwatch total, clock;
+  Quad_mesh_result<TriangleMesh> r;
+  if(faces(tm).empty()) throw Invalid_input("quad_mesh_planar_domain: the triangle mesh is empty");
+
+  // ---- the target size
+  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300, esum = 0.;
+  std::size_t ecount = 0;
+  for(auto v : vertices(tm))
+  {
+    const auto& p = get(vpm, v);
+    xmin = (std::min)(xmin, CGAL::to_double(p.x())); xmax = (std::max)(xmax, CGAL::to_double(p.x()));
+    ymin = (std::min)(ymin, CGAL::to_double(p.y())); ymax = (std::max)(ymax, CGAL::to_double(p.y()));
+  }
+  for(auto e : edges(tm))
+  {
+    esum += std::sqrt(CGAL::to_double(CGAL::squared_distance(get(vpm, source(e, tm)), get(vpm, target(e, tm)))));
+    ++ecount;
+  }
+  const double diagonal = std::hypot(xmax - xmin, ymax - ymin);
+  const double h = choose_parameter(get_parameter(np, internal_np::target_edge_length), ecount ? esum / double(ecount) : 0.);
+  if(!(h > 0.) || !std::isfinite(h))
+    throw Invalid_input("quad_mesh_planar_domain: the target edge length must be a positive number, got " + std::to_string(h));
+  if(h > diagonal)
+    throw Invalid_input("quad_mesh_planar_domain: target edge length " + std::to_string(h) +
+                        " larger than the domain (bounding-box diagonal " + std::to_string(diagonal) + ")");
+  r.target_edge_length = h;
+  const int iterations = choose_parameter(get_parameter(np, internal_np::smoothing_iterations), 30);
+  const int sweeps = choose_parameter(get_parameter(np, internal_np::finishing_sweeps), 2);
+  const int lm_iterations = choose_parameter(get_parameter(np, internal_np::finishing_iterations), 25);
+  const double area_tolerance = choose_parameter(get_parameter(np, internal_np::boundary_area_tolerance), 4e-4);
+  if(!(area_tolerance >= 0.) || !std::isfinite(area_tolerance))
+    throw Invalid_input("quad_mesh_planar_domain: boundary_area_tolerance must be a non-negative number");
+  if(iterations < 0 || sweeps < 0 || lm_iterations < 0)
+    throw Invalid_input("quad_mesh_planar_domain: smoothing_iterations, finishing_iterations and finishing_sweeps must be non-negative");
+
+  // ---- field, singularities, separatrices, blocks
+  r.analysis = analyze_domain(tm, np);
+  r.timings.analysis = clock.lap();
+  if(r.analysis.connected_components > 1)
+  { // every stage assumes one connected domain (one field, one block graph): mesh each component on its own
+    internal::quad_mesh::mesh_components(tm, vpm, h, np, r);
+    copy_to_quad_mesh(r.mesh, out);
+    r.timings.total = total.lap();
+    return r;
+  }
+  internal::quad_mesh::mesh_connected_domain(tm, vpm, h, np, r, clock);
   copy_to_quad_mesh(r.mesh, out);
   r.timings.total = total.lap();
   return r;
 }
+
+namespace internal {
+namespace quad_mesh {
+
+// appends the quad mesh `p` of a component to `all`: its vertices, blocks, nodes and curves numbered after those of `all`
+inline void append_mesh(Planar_quad_mesh& all, const Planar_quad_mesh& p)
+{
+  const std::size_t V = all.points.size(), N = all.node_vertex.size();
+  const int B = int(all.blocks.size());
+  auto vertex = [V](std::size_t v) { return v == Planar_quad_mesh::npos ? v : v + V; };
+  if(all.points.empty()) all.z = p.z;
+  all.points.insert(all.points.end(), p.points.begin(), p.points.end());
+  for(auto q : p.quads) { for(auto& v : q) v += V; all.quads.push_back(q); }
+  for(int b : p.quad_block) all.quad_block.push_back(b + B);
+  all.fixed.insert(all.fixed.end(), p.fixed.begin(), p.fixed.end());
+  for(int n : p.vertex_node) all.vertex_node.push_back(n >= 0 ? n + int(N) : n);
+  for(std::size_t v : p.node_vertex) all.node_vertex.push_back(vertex(v));
+  for(auto c : p.curve_vertices) { for(auto& v : c) v = vertex(v); all.curve_vertices.push_back(c); }
+  for(auto g : p.blocks) { for(auto& v : g.vertices) v = vertex(v); all.blocks.push_back(g); }
+}
+
+// the summary of two sets of quads from theirs
+inline Quality_summary join_summaries(const Quality_summary& a, const Quality_summary& b)
+{
+  if(a.quads == 0) return b;
+  if(b.quads == 0) return a;
+  Quality_summary s;
+  s.quads = a.quads + b.quads;
+  const double wa = double(a.quads) / double(s.quads), wb = double(b.quads) / double(s.quads);
+  s.min = (std::min)(a.min, b.min);
+  s.max = (std::max)(a.max, b.max);
+  s.mean = wa * a.mean + wb * b.mean;
+  s.fraction_above_0_9 = wa * a.fraction_above_0_9 + wb * b.fraction_above_0_9;
+  s.invalid = a.invalid + b.invalid;
+  return s;
+}
+
+// The numbering of a component's elements in the joined result: faces of the copy -> faces of tm, the corners of the
+// copy -> indices into the corners of tm, and the counts of the components before it.
+template <class TriangleMesh>
+struct Component_numbering
+{
+  typedef typename boost::graph_traits<TriangleMesh>::face_descriptor face_descriptor;
+  std::map<face_descriptor, face_descriptor> face;
+  std::vector<int> corner;
+  std::size_t singularities = 0, separatrices = 0, loops = 0, triangulation_vertices = 0, nodes = 0, curves = 0, blocks = 0;
+  face_descriptor operator()(face_descriptor f) const
+  {
+    const auto it = face.find(f);
+    return it == face.end() ? boost::graph_traits<TriangleMesh>::null_face() : it->second;
+  }
+};
+
+template <class TriangleMesh>
+void append_separatrices(Separatrix_set<TriangleMesh>& all, const Separatrix_set<TriangleMesh>& p,
+                         const Component_numbering<TriangleMesh>& k)
+{
+  auto faces = [&k](std::vector<typename Component_numbering<TriangleMesh>::face_descriptor>& fs) { for(auto& f : fs) f = k(f); };
+  auto end_index = [&k](Separatrix_end_kind kind, std::size_t i) -> std::size_t {
+    switch(kind)
+    {
+      case Separatrix_end_kind::SINGULARITY: return i + k.singularities;
+      case Separatrix_end_kind::CORNER: return i < k.corner.size() ? std::size_t(k.corner[i]) : i;
+      case Separatrix_end_kind::BOUNDARY: return i + k.loops;
+      case Separatrix_end_kind::T_JUNCTION: return i + k.separatrices;
+      default: return i;
+    }
+  };
+  for(Separatrix<TriangleMesh> s : p.separatrices)
+  {
+    s.id += k.separatrices;
+    faces(s.faces); faces(s.crossed_faces); faces(s.segment_faces);
+    s.start_index = end_index(s.start_kind, s.start_index);
+    s.end_index = end_index(s.end_kind, s.end_index);
+    for(auto& c : s.crossed) c += k.separatrices;
+    all.separatrices.push_back(s);
+  }
+  all.traced += p.traced; all.kept += p.kept; all.redundant_removed += p.redundant_removed;
+  all.limit_cycles += p.limit_cycles; all.limit_cycles_cut += p.limit_cycles_cut;
+  all.limit_cycles_removed += p.limit_cycles_removed; all.start_anomalies += p.start_anomalies;
+  all.patch_radius.insert(all.patch_radius.end(), p.patch_radius.begin(), p.patch_radius.end());
+  all.singularity_interior.insert(all.singularity_interior.end(), p.singularity_interior.begin(), p.singularity_interior.end());
+  for(int c : p.singularity_corner) all.singularity_corner.push_back(c >= 0 && std::size_t(c) < k.corner.size() ? k.corner[std::size_t(c)] : c);
+  for(std::size_t c = 0; c < p.corner_valence.size() && c < k.corner.size(); ++c)
+    if(k.corner[c] >= 0 && std::size_t(k.corner[c]) < all.corner_valence.size()) all.corner_valence[std::size_t(k.corner[c])] = p.corner_valence[c];
+  all.warnings.insert(all.warnings.end(), p.warnings.begin(), p.warnings.end());
+  if(all.step == 0.) { all.step = p.step; all.length_bound = p.length_bound; }
+}
+
+template <class TriangleMesh>
+void append_decomposition(Block_decomposition<TriangleMesh>& all, const Block_decomposition<TriangleMesh>& p,
+                          const Component_numbering<TriangleMesh>& k, std::size_t component)
+{
+  for(auto n : p.nodes)
+  {
+    if(n.singularity >= 0) n.singularity += int(k.singularities);
+    if(n.corner >= 0 && std::size_t(n.corner) < k.corner.size()) n.corner = k.corner[std::size_t(n.corner)];
+    n.vertex += k.triangulation_vertices;
+    all.nodes.push_back(n);
+  }
+  for(auto c : p.curves)
+  {
+    c.source += k.nodes; c.target += k.nodes;
+    if(c.separatrix >= 0) c.separatrix += int(k.separatrices);
+    if(c.boundary_loop >= 0) c.boundary_loop += int(k.loops);
+    for(auto& v : c.vertices) v += k.triangulation_vertices;
+    all.curves.push_back(c);
+  }
+  for(auto b : p.blocks)
+  {
+    for(auto& n : b.corners) n += k.nodes;
+    for(auto& n : b.t_junctions) n += k.nodes;
+    for(auto& n : b.boundary_nodes) n += k.nodes;
+    for(auto& side : b.sides) for(auto& sc : side) sc.curve += k.curves;
+    all.blocks.push_back(b);
+  }
+  // the triangulations side by side (Surface_mesh::join numbers the appended elements after the existing ones)
+  all.face_block.resize(all.triangulation.num_faces(), -1);
+  all.triangulation += p.triangulation;
+  for(int b : p.face_block) all.face_block.push_back(b >= 0 ? b + int(k.blocks) : b);
+  auto& S = all.stats;
+  const auto& P = p.stats;
+  S.traced += P.traced; S.kept += P.kept; S.redundant_removed += P.redundant_removed; S.limit_cycles += P.limit_cycles;
+  S.t_junctions += P.t_junctions; S.triangular_blocks_repaired += P.triangular_blocks_repaired;
+  S.separatrices_continued += P.separatrices_continued; S.separatrices_used += P.separatrices_used;
+  S.singularities_misplaced += P.singularities_misplaced; S.non_disk_cuts += P.non_disk_cuts;
+  all.area += p.area;
+  all.holes += p.holes;                  // hole faces: the relation V - E + F = 1 + components still holds
+  all.graph_components += p.graph_components;
+  all.euler_characteristic += p.euler_characteristic;
+  all.valid = (component == 0 || all.valid) && p.valid;
+  if(!p.message.empty()) all.message += "component " + std::to_string(component) + ": " + p.message;
+  for(std::size_t id : p.used_separatrices) all.used_separatrices.push_back(id + k.separatrices);
+  for(std::size_t id : p.removed_for_repair) all.removed_for_repair.push_back(id + k.separatrices);
+}
+
+template <class TriangleMesh, class VPM, class NamedParameters>
+void mesh_components(const TriangleMesh& tm, const VPM& vpm, double h, const NamedParameters& np,
+                     Quad_mesh_result<TriangleMesh>& r)
+{
+  typedef boost::graph_traits<TriangleMesh> GT;
+  typedef typename GT::face_descriptor face_descriptor;
+  typedef typename GT::vertex_descriptor vertex_descriptor;
+  // component of every face, across edges (as analyze_domain() counts them), numbered by first face
+  auto component = get(CGAL::dynamic_face_property_t<std::size_t>(), tm);
+  const std::size_t none = std::size_t(-1);
+  for(face_descriptor f : faces(tm)) put(component, f, none);
+  std::size_t count = 0;
+  for(face_descriptor f0 : faces(tm))
+  {
+    if(get(component, f0) != none) continue;
+    std::vector<face_descriptor> stack(1, f0);
+    put(component, f0, count);
+    while(!stack.empty())
+    {
+      const face_descriptor f = stack.back();
+      stack.pop_back();
+      for(auto hh : halfedges_around_face(halfedge(f, tm), tm))
+      {
+        const face_descriptor g = face(opposite(hh, tm), tm);
+        if(g != GT::null_face() && get(component, g) == none) { put(component, g, count); stack.push_back(g); }
+      }
+    }
+    ++count;
+  }
+  std::map<vertex_descriptor, int> corner_of;
+  for(std::size_t c = 0; c < r.analysis.corners.size(); ++c) corner_of[r.analysis.corners[c].vertex] = int(c);
+  r.target_edge_length = h;
+  r.separatrices.corner_valence.assign(r.analysis.corners.size(), 0);
+  r.decomposition.valid = true;
+  r.mesh = Planar_quad_mesh();
+  Component_numbering<TriangleMesh> k;
+  for(std::size_t i = 0; i < count; ++i)
+  {
+    const CGAL::Face_filtered_graph<TriangleMesh> part_view(tm, i, component);
+    TriangleMesh part;
+    std::vector<std::pair<vertex_descriptor, vertex_descriptor> > v2v;
+    std::vector<std::pair<face_descriptor, face_descriptor> > f2f;
+    CGAL::copy_face_graph(part_view, part, CGAL::parameters::vertex_point_map(vpm)
+                                            .vertex_to_vertex_output_iterator(std::back_inserter(v2v))
+                                            .face_to_face_output_iterator(std::back_inserter(f2f)));
+    // the same h for every component; the copy has its own points: its internal vertex point map replaces a given one
+    const auto part_vpm = get_const_property_map(CGAL::vertex_point, part);
+    const auto part_np = np.vertex_point_map(part_vpm);
+    Stopwatch part_total, part_clock;
+    Quad_mesh_result<TriangleMesh> c;
+    c.target_edge_length = h;
+    c.analysis = analyze_domain(part, part_np);
+    c.timings.analysis = part_clock.lap();
+    mesh_connected_domain(part, part_vpm, h, part_np, c, part_clock);
+    c.timings.total = part_total.lap();
+    k.face.clear();
+    for(const auto& ff : f2f) k.face[ff.second] = ff.first;
+    std::map<vertex_descriptor, vertex_descriptor> to_tm;
+    for(const auto& vv : v2v) to_tm[vv.second] = vv.first;
+    k.corner.clear();
+    for(const auto& pc : c.analysis.corners)
+    {
+      const auto it = corner_of.find(to_tm[pc.vertex]);
+      k.corner.push_back(it == corner_of.end() ? -1 : it->second);
+    }
+    k.nodes = r.decomposition.nodes.size();
+    k.curves = r.decomposition.curves.size();
+    k.blocks = r.decomposition.blocks.size();
+    k.triangulation_vertices = r.decomposition.triangulation.num_vertices();
+    k.separatrices = r.separatrices.separatrices.size();
+    k.singularities = r.singularities.size();
+    const std::size_t vertices_before = r.mesh.points.size();
+
+    for(auto s : c.singularities)
+    {
+      s.face = k(s.face);
+      for(auto& f : s.critical_faces) f = k(f);
+      r.singularities.push_back(s);
+    }
+    r.poincare_hopf.sum_of_indices += c.poincare_hopf.sum_of_indices;
+    r.poincare_hopf.expected += c.poincare_hopf.expected;
+    r.poincare_hopf.boundary_turning_quarters += c.poincare_hopf.boundary_turning_quarters;
+    r.poincare_hopf.holds = (i == 0 || r.poincare_hopf.holds) && c.poincare_hopf.holds;
+    r.cross_field.converged = (i == 0 || r.cross_field.converged) && c.cross_field.converged;
+    r.cross_field.newton_iterations += c.cross_field.newton_iterations;
+    r.cross_field.energy += c.cross_field.energy;
+    r.cross_field.residual = (std::max)(r.cross_field.residual, c.cross_field.residual);
+    r.cross_field.coherence_length = (std::max)(r.cross_field.coherence_length, c.cross_field.coherence_length);
+    append_separatrices(r.separatrices, c.separatrices, k);
+    append_decomposition(r.decomposition, c.decomposition, k, i);
+    k.loops += c.analysis.boundary_loops;
+
+    auto& S = r.subdivision;
+    const auto& cs = c.subdivision;
+    S.target_edge_length = h;
+    S.segments.insert(S.segments.end(), cs.segments.begin(), cs.segments.end());
+    S.lengths.insert(S.lengths.end(), cs.lengths.begin(), cs.lengths.end());
+    S.targets.insert(S.targets.end(), cs.targets.begin(), cs.targets.end());
+    S.minimum_segments.insert(S.minimum_segments.end(), cs.minimum_segments.begin(), cs.minimum_segments.end());
+    S.equations += cs.equations; S.free_variables += cs.free_variables; S.curves_refined += cs.curves_refined;
+    S.objective += cs.objective; S.continuous_objective += cs.continuous_objective;
+    S.max_relative_deviation = (std::max)(S.max_relative_deviation, cs.max_relative_deviation);
+
+    append_mesh(r.mesh, c.mesh);
+    r.quality_tfi.insert(r.quality_tfi.end(), c.quality_tfi.begin(), c.quality_tfi.end());
+    r.quality_winslow.insert(r.quality_winslow.end(), c.quality_winslow.begin(), c.quality_winslow.end());
+    r.quality.insert(r.quality.end(), c.quality.begin(), c.quality.end());
+    r.summary_angle_smoothing = join_summaries(r.summary_angle_smoothing, c.summary_angle_smoothing);
+    r.winslow.iterations = (std::max)(r.winslow.iterations, c.winslow.iterations);
+    r.winslow.converged = (i == 0 || r.winslow.converged) && c.winslow.converged;
+    r.winslow.relaxed_steps += c.winslow.relaxed_steps;
+    r.winslow.stopped_by_validity = r.winslow.stopped_by_validity || c.winslow.stopped_by_validity;
+    r.winslow.last_displacement = (std::max)(r.winslow.last_displacement, c.winslow.last_displacement);
+    r.winslow.invalid_before += c.winslow.invalid_before; r.winslow.invalid_after += c.winslow.invalid_after;
+    r.winslow.free_vertices += c.winslow.free_vertices;
+    r.angle_smoothing.iterations += c.angle_smoothing.iterations; r.angle_smoothing.rejected += c.angle_smoothing.rejected;
+    r.angle_smoothing.converged = (i == 0 || r.angle_smoothing.converged) && c.angle_smoothing.converged;
+    r.angle_smoothing.energy_before += c.angle_smoothing.energy_before; r.angle_smoothing.energy_after += c.angle_smoothing.energy_after;
+    r.angle_smoothing.free_vertices += c.angle_smoothing.free_vertices; r.angle_smoothing.sliding_vertices += c.angle_smoothing.sliding_vertices;
+    r.finishing.sweeps = (std::max)(r.finishing.sweeps, c.finishing.sweeps); r.finishing.moves += c.finishing.moves;
+    for(auto iv : c.irregular_vertices)
+    {
+      iv.vertex += vertices_before;
+      if(iv.node >= 0) iv.node += int(k.nodes);
+      if(iv.singularity >= 0) iv.singularity += int(k.singularities);
+      r.irregular_vertices.push_back(iv);
+    }
+    r.irregular_interior_vertices += c.irregular_interior_vertices;
+    r.irregular_boundary_vertices += c.irregular_boundary_vertices;
+    r.interior_singularities += c.interior_singularities;
+    auto& T = r.timings;
+    const auto& ct = c.timings;
+    T.analysis += ct.analysis; T.cross_field += ct.cross_field; T.singularities += ct.singularities;
+    T.separatrices += ct.separatrices; T.blocks += ct.blocks; T.meshing += ct.meshing; T.smoothing += ct.smoothing;
+    T.finishing += ct.finishing; T.angle_smoothing += ct.angle_smoothing;
+    // the callbacks refer to the copy, which is about to go
+    c.separatrices.continue_tracing = nullptr;
+    c.separatrices.trace_cut = nullptr;
+    c.separatrices.trace_planar_cut = nullptr;
+    r.components.push_back(std::move(c));
+  }
+  r.quad_block = r.mesh.quad_block;
+  r.summary_tfi = summarize_quality(r.quality_tfi);
+  r.summary_winslow = summarize_quality(r.quality_winslow);
+  r.summary = summarize_quality(r.quality);
+}
+
+} // namespace quad_mesh
+} // namespace internal
 
 /*!
  * \ingroup PkgCrossFieldQuadMeshingQuadMesh
