@@ -78,6 +78,7 @@ struct Summary
 {
   std::size_t singularities = 0, traced = 0, kept = 0, blocks = 0, limit_cycles = 0, repairs = 0, continued = 0, redundant = 0, anomalies = 0;
   std::size_t merged = 0; // singularities merged with a corner
+  std::size_t blended = 0; // connections traced from both ends kept as their blend
   bool all_valid = false;
 };
 
@@ -219,7 +220,7 @@ static Summary run(const std::string& name, const Mesh& mesh, int expected_block
   s.singularities = sings.size();
   s.traced = seps.traced; s.kept = seps.kept; s.blocks = bd.blocks.size();
   s.limit_cycles = seps.limit_cycles; s.repairs = bd.stats.triangular_blocks_repaired; s.continued = bd.stats.separatrices_continued;
-  s.redundant = seps.redundant_removed; s.anomalies = seps.start_anomalies;
+  s.redundant = seps.redundant_removed; s.anomalies = seps.start_anomalies; s.blended = seps.connections_blended;
   s.all_valid = bd.valid;
   for(int c : seps.singularity_corner) if(c >= 0) ++s.merged;
   if(verbose)
@@ -714,6 +715,23 @@ int main()
       }
     }
     else std::cout << "(no bench folder: skipped)" << std::endl;
+  }
+
+  // The bench ellipse e071 meshed by Gmsh at lc 0.025 (data/gmsh): its four +1/4 singularities are joined pairwise by
+  // connections traced from both ends, and every one of the eight field lines misses the singularity it heads for
+  // by a little and is captured tangentially, on the wrong side of that singularity's own separatrix. Keeping the
+  // lowest-id copy left the singularities on block sides (3 blocks, invalid); the connections are now the blends of
+  // their two copies, which arrive along the start directions: the paper's 5 blocks (a central one, 4 around it).
+  {
+    std::cout << "== Gmsh ellipse e071, lc 0.025" << std::endl;
+    Mesh m;
+    const bool read = CGAL::IO::read_polygon_mesh("data/gmsh/ellipse_e071_lc0.025.off", m);
+    check(read && !m.is_empty(), "gmsh e071 lc 0.025: read");
+    if(read)
+    {
+      const Summary e = run("gmsh e071 lc 0.025", m, 5, 4, 8, true);
+      check(e.blended >= 1, "gmsh e071 lc 0.025: " + std::to_string(e.blended) + " connections kept as the blend of their two copies");
+    }
   }
 
 

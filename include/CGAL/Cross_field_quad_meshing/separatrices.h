@@ -95,6 +95,7 @@ struct Separatrix_set
   std::size_t limit_cycles_cut = 0;   ///< ... and were cut at their first crossing with a separatrix (T-junction)
   std::size_t limit_cycles_removed = 0; ///< ... and were removed (no crossing to cut at)
   std::size_t start_anomalies = 0;    ///< singularities whose number of radial branches is not 4 - k
+  std::size_t connections_blended = 0; ///< connections traced from both ends kept as the blend of the two (see `trace_separatrices()`)
   std::vector<double> patch_radius;   ///< critical patch radius used for each singularity
   /// per singularity: 1 if it is strictly inside the domain and separatrices start from it (it must be a corner of
   /// 4 - k blocks and is an interior irregular vertex of the quad mesh), 0 if it is on the boundary or merged with a corner
@@ -356,6 +357,124 @@ std::vector<int> merge_singularities_with_corners(const std::vector<Sing>& singu
   return merged;
 }
 
+// The start directions of a singularity of index k/4 at c (equations 11-12): the angles phi on the circle of
+// radius r around c where a cross branch is radial, i.e. the zeros of wrap_{pi/2}(theta(phi) - phi), with
+// `expected` = 4 - k. For k/4 < 1 the function decreases by (4 - k) pi/2 along the circle and the separatrices are
+// its downward zeros. The Crouzeix-Raviart field jumps slightly across edges, which can add a spurious pair of
+// zeros next to a true one: only the zeros of the expected slope are kept, and those closer than a quarter of the
+// ideal spacing are merged.
+template <class Tracer>
+std::vector<double> radial_branches(const Tracer& tr, const V2& c, double r, int expected)
+{
+  auto g = [&](double phi) {
+    const V2 q = c + V2(std::cos(phi), std::sin(phi)) * r;
+    return wrap_quarter(tr.branch_angle(q) - phi);
+  };
+  const int M = 720;
+  std::vector<double> gv(M + 1);
+  for(int j = 0; j <= M; ++j) gv[j] = g(2. * CGAL_PI * j / M);
+  const int want = expected > 0 ? -1 : 1;
+  std::vector<double> raw;
+  for(int j = 0; j < M; ++j)
+  {
+    double a = 2. * CGAL_PI * j / M, b = 2. * CGAL_PI * (j + 1) / M;
+    double ga = gv[j], gb = gv[j + 1];
+    if(!((ga <= 0. && gb > 0.) || (ga >= 0. && gb < 0.))) continue;
+    if(std::abs(ga - gb) > CGAL_PI / 4.) continue; // a wrap jump, not a zero
+    if((gb > ga ? 1 : -1) != want) continue;
+    for(int it = 0; it < 40; ++it)
+    {
+      const double m = 0.5 * (a + b), gm = g(m);
+      if((gm < 0.) == (ga < 0.)) { a = m; ga = gm; } else { b = m; }
+    }
+    raw.push_back(0.5 * (a + b));
+  }
+  std::vector<double> zeros;
+  {
+    const double gap = 0.25 * 2. * CGAL_PI / (std::max)(1, std::abs(expected));
+    std::vector<std::vector<double> > clusters;
+    for(double z : raw)
+    {
+      if(!clusters.empty() && z - clusters.back().back() < gap) clusters.back().push_back(z);
+      else clusters.push_back(std::vector<double>(1, z));
+    }
+    if(clusters.size() > 1 && clusters.front().front() + 2. * CGAL_PI - clusters.back().back() < gap)
+    {
+      for(double z : clusters.front()) clusters.back().push_back(z + 2. * CGAL_PI);
+      clusters.erase(clusters.begin());
+    }
+    for(const auto& c : clusters)
+    {
+      double z = 0.5 * (c.front() + c.back());
+      if(z >= 2. * CGAL_PI) z -= 2. * CGAL_PI;
+      zeros.push_back(z);
+    }
+  }
+  return zeros;
+}
+
+// How far (radians) the separatrix `a`, ending at a singularity of index k/4, arrives off the direction its copy `b`
+// leaves that singularity along (a start direction): the angle at the singularity between the last point of `a`
+// before the capture and the first point of `b` after it.
+inline double arrival_deviation(const Trace& a, const Trace& b)
+{
+  const V2 Y = b.pts.front();
+  const V2 P = a.pts[a.pts.size() - 2], Q = b.pts[1];
+  return std::acos((std::max)(-1., (std::min)(1., dot(unit(P - Y), unit(Q - Y)))));
+}
+
+// The largest arrival deviation (radians) a singularity of index k/4 takes: its 4 - k blocks meet at about
+// 360/(4 - k) degrees each, and a block side that turns by more than 150 degrees (the block-corner test of
+// build_block_graph()) does not make a corner. A curve that arrives more than 150 - 360/(4 - k) degrees off its
+// start direction opens one of the angles past that: the singularity would lie on a block side. That is 30 degrees
+// for +1/4 (three blocks at 120 degrees), 78 for -1/4.
+inline double arrival_slack(int index_quarters)
+{
+  return (150. - 360. / double((std::max)(1, 4 - index_quarters))) * CGAL_PI / 180.;
+}
+
+// the point at arc-length fraction s (in [0, 1]) of polyline p, and the fractions of its vertices
+inline std::vector<double> arc_fractions(const std::vector<V2>& p)
+{
+  std::vector<double> f(1, 0.);
+  for(std::size_t i = 1; i < p.size(); ++i) f.push_back(f.back() + norm(p[i] - p[i - 1]));
+  const double L = f.back();
+  for(double& x : f) x = L > 0. ? x / L : 0.;
+  return f;
+}
+inline V2 point_at_fraction(const std::vector<V2>& p, const std::vector<double>& f, double s)
+{
+  const std::size_t j = std::size_t(std::upper_bound(f.begin(), f.end(), s) - f.begin());
+  if(j == 0) return p.front();
+  if(j >= p.size()) return p.back();
+  const double t = f[j] > f[j - 1] ? (s - f[j - 1]) / (f[j] - f[j - 1]) : 0.;
+  return p[j - 1] + (p[j] - p[j - 1]) * t;
+}
+
+// A connection between two nodes X and Y (singularities or corners) traced from both ends: `a` from X to Y and
+// `b` from Y to X, close copies of each other. Neither is the connection: the field line leaving X along its start
+// direction misses Y by a little and is captured by Y's patch from whatever side it passes on (tangentially, maybe
+// on the wrong side of Y's own separatrix), and the same at X for `b`. Their blend, weighted by the arc-length
+// fraction s with the smoothstep w(s) = 3 s^2 - 2 s^3, leaves X as `a` does and arrives at Y as `b` leaves it,
+// so both ends come in along a start direction of their node.
+inline std::vector<V2> blend_connection(const std::vector<V2>& a, const std::vector<V2>& b)
+{
+  const std::vector<double> fa = arc_fractions(a), fb = arc_fractions(b);
+  std::vector<double> s = fa;
+  for(double x : fb) s.push_back(1. - x);
+  std::sort(s.begin(), s.end());
+  std::vector<V2> out;
+  for(double t : s)
+  {
+    const double w = t * t * (3. - 2. * t);
+    const V2 q = point_at_fraction(a, fa, t) * (1. - w) + point_at_fraction(b, fb, 1. - t) * w;
+    if(out.empty() || norm(q - out.back()) > 0.) out.push_back(q);
+  }
+  out.front() = a.front();
+  out.back() = a.back();
+  return out;
+}
+
 // fills the geometry of a separatrix from its polyline
 template <class Tracer, class Sep>
 void fill_separatrix_geometry(const Tracer& tr, Sep& s, const std::vector<V2>& p)
@@ -440,7 +559,15 @@ namespace Cross_field_quad_meshing {
  * unordered pair of end nodes form a group; within a group, the ones that cross the same set of separatrices of
  * other groups, and that run close to each other (Hausdorff distance below the larger of 3 mean edge lengths and a
  * tenth of the shorter length: two connections of the same singularities on either side of a hole are not copies),
- * are redundant copies: the one with the lowest id is kept, the others get `redundant`.
+ * are redundant copies: the one with the lowest id is kept, the others get `redundant`. A connection between
+ * two nodes is usually traced from both ends, and each field line, leaving its node along a start direction, misses
+ * the other node by a little and is captured by its patch from whichever side it passes, possibly tangentially on
+ * the wrong side of that node's own separatrix. When both copies of a connection between singularities X and Y
+ * (from X to Y and from Y to X) arrive further off the other's start direction than \f$ 150^\circ - 360^\circ/(4-k) \f$
+ * (30 degrees for index +1/4: one of the three 120-degree block angles there would open past the 150 degrees of the
+ * block-corner test, and the singularity would lie on a block side), the kept polyline becomes the blend of the two,
+ * weighted by the arc-length fraction \f$ s \f$ with \f$ w(s) = 3s^2 - 2s^3 \f$, which leaves X as the first does and
+ * arrives at Y as the second leaves it (`connections_blended`).
  *
  * <b>Surfaces.</b> A mesh whose points are not all at one z is a curved surface (open or closed, any genus);
  * everything above holds with these changes (internal/surface_streamline.h). Points are faces and barycentric
@@ -592,62 +719,14 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   // ---- the tracer
   auto trace = [&](Trace& T, V2 P, V2 dir, int own_singularity) { trace_streamline(tr, ctx->D, T, P, dir, own_singularity); };
 
-  // ---- starts at singularities
+  // ---- start directions at singularities
+  std::vector<std::vector<double> > sing_zeros(singularities.size());
   for(std::size_t k = 0; k < singularities.size(); ++k)
   {
     const auto& S = singularities[k];
     if(!active[k]) continue;
-    const V2 c = spos[k];
-    const double r = radius[k];
-    auto g = [&](double phi) {
-      const V2 q = c + V2(std::cos(phi), std::sin(phi)) * r;
-      return wrap_quarter(tr.branch_angle(q) - phi);
-    };
-    const int M = 720;
-    std::vector<double> gv(M + 1);
-    for(int j = 0; j <= M; ++j) gv[j] = g(2. * CGAL_PI * j / M);
-    // zeros of g: for an index k/4 < 1, g decreases by (4 - k) pi/2 along the circle and the separatrices are its
-    // downward zeros. The Crouzeix-Raviart field jumps slightly across edges, which can add a spurious pair of
-    // zeros next to a true one: only the zeros of the expected slope are kept, and those closer than a quarter of
-    // the ideal spacing are merged.
     const int expected = 4 - S.index_quarters;
-    const int want = expected > 0 ? -1 : 1;
-    std::vector<double> raw;
-    for(int j = 0; j < M; ++j)
-    {
-      double a = 2. * CGAL_PI * j / M, b = 2. * CGAL_PI * (j + 1) / M;
-      double ga = gv[j], gb = gv[j + 1];
-      if(!((ga <= 0. && gb > 0.) || (ga >= 0. && gb < 0.))) continue;
-      if(std::abs(ga - gb) > CGAL_PI / 4.) continue; // a wrap jump, not a zero
-      if((gb > ga ? 1 : -1) != want) continue;
-      for(int it = 0; it < 40; ++it)
-      {
-        const double m = 0.5 * (a + b), gm = g(m);
-        if((gm < 0.) == (ga < 0.)) { a = m; ga = gm; } else { b = m; }
-      }
-      raw.push_back(0.5 * (a + b));
-    }
-    std::vector<double> zeros;
-    {
-      const double gap = 0.25 * 2. * CGAL_PI / (std::max)(1, std::abs(expected));
-      std::vector<std::vector<double> > clusters;
-      for(double z : raw)
-      {
-        if(!clusters.empty() && z - clusters.back().back() < gap) clusters.back().push_back(z);
-        else clusters.push_back(std::vector<double>(1, z));
-      }
-      if(clusters.size() > 1 && clusters.front().front() + 2. * CGAL_PI - clusters.back().back() < gap)
-      {
-        for(double z : clusters.front()) clusters.back().push_back(z + 2. * CGAL_PI);
-        clusters.erase(clusters.begin());
-      }
-      for(const auto& c : clusters)
-      {
-        double z = 0.5 * (c.front() + c.back());
-        if(z >= 2. * CGAL_PI) z -= 2. * CGAL_PI;
-        zeros.push_back(z);
-      }
-    }
+    const std::vector<double> zeros = radial_branches(tr, spos[k], radius[k], expected);
     if(int(zeros.size()) != expected)
     {
       ++out.start_anomalies;
@@ -655,10 +734,19 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
                              "/4: " + std::to_string(zeros.size()) + " radial branches found, " +
                              std::to_string(expected) + " expected");
     }
-    for(double phi : zeros)
+    sing_zeros[k] = zeros;
+  }
+
+  // ---- starts at singularities
+  for(std::size_t k = 0; k < singularities.size(); ++k)
+  {
+    if(!active[k]) continue;
+    const V2 c = spos[k];
+    for(double phi : sing_zeros[k])
     {
       Trace T;
       const V2 dir(std::cos(phi), std::sin(phi));
+      const double r = radius[k];
       T.pts.push_back(c);
       T.pts.push_back(c + dir * r);
       T.start_kind = Separatrix_end_kind::SINGULARITY;
@@ -779,6 +867,7 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
         out.separatrices[i].crossed.push_back(j);
     }
   }
+  std::vector<long> reverse_copy(traces.size(), -1); // per kept separatrix: its copy traced from the other end, or -1
   for(auto& gr : groups)
   {
     const std::vector<std::size_t>& ids = gr.second;
@@ -799,9 +888,31 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
           (std::max)(3. * tr.mean_edge_length, 0.1 * (std::min)(out.separatrices[ids[a]].length, out.separatrices[ids[b]].length));
         if(!out.separatrices[ids[b]].redundant && sets[a] == sets[b] &&
            hausdorff(traces[ids[a]].pts, traces[ids[b]].pts) < copy_distance)
+        {
           out.separatrices[ids[b]].redundant = true; // ids are increasing: the lower id is kept
+          const Trace &A = traces[ids[a]], &B = traces[ids[b]];
+          const bool loop = A.start_kind == A.end_kind && A.start_index == A.end_index;
+          if(!loop && B.start_kind == A.end_kind && B.start_index == A.end_index && reverse_copy[ids[a]] < 0)
+            reverse_copy[ids[a]] = long(ids[b]);
+        }
       }
     }
+  }
+  // a connection traced from both ends whose two copies each arrive at the other end's singularity further off its
+  // start direction than that singularity takes (arrival_slack()): the kept polyline becomes their blend
+  // (blend_connection()), which leaves and arrives along the start directions
+  auto too_far_off = [&](const Trace& a, const Trace& b) {
+    return a.end_kind == Separatrix_end_kind::SINGULARITY && a.pts.size() >= 3 && b.pts.size() >= 2 &&
+           arrival_deviation(a, b) > arrival_slack(singularities[a.end_index].index_quarters);
+  };
+  for(std::size_t i = 0; i < traces.size(); ++i)
+  {
+    if(reverse_copy[i] < 0) continue;
+    const std::size_t j = std::size_t(reverse_copy[i]);
+    if(!too_far_off(traces[i], traces[j]) || !too_far_off(traces[j], traces[i])) continue;
+    traces[i].pts = blend_connection(traces[i].pts, traces[j].pts);
+    fill_separatrix_geometry(tr, out.separatrices[i], traces[i].pts);
+    ++out.connections_blended;
   }
   out.update_counts();
 
