@@ -81,6 +81,7 @@ struct Options
   double newton_tolerance = 1e-8;
   double boundary_penalty = 0.0; // 0: the library's default
   bool quiet = false;
+  bool verbose = false;
   bool allow_invalid_blocks = false;
   int smoothing_iterations = 30;
   int finishing_sweeps = 2;
@@ -109,6 +110,7 @@ po::options_description make_option_descriptions(Options& o)
     ("report", po::value<std::string>(&o.report), "write the JSON report to this file")
     ("svg", po::value<std::string>(&o.svg), "write an SVG picture of the result (planar inputs)")
     ("quiet", po::bool_switch(&o.quiet), "no progress on stderr")
+    ("verbose", po::bool_switch(&o.verbose), "the cross-field solver's log on stderr (Newton steps, residuals, time per phase)")
     ("allow-invalid-blocks", po::bool_switch(&o.allow_invalid_blocks),
      "blocks: write the decomposition even when some block is not four-sided (exit status 0, with a warning)")
     ("feature-angle", po::value<double>(&o.feature_angle)->default_value(30.0),
@@ -551,6 +553,7 @@ void run_surface_quad_meshing(const Options& o, Domain& d, json& report, json& t
               .coherence_length(fs.epsilon)
               .boundary_condition(fs.boundary)
               .max_newton_iterations(o.max_newton_iterations)
+              .verbose(o.verbose)
               .newton_tolerance(o.newton_tolerance)
               .feature_angle(o.feature_angle)
               .sharp_edge_angle(o.sharp_edge_angle)
@@ -642,6 +645,7 @@ void run_quad_meshing(const Options& o, Domain& d, const CFQM::Domain_analysis<M
               .coherence_length(eps)
               .boundary_condition(bc)
               .max_newton_iterations(o.max_newton_iterations)
+              .verbose(o.verbose)
               .newton_tolerance(o.newton_tolerance)
               .feature_angle(o.feature_angle)
               .smoothing_iterations(o.smoothing_iterations)
@@ -778,6 +782,7 @@ int run(const Options& o, json& report, Written_outputs& written)
     auto np = QMP::coherence_length(eps)
                 .boundary_condition(bc)
                 .max_newton_iterations(o.max_newton_iterations)
+                .verbose(o.verbose)
                 .newton_tolerance(o.newton_tolerance)
                 .sharp_edge_angle(o.sharp_edge_angle);
     const CFQM::Cross_field_result r = o.boundary_penalty > 0

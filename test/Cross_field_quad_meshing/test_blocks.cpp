@@ -720,8 +720,11 @@ int main()
   // The bench ellipse e071 meshed by Gmsh at lc 0.025 (data/gmsh): its four +1/4 singularities are joined pairwise by
   // connections traced from both ends, and every one of the eight field lines misses the singularity it heads for
   // by a little and is captured tangentially, on the wrong side of that singularity's own separatrix. Keeping the
-  // lowest-id copy left the singularities on block sides (3 blocks, invalid); the connections are now the blends of
-  // their two copies, which arrive along the start directions: the paper's 5 blocks (a central one, 4 around it).
+  // lowest-id copy left the singularities on block sides (3 blocks, invalid). That field was not converged (the
+  // default 50 Newton steps stopped at residual 1.6e-3 before the continuation ladder reached a tenth of the
+  // domain): with the converged field the copies arrive along the start directions and no connection needs the
+  // blend of its two copies (1cc9a33), which this fixture therefore no longer exercises. Expected: the paper's 5
+  // blocks (a central one, 4 around it).
   {
     std::cout << "== Gmsh ellipse e071, lc 0.025" << std::endl;
     Mesh m;
@@ -730,7 +733,7 @@ int main()
     if(read)
     {
       const Summary e = run("gmsh e071 lc 0.025", m, 5, 4, 8, true);
-      check(e.blended >= 1, "gmsh e071 lc 0.025: " + std::to_string(e.blended) + " connections kept as the blend of their two copies");
+      std::cout << "  gmsh e071 lc 0.025: " << e.blended << " connections kept as the blend of their two copies" << std::endl;
     }
   }
 

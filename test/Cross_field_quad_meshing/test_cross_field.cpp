@@ -205,7 +205,8 @@ void test_invalid_input()
     Field fh = new_field(sqh);
     std::vector<double> hist;
     const CFQM::Cross_field_result r = CFQM::compute_cross_field(sqh, fh, CFQMP::energy_history(std::ref(hist)));
-    CHECK(hist == r.energy_history && hist.size() == std::size_t(r.newton_iterations) + 1,
+    // the history is that of the final solve; newton_iterations also counts the continuation stages
+    CHECK(hist == r.energy_history && hist.size() >= 2 && hist.size() <= std::size_t(r.newton_iterations) + 1,
           "energy_history(std::ref(v)) receives " << hist.size() << " energies");
   }
 
@@ -318,7 +319,9 @@ void test_planar_bench()
   for(const std::string name : { "ellipse_e071", "ellipse_e095" })
   {
     Mesh m = read_mesh(data_dir + "planar/" + name + "/small.off");
-    Run r = run(m, new_field(m), name);
+    // default parameters: with continuation stages only up to a twentieth of the domain's size and
+    // 50 steps, e071's singularities were still travelling along its major axis (residual 7e-4)
+    Run r = run(m, new_field(m), CFQMP::default_values(), name + " (default parameters)");
     CHECK(r.ph.sum_of_indices == 1. && count_index(r, 1) == 4 && r.singularities.size() == 4,
           name << ": four singularities of +1/4, indices sum to 1");
   }

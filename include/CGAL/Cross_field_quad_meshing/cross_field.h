@@ -411,14 +411,21 @@ Cross_field_result compute_cross_field(const TriangleMesh& tm, EdgeCrossMap cros
   if(verbose) std::cerr << "[cross field] setup done at " << elapsed() << " s\n";
   Eigen::VectorXd x = solver.initial_guess(verbose);
   if(verbose) std::cerr << "[cross field] initial guess done at " << elapsed() << " s\n";
-  // Continuation in eps: singularities travel about one core size per Newton step, so on fine
-  // meshes they first find their places with larger cores (eps_k = 2^k eps, as long as eps_k stays
-  // below a 1/20 of the domain's size, sqrt(area)), each stage solved loosely, then the final
-  // solve at eps. Each stage starts with 20 diffusion + normalisation steps over a time 10 eps_k^2
+  // Continuation in eps: singularities travel about one core size per Newton step, so they first
+  // find their places with larger cores (eps_k = 2^k eps, as long as eps_k stays below a tenth of
+  // the domain's size, sqrt(area)), each stage solved loosely, then the final solve at eps. With a
+  // twentieth as the bound, the 3.5k-triangle ellipse of eccentricity 0.71 had no stage and its
+  // singularities, travelling along the major axis one core per step, were still moving after 50
+  // Newton steps (relative residual 7e-4; 1.6e-3 on 8k triangles); with a tenth it converges in 15
+  // (23) steps. Measured CPU time over the bench domains (3.5k-117k triangles) is about the same
+  // in total: the 117k disk and plate take longer (the stage moves the disk's four singularities
+  // by a small rotation that the final stage has to crawl back), the ellipses much less. Surfaces
+  // keep a twentieth: their decompositions were tuned with it (the bench torus's 284 valid blocks
+  // became invalid with a tenth), and the planar measurements say nothing about them. Each stage starts with 20 diffusion + normalisation steps over a time 10 eps_k^2
   // (one factorisation): the naive start's singularities split and move at the cost of solves only.
   std::vector<double> stages;
   if(max_iterations > 0)
-    for(double e = 2. * eps; e <= std::sqrt(d.total_area) / 20.; e *= 2.)
+    for(double e = 2. * eps; e <= std::sqrt(d.total_area) / (d.planar ? 10. : 20.); e *= 2.)
       stages.insert(stages.begin(), e);
   int stage_iterations = 0;
   const int stage_budget = (std::max)(5, max_iterations / 8);

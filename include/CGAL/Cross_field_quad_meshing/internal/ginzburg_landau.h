@@ -653,6 +653,7 @@ private:
       p = z;
       double rz = r.dot(z);
       int k = 0;
+      const char* cg_stop = "iteration limit"; // why CG stopped, for the log
       while(k < o.max_cg_iterations)
       {
         hessian_times(p, Hp);
@@ -660,13 +661,14 @@ private:
         if(!(pHp > 0.))
         {
           if(k == 0) d = z;
+          cg_stop = "negative curvature";
           break;
         }
         const double al = rz / pHp;
         d += al * p;
         r -= al * Hp;
         ++k;
-        if(r.norm() <= eta * gn) break;
+        if(r.norm() <= eta * gn) { cg_stop = "forcing tolerance"; break; }
         precondition(r, z);
         const double rz_new = r.dot(z);
         p = z + (rz_new / rz) * p;
@@ -685,6 +687,15 @@ private:
         add_free(xt, d, t);
         Et = energy(xt);
         if(Et <= E + 1e-4 * t * slope) { accepted = true; break; }
+        // Near the rounding floor of E (the predicted decrease -slope below ~1e-10 |E|; at relative
+        // residuals about 1e-8 it is ~1e-13 |E|, below the rounding error of the sum over all
+        // edges) E(x + t d) - E(x) is computed term by term from the step itself instead, which
+        // keeps its relative accuracy: the Armijo test then still means something.
+        if(-slope <= 1e-10 * std::abs(E))
+        {
+          const double dE = energy_change(x, xt);
+          if(dE <= 1e-4 * t * slope) { Et = E + dE; accepted = true; break; }
+        }
         t *= 0.5;
       }
       rep.line_search_seconds += std::chrono::duration<double>(Clock::now() - tl).count();
@@ -697,7 +708,7 @@ private:
       rep.history.push_back(E);
       if(verbose)
         std::cerr << "[cross field] planar Newton " << rep.iterations << ": E = " << E << ", |g|/|g0| = "
-                  << g.norm() / g0 << ", step " << t << ", CG " << k << "\n";
+                  << g.norm() / g0 << ", step " << t << ", CG " << k << " (" << cg_stop << ", eta " << eta << ")\n";
     }
     return true;
   }
@@ -778,6 +789,30 @@ private:
   }
 
   // A x in the interleaved real form
+  // E(y) - E(x) without subtracting two large sums: with w = x_e, v = y_e - x_e and
+  // s = |w|^2 - 1, the quadratic part changes by v^T A x + v^T A v / 2, the potential of an edge by
+  // m/(4 eps^2) (s_y - s)(s_y + s) with s_y - s = 2 w.v + |v|^2, the penalty by
+  // p (v.(w - t) + |v|^2 / 2): every term is small when v is, so the difference keeps its accuracy
+  // where E(y) - E(x) would be rounding noise.
+  double energy_change(const Vector& x, const Vector& y) const
+  {
+    const Vector v = y - x;
+    const Vector Av = apply_A(v);
+    const Vector Ax = apply_A(x);
+    double dE = v.dot(Ax) + 0.5 * v.dot(Av);
+    for(std::size_t e = 0; e < m_n; ++e)
+    {
+      const double a = x[2 * e], b = x[2 * e + 1], va = v[2 * e], vb = v[2 * e + 1];
+      if(va == 0. && vb == 0.) continue;
+      const double s = a * a + b * b - 1.;
+      const double ds = 2. * (a * va + b * vb) + va * va + vb * vb;
+      dE += 0.25 * m_mass[e] * m_inv_eps2 * ds * (2. * s + ds);
+      if(m_penalty[e] > 0.)
+        dE += m_penalty[e] * (va * (a - m_target[e].real()) + vb * (b - m_target[e].imag()) + 0.5 * (va * va + vb * vb));
+    }
+    return dE;
+  }
+
   Vector apply_A(const Vector& x) const
   {
     if(!m_scalar_A) return m_A * x;
