@@ -357,60 +357,15 @@ std::vector<int> merge_singularities_with_corners(const std::vector<Sing>& singu
   return merged;
 }
 
-// The start directions of a singularity of index k/4 at c (equations 11-12): the angles phi on the circle of
-// radius r around c where a cross branch is radial, i.e. the zeros of wrap_{pi/2}(theta(phi) - phi), with
-// `expected` = 4 - k. For k/4 < 1 the function decreases by (4 - k) pi/2 along the circle and the separatrices are
-// its downward zeros. The Crouzeix-Raviart field jumps slightly across edges, which can add a spurious pair of
-// zeros next to a true one: only the zeros of the expected slope are kept, and those closer than a quarter of the
-// ideal spacing are merged.
+// The start directions of a singularity of index k/4 at c (equations 11-12), `expected` = 4 - k: where a cross
+// branch is radial on the circle of radius r around c (see radial_zeros()).
 template <class Tracer>
 std::vector<double> radial_branches(const Tracer& tr, const V2& c, double r, int expected)
 {
-  auto g = [&](double phi) {
+  return radial_zeros([&](double phi) {
     const V2 q = c + V2(std::cos(phi), std::sin(phi)) * r;
     return wrap_quarter(tr.branch_angle(q) - phi);
-  };
-  const int M = 720;
-  std::vector<double> gv(M + 1);
-  for(int j = 0; j <= M; ++j) gv[j] = g(2. * CGAL_PI * j / M);
-  const int want = expected > 0 ? -1 : 1;
-  std::vector<double> raw;
-  for(int j = 0; j < M; ++j)
-  {
-    double a = 2. * CGAL_PI * j / M, b = 2. * CGAL_PI * (j + 1) / M;
-    double ga = gv[j], gb = gv[j + 1];
-    if(!((ga <= 0. && gb > 0.) || (ga >= 0. && gb < 0.))) continue;
-    if(std::abs(ga - gb) > CGAL_PI / 4.) continue; // a wrap jump, not a zero
-    if((gb > ga ? 1 : -1) != want) continue;
-    for(int it = 0; it < 40; ++it)
-    {
-      const double m = 0.5 * (a + b), gm = g(m);
-      if((gm < 0.) == (ga < 0.)) { a = m; ga = gm; } else { b = m; }
-    }
-    raw.push_back(0.5 * (a + b));
-  }
-  std::vector<double> zeros;
-  {
-    const double gap = 0.25 * 2. * CGAL_PI / (std::max)(1, std::abs(expected));
-    std::vector<std::vector<double> > clusters;
-    for(double z : raw)
-    {
-      if(!clusters.empty() && z - clusters.back().back() < gap) clusters.back().push_back(z);
-      else clusters.push_back(std::vector<double>(1, z));
-    }
-    if(clusters.size() > 1 && clusters.front().front() + 2. * CGAL_PI - clusters.back().back() < gap)
-    {
-      for(double z : clusters.front()) clusters.back().push_back(z + 2. * CGAL_PI);
-      clusters.erase(clusters.begin());
-    }
-    for(const auto& c : clusters)
-    {
-      double z = 0.5 * (c.front() + c.back());
-      if(z >= 2. * CGAL_PI) z -= 2. * CGAL_PI;
-      zeros.push_back(z);
-    }
-  }
-  return zeros;
+  }, expected);
 }
 
 // How far (radians) the separatrix `a`, ending at a singularity of index k/4, arrives off the direction its copy `b`

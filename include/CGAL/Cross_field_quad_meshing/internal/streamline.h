@@ -84,6 +84,59 @@ inline double wrap_quarter(double a)
   return a;
 }
 
+// The zeros of g(phi) = wrap_{pi/2}(theta(phi) - phi) on a circle around a singularity of index k/4, with
+// `expected` = 4 - k (equations 11-12): the start directions of its separatrices, planar and on surfaces. For
+// k/4 < 1 g decreases by (4 - k) pi/2 along the circle and the separatrices are its downward zeros. The
+// Crouzeix-Raviart field jumps slightly across edges, which can add a spurious pair of zeros next to a true one:
+// only the zeros of the expected slope are kept, and those closer than a quarter of the ideal spacing are merged.
+// g is sampled at 720 angles (returned in `samples` when given, for a fit of the ideal singularity), each sign
+// change refined by 40 bisections.
+template <class AngleFunction>
+std::vector<double> radial_zeros(const AngleFunction& g, int expected, std::vector<double>* samples = nullptr)
+{
+  const int M = 720;
+  std::vector<double> gv(M + 1);
+  for(int j = 0; j <= M; ++j) gv[j] = g(2. * CGAL_PI * j / M);
+  const int want = expected > 0 ? -1 : 1;
+  std::vector<double> raw;
+  for(int j = 0; j < M; ++j)
+  {
+    double a = 2. * CGAL_PI * j / M, b = 2. * CGAL_PI * (j + 1) / M;
+    double ga = gv[j], gb = gv[j + 1];
+    if(!((ga <= 0. && gb > 0.) || (ga >= 0. && gb < 0.))) continue;
+    if(std::abs(ga - gb) > CGAL_PI / 4.) continue; // a wrap jump, not a zero
+    if((gb > ga ? 1 : -1) != want) continue;
+    for(int it = 0; it < 40; ++it)
+    {
+      const double m = 0.5 * (a + b), gm = g(m);
+      if((gm < 0.) == (ga < 0.)) { a = m; ga = gm; } else { b = m; }
+    }
+    raw.push_back(0.5 * (a + b));
+  }
+  // clusters of zeros closer than the gap (the last one may wrap around to the first) become their midpoint
+  const double gap = 0.25 * 2. * CGAL_PI / (std::max)(1, std::abs(expected));
+  std::vector<std::vector<double> > clusters;
+  for(double z : raw)
+  {
+    if(!clusters.empty() && z - clusters.back().back() < gap) clusters.back().push_back(z);
+    else clusters.push_back(std::vector<double>(1, z));
+  }
+  if(clusters.size() > 1 && clusters.front().front() + 2. * CGAL_PI - clusters.back().back() < gap)
+  {
+    for(double z : clusters.front()) clusters.back().push_back(z + 2. * CGAL_PI);
+    clusters.erase(clusters.begin());
+  }
+  std::vector<double> zeros;
+  for(const auto& cl : clusters)
+  {
+    double z = 0.5 * (cl.front() + cl.back());
+    if(z >= 2. * CGAL_PI) z -= 2. * CGAL_PI;
+    zeros.push_back(z);
+  }
+  if(samples) samples->swap(gv);
+  return zeros;
+}
+
 struct Boundary_segment
 {
   V2 a, b;

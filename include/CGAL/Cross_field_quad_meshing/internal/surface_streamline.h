@@ -772,47 +772,9 @@ trace_surface_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
       tr.polar(c.f, c.w, phi, r, of, ow, rad, nullptr);
       return wrap_quarter(tr.branch_angle(of, ow) - angle_of(rad));
     };
-    const int M = 720;
-    std::vector<double> gv(M + 1);
-    for(int j = 0; j <= M; ++j) gv[j] = g(2. * CGAL_PI * j / M);
     const int expected = 4 - S.index_quarters;
-    const int want = expected > 0 ? -1 : 1;
-    std::vector<double> raw;
-    for(int j = 0; j < M; ++j)
-    {
-      double a = 2. * CGAL_PI * j / M, b = 2. * CGAL_PI * (j + 1) / M;
-      double ga = gv[j], gb = gv[j + 1];
-      if(!((ga <= 0. && gb > 0.) || (ga >= 0. && gb < 0.))) continue;
-      if(std::abs(ga - gb) > CGAL_PI / 4.) continue; // a wrap jump, not a zero
-      if((gb > ga ? 1 : -1) != want) continue;
-      for(int it = 0; it < 40; ++it)
-      {
-        const double m = 0.5 * (a + b), gm = g(m);
-        if((gm < 0.) == (ga < 0.)) { a = m; ga = gm; } else { b = m; }
-      }
-      raw.push_back(0.5 * (a + b));
-    }
-    std::vector<double> zeros;
-    {
-      const double gap = 0.25 * 2. * CGAL_PI / (std::max)(1, std::abs(expected));
-      std::vector<std::vector<double> > clusters;
-      for(double z : raw)
-      {
-        if(!clusters.empty() && z - clusters.back().back() < gap) clusters.back().push_back(z);
-        else clusters.push_back(std::vector<double>(1, z));
-      }
-      if(clusters.size() > 1 && clusters.front().front() + 2. * CGAL_PI - clusters.back().back() < gap)
-      {
-        for(double z : clusters.front()) clusters.back().push_back(z + 2. * CGAL_PI);
-        clusters.erase(clusters.begin());
-      }
-      for(const auto& cl : clusters)
-      {
-        double z = 0.5 * (cl.front() + cl.back());
-        if(z >= 2. * CGAL_PI) z -= 2. * CGAL_PI;
-        zeros.push_back(z);
-      }
-    }
+    std::vector<double> gv; // the samples of g, for the fit of the ideal singularity
+    std::vector<double> zeros = radial_zeros(g, expected, &gv);
     if(int(zeros.size()) != expected)
     {
       ++out.start_anomalies;
