@@ -755,12 +755,14 @@ int run(const Options& o, json& report, Written_outputs& written)
   const CFQM::Domain_analysis<Mesh> analysis =
     CFQM::analyze_domain(d.mesh, QMP::feature_angle(o.feature_angle));
   report["input"] = analysis_json(o, d, analysis);
-  // `mesh` on a planar domain meshes each connected component on its own (quad_mesh_planar_domain()); the
-  // other stages and surfaces compute one field on one connected mesh
-  if(analysis.connected_components != 1 && !(o.stage == Stage::MESH && d.planar))
+  // `mesh` on a planar domain meshes each connected component on its own (quad_mesh_planar_domain()) and
+  // `triangulate` just writes the triangulation (the sweep's quadcheck reference for a .poly); field and
+  // blocks, and every stage on a surface, compute one field on one connected mesh
+  if(analysis.connected_components != 1 &&
+     !((o.stage == Stage::MESH || o.stage == Stage::TRIANGULATE) && d.planar))
     throw CFQM::Invalid_input(o.input + ": the mesh has " + std::to_string(analysis.connected_components) +
                               " connected components; give one component at a time" +
-                              (d.planar ? " (cfqm mesh meshes each component of a planar domain)" : ""));
+                              (d.planar ? " (cfqm mesh meshes each component of a planar domain, cfqm triangulate accepts them)" : ""));
 
   if(o.stage == Stage::MESH) {
     run_quad_meshing(o, d, analysis, report, timings, progress, written);

@@ -220,6 +220,42 @@ if [ -n "$shared" ] && [ -f "$shared/tools/quadcheck.py" ] && [ -f "$work/two_sq
     ok "quadcheck.py: two touching squares give two conforming all-quad components of area 2"
   else fail "quadcheck.py on two touching squares: $(head -c 300 "$work/qc_two_sq.json")"; fi
 fi
+# triangulate accepts several components (the sweep's quadcheck reference domain for a .poly): the OFF output keeps
+# both squares, two edge-connected components of area 1 each, and the quad mesh above is judged against it
+expect_success "triangulate two touching squares (2 components)" triangulate "$data/handmade/two_squares_touching.poly" -o "$work/dom_two_sq.off" --report "$work/dom_two_sq.json" --size 0.1 --quiet
+if [ "$(python3 - "$work/dom_two_sq.off" <<'PY'
+import sys
+tok = open(sys.argv[1]).read().split()
+assert tok[0] == "OFF"
+nv, nf = int(tok[1]), int(tok[2])
+xy = [(float(tok[4 + 3 * i]), float(tok[5 + 3 * i])) for i in range(nv)]
+k = 4 + 3 * nv
+faces = []
+for _ in range(nf):
+    n = int(tok[k]); faces.append([int(t) for t in tok[k + 1:k + 1 + n]]); k += n + 1
+parent = list(range(nf))
+def find(i):
+    while parent[i] != i: parent[i] = parent[parent[i]]; i = parent[i]
+    return i
+by_edge = {}
+for f, vs in enumerate(faces):
+    for a, b in zip(vs, vs[1:] + vs[:1]):
+        g = by_edge.setdefault((min(a, b), max(a, b)), f)
+        parent[find(f)] = find(g)
+area = {}
+for f, vs in enumerate(faces):
+    (ax, ay), (bx, by), (cx, cy) = (xy[v] for v in vs)
+    r = find(f); area[r] = area.get(r, 0.) + ((bx - ax) * (cy - ay) - (cx - ax) * (by - ay)) / 2
+print(all(len(vs) == 3 for vs in faces), nf > 0, sorted(round(a, 9) for a in area.values()))
+PY
+)" = "True True [1.0, 1.0]" ] && [ "$(json_get "$work/dom_two_sq.json" "r['input']['connected_components']")" = "2" ]; then
+  ok "triangulate two touching squares: triangles, two components of area 1"
+else fail "triangulate two touching squares: $(head -c 300 "$work/dom_two_sq.json")"; fi
+if [ -n "$shared" ] && [ -f "$shared/tools/quadcheck.py" ] && [ -f "$work/two_sq.msh" ] && [ -f "$work/dom_two_sq.off" ]; then
+  python3 "$shared/tools/quadcheck.py" "$work/two_sq.msh" --domain "$work/dom_two_sq.off" --json "$work/qc_two_sq_dom.json" >/dev/null 2>&1
+  verdict=$(planar_quadcheck_verdict "$work/qc_two_sq_dom.json" "$work/two_sq.json" corners_and_tfi)
+  if [ "$verdict" = "ok" ]; then ok "quadcheck.py: two touching squares judged against their triangulation"; else fail "quadcheck.py on two touching squares against their triangulation: $verdict"; fi
+fi
 expect_error "field on two components" "2 connected components" "$work/two_sq.vtk" field "$data/handmade/two_squares_touching.poly" -o "$work/two_sq.vtk"
 # --- mesh on the bench planar domains with curved boundaries (Gmsh triangulations, boundary edges about the quad
 # size): enough boundary nodes on the holes and the ellipse for area within 1e-3 and boundary within h/10, at cfqm's
