@@ -681,6 +681,35 @@ int main()
           "singularity on a side: decomposition invalid (a singular node must be a corner of every block it touches)");
   }
 
+  // ---------------------------------------------------------------- reflex turn on a block side
+  // A chevron (0,0) (2,0) (2,2) (1,1) (0,2): four convex corners (90, 90, 45, 45 degrees) and a 270-degree one. With
+  // no separatrix at all (what a repair that removes both separatrices of the concave corner leaves) the domain is a
+  // single block with exactly four corners, but its boundary turns by -90 degrees at (1,1): no structured grid fits
+  // it, the decomposition must be invalid and say where. The unit square alone stays a valid block.
+  std::cout << "== reflex turn on a block side (no separatrices)" << std::endl;
+  {
+    const Mesh chevron = make_mesh(Loops{ { Point_2(0, 0), Point_2(2, 0), Point_2(2, 2), Point_2(1, 1), Point_2(0, 2) } }, 0.1);
+    const auto dom = CFQM::analyze_domain(chevron);
+    int concave = -1;
+    for(std::size_t c = 0; c < dom.corners.size(); ++c) if(std::abs(dom.corners[c].angle_degrees - 270.) < 1e-6) concave = int(c);
+    const std::vector<CFQM::Singularity<Mesh> > none;
+    CFQM::Separatrix_set<Mesh> empty;
+    BD bd = CFQM::build_block_decomposition(chevron, empty, none, dom.corners);
+    std::cout << "reflex fixture: " << dom.corners.size() << " corners, " << bd.blocks.size() << " block(s); " << bd.message << std::endl;
+    check(concave >= 0 && dom.corners.size() == 5, "reflex turn: the chevron has 5 corners, one of 270 degrees");
+    check(bd.blocks.size() == 1 && bd.blocks[0].corners.size() == 4 && bd.blocks[0].is_disk,
+          "reflex turn: one disk block with four corners");
+    check(bd.blocks.size() == 1 && bd.blocks[0].reflex_nodes.size() == 1 &&
+          bd.nodes[bd.blocks[0].reflex_nodes[0]].corner == concave, "reflex turn: the 270-degree corner is the block's reflex node");
+    check(!bd.valid && !bd.blocks[0].is_valid() && bd.message.find("reflex turn of 270 degrees") != std::string::npos &&
+          bd.message.find("(corner " + std::to_string(concave) + ")") != std::string::npos,
+          "reflex turn: decomposition invalid, the message names the angle and the corner");
+    check_structure("reflex turn", chevron, bd, false);
+    CFQM::Separatrix_set<Mesh> empty2;
+    const BD sq = CFQM::build_block_decomposition(square, empty2, none, CFQM::analyze_domain(square).corners);
+    check(sq.valid && sq.blocks.size() == 1 && sq.blocks[0].reflex_nodes.empty(), "reflex turn: the unit square alone is one valid block");
+  }
+
   // ---------------------------------------------------------------- bench domains
   // The small meshes of the team's bench (copied into data/bench/planar; the team folder CFQM_SHARED_DIR is used
   // when the copy is absent): every decomposition valid. plate7holes is also the natural triangular-block case:

@@ -84,10 +84,15 @@ struct Block_decomposition
     std::vector<std::size_t> t_junctions;         ///< nodes on the sides that are not corners
     std::vector<std::size_t> boundary_nodes;      ///< all nodes of the boundary cycle, counterclockwise
     std::vector<double> node_angles_degrees;      ///< the block's interior angle at each of `boundary_nodes`
+    /// nodes where the block's interior angle is reflex (above `reflex_angle_degrees`, e.g. a 270-degree domain
+    /// corner left without its separatrices): such a turn can be neither a block corner nor a point of a side of a
+    /// structured grid (planar domains only; empty on surfaces)
+    std::vector<std::size_t> reflex_nodes;
     double area = 0.;
     std::size_t boundary_cycles = 0;              ///< 1 for a topological disk
     bool is_disk = false;                         ///< one boundary cycle, no pinched vertex
-    bool is_valid() const { return is_disk && corners.size() == 4; } ///< a four-sided disk
+    /// a four-sided disk without a reflex turn
+    bool is_valid() const { return is_disk && corners.size() == 4 && reflex_nodes.empty(); }
   };
   /// counters
   struct Stats
@@ -100,6 +105,12 @@ struct Block_decomposition
     std::size_t singularities_misplaced = 0;     ///< interior singularities that are not a corner of exactly 4 - k blocks (k/4 the index)
     std::size_t non_disk_cuts = 0;               ///< field lines added by the cut rule to make non-disk blocks disks
   };
+
+  /// a block's interior angle at a node above this is a reflex turn (`Block::reflex_nodes`): within 20 degrees of
+  /// a concave right angle (270). A side may bend inwards less: the two quads at a 240-degree bend (Triangle's
+  /// double_hex3.poly, a 240-degree corner left with one block) have 120-degree angles and mesh well, while at 270
+  /// the side's grid lines fold (face.poly had an inverted quad there)
+  static constexpr double reflex_angle_degrees = 250.;
 
   std::vector<Node> nodes;
   std::vector<Curve> curves;
@@ -121,7 +132,7 @@ struct Block_decomposition
     if(surface) return long(nodes.size()) - long(curves.size()) + long(blocks.size()) == long(euler_characteristic);
     return long(nodes.size()) - long(curves.size()) + long(blocks.size() + 1 + holes) == 1 + long(graph_components);
   }
-  bool valid = false;            ///< every block is a four-sided disk, no singularity is strictly inside a block, and each interior singularity of index k/4 is a corner of the 4 - k blocks it touches
+  bool valid = false;            ///< every block is a four-sided disk without a reflex turn, no singularity is strictly inside a block, and each interior singularity of index k/4 is a corner of the 4 - k blocks it touches
   std::string message;           ///< why it is not valid (empty if it is)
   std::vector<std::size_t> used_separatrices; ///< ids of the separatrices in the graph
   std::vector<std::size_t> removed_for_repair; ///< ids of the separatrices removed to repair triangular blocks, in order
@@ -150,13 +161,16 @@ namespace Cross_field_quad_meshing {
  * without crossing constrained edges: each component is a block. Nodes are the vertices where the number of
  * constrained edges is not 2, the singularities and the corners; curves are the chains of constrained edges
  * between nodes. The corners of a block are the nodes of its boundary cycle where its interior angle, measured
- * with chords of the mean edge length, is below 150 degrees.
+ * with chords of the mean edge length, is below 150 degrees; a node where it is above 250 degrees
+ * (`reflex_angle_degrees`) is a reflex turn (`Block::reflex_nodes`, e.g. a concave domain corner whose separatrices
+ * were all removed): the block is then invalid, a structured grid cannot turn inwards on a side.
  *
  * <b>Triangular blocks</b> (3 corners, paper §10) are repaired one at a time. For each separatrix on the block's
  * boundary, two repairs are tried: continuing its tracing past the singularity it ends at
  * (`Separatrix_set::continue_tracing`, the paper's re-propagation, Fig. 41), and removing it (Fig. 42). The graph
  * is rebuilt for each candidate and the one that leaves the fewest invalid blocks plus misplaced singularities
- * (`stats.singularities_misplaced`) is applied (ties: continuations
+ * (`stats.singularities_misplaced`; a block with a reflex turn is invalid, so a repair that strips a concave corner
+ * of its separatrices counts against itself) is applied (ties: continuations
  * first, then the highest id). Repairs are counted in `stats.triangular_blocks_repaired` (of which
  * `stats.separatrices_continued` continuations; the removed ids are in `removed_for_repair`).
  *

@@ -501,6 +501,7 @@ void append_decomposition(Block_decomposition<TriangleMesh>& all, const Block_de
   {
     for(auto& n : b.corners) n += k.nodes;
     for(auto& n : b.t_junctions) n += k.nodes;
+    for(auto& n : b.reflex_nodes) n += k.nodes;
     for(auto& n : b.boundary_nodes) n += k.nodes;
     for(auto& side : b.sides) for(auto& sc : side) sc.curve += k.curves;
     all.blocks.push_back(b);

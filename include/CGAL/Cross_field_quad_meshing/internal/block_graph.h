@@ -22,6 +22,7 @@
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
 #include <algorithm>
+#include <cmath>
 #include <deque>
 #include <functional>
 #include <map>
@@ -472,6 +473,9 @@ void build_block_graph(const Tracer& tr,
       B.node_angles_degrees.push_back(ang);
       if(ang < 150.) { B.corners.push_back(std::size_t(node_of[cycle[k]])); corner_pos.push_back(k); }
       else { B.t_junctions.push_back(std::size_t(node_of[cycle[k]])); tj_nodes.insert(std::size_t(node_of[cycle[k]])); }
+      // a turn inwards (about 270 degrees: a concave corner whose separatrices are gone) is neither a corner nor a
+      // point of a side: the block cannot be a structured grid
+      if(ang > BD::reflex_angle_degrees) B.reflex_nodes.push_back(std::size_t(node_of[cycle[k]]));
     }
     if(B.corners.size() == 4)
     {
@@ -513,9 +517,21 @@ void build_block_graph(const Tracer& tr,
   for(std::size_t b = 0; b < bd.blocks.size(); ++b)
     if(!bd.blocks[b].is_valid())
     {
+      const auto& B = bd.blocks[b];
       if(bad++ < 5)
-        bd.message += "block " + std::to_string(b) + (bd.blocks[b].is_disk ? "" : " is not a disk and") + " has " +
-                      std::to_string(bd.blocks[b].corners.size()) + " corners; ";
+      {
+        bd.message += "block " + std::to_string(b) + (B.is_disk ? "" : " is not a disk and") + " has " +
+                      std::to_string(B.corners.size()) + " corners";
+        for(std::size_t n : B.reflex_nodes)
+        {
+          const auto it = std::find(B.boundary_nodes.begin(), B.boundary_nodes.end(), n);
+          const double ang = B.node_angles_degrees[std::size_t(it - B.boundary_nodes.begin())];
+          const int c = bd.nodes[n].corner;
+          bd.message += ", a reflex turn of " + std::to_string(int(std::lround(ang))) + " degrees at node " + std::to_string(n) +
+                        (c >= 0 ? " (corner " + std::to_string(c) + ")" : "");
+        }
+        bd.message += "; ";
+      }
       bd.valid = false;
     }
   for(std::size_t k = 0; k < spos.size(); ++k)
