@@ -842,6 +842,7 @@ int run(const Options& o, json& report, Written_outputs& written)
                               {"removed_for_repair", bd.removed_for_repair},
                               {"continued_for_repair", bd.stats.separatrices_continued},
                               {"connections_blended", blocks->separatrices.connections_blended},
+                              {"captures_refused", blocks->separatrices.captures_refused},
                               {"list", separatrix_list_json(blocks->separatrices)}};
     std::size_t four_sided = 0;
     for(const auto& b : bd.blocks) four_sided += b.is_valid() ? 1 : 0;

@@ -884,6 +884,41 @@ int main()
   }
 #endif
 
+  // A public closed surface of genus 2 (the "eight", copied in data/public, MIT, see SOURCES.md): 20 singularities
+  // close enough to each other that streamlines come within the capture tolerances of singularities they only pass
+  // by, and several measured at mesh vertices. Each start direction (slot) of a singularity must end up with
+  // exactly one curve: a capture into a slot that another separatrix holds is refused and the tracing goes on; and
+  // a singularity at a vertex is the node its separatrices meet at (not the vertex next to it). The decomposition
+  // is valid, with run_surface's checks, and every singularity is an end of exactly 4 - k kept separatrices.
+  {
+    Mesh m;
+    if(!CGAL::IO::read_polygon_mesh("data/public/eight.off", m) || m.is_empty()) check(false, "eight.off: read");
+    else
+    {
+      std::cout << "== public surface eight.off" << std::endl;
+      const Surface_summary a = run_surface("public surface eight", m, true);
+      Field_map field = m.add_property_map<Edge_index, std::complex<double> >("e:cross", std::complex<double>(0., 0.)).first;
+      CFQM::compute_cross_field(m, field);
+      const auto sings = CFQM::detect_singularities(m, field);
+      const auto seps = CFQM::trace_separatrices(m, field, sings, CFQM::analyze_domain(m).corners);
+      std::size_t slots_ok = 0;
+      for(std::size_t k = 0; k < sings.size(); ++k)
+      {
+        int ends = 0;
+        for(const auto& s : seps.separatrices)
+        {
+          if(!s.kept()) continue;
+          if(s.start_kind == CFQM::Separatrix_end_kind::SINGULARITY && s.start_index == k) ++ends;
+          if(s.end_kind == CFQM::Separatrix_end_kind::SINGULARITY && s.end_index == k) ++ends;
+        }
+        if(ends == 4 - sings[k].index_quarters) ++slots_ok;
+      }
+      check(a.singularities == sings.size() && slots_ok == sings.size() && seps.captures_refused > 0,
+            "eight: each of the " + std::to_string(sings.size()) + " singularities ends exactly 4 - k kept separatrices (" +
+            std::to_string(slots_ok) + "), " + std::to_string(seps.captures_refused) + " captures into a held slot refused");
+    }
+  }
+
   // ---------------------------------------------------------------- public inputs
   // Real inputs whose corners lie between two multiples of 90 degrees (Triangle's double_hex3.poly: 240-degree hexagon
   // corners; face.poly: 127-, 224- and 333-degree corners): the field puts a singularity within the critical patch of

@@ -186,7 +186,8 @@ namespace Cross_field_quad_meshing {
  * each face they meet is re-triangulated in its plane by a constrained Delaunay triangulation (exact predicates) of
  * its corners, the points where polylines cross its edges (shared with the neighbour face through the edge and its
  * parameter, so the pieces glue into one conforming mesh; a point closer than 1% of the edge to a vertex is that
- * vertex) and the segments inside it; crossings become vertices. `triangulation` is that mesh (every point on the
+ * vertex, and so is a point of the face whose two other barycentric coordinates are below 1%, e.g. a singularity
+ * measured at a vertex) and the segments inside it; crossings become vertices. `triangulation` is that mesh (every point on the
  * input surface), the boundary loops and the separatrices are chains of its edges, and blocks are the connected
  * components of faces across the other edges. Nodes are the vertices where the number of curve edges is not 2, the
  * singularities and the corners. A block's interior angle at a node is the sum of the angles of its triangles at

@@ -96,6 +96,7 @@ struct Separatrix_set
   std::size_t limit_cycles_removed = 0; ///< ... and were removed (no crossing to cut at)
   std::size_t start_anomalies = 0;    ///< singularities whose number of radial branches is not 4 - k
   std::size_t connections_blended = 0; ///< connections traced from both ends kept as the blend of the two (see `trace_separatrices()`)
+  std::size_t captures_refused = 0;    ///< surfaces: captures into a slot another separatrix holds, refused (the tracing went on)
   std::vector<double> patch_radius;   ///< critical patch radius used for each singularity
   /// per singularity: 1 if it is strictly inside the domain and separatrices start from it (it must be a corner of
   /// 4 - k blocks and is an interior irregular vertex of the quad mesh), 0 if it is on the boundary or merged with a corner
@@ -536,6 +537,10 @@ namespace Cross_field_quad_meshing {
  * separatrix) and also removes: a separatrix traced from both ends (each leaves along the direction the other
  * arrives along), a limit cycle that leaves along a direction another separatrix arrives along, and, where two
  * separatrices use one start direction of a singularity, the longest one whose two directions are both used twice.
+ * Then each start direction (slot) must carry exactly one curve: a capture along a slot that another kept
+ * separatrix holds (its own one, else the shortest arrival) is a near miss; it is refused (`captures_refused`) and
+ * that tracing resumes where it was captured, capturable only along free slots, so it usually ends as a limit
+ * cycle cut at a T-junction. A trace that could not walk to the singularity that captured it resumes the same way.
  * Default length bound: the larger of 3 boundary lengths and 4 square roots of the area.
  *
  * \tparam TriangleMesh a model of `FaceListGraph`, `HalfedgeListGraph`, `EdgeListGraph`; a planar mesh at one z, or a surface

@@ -83,6 +83,11 @@ Surface_location surface_location(const Tracer& tr, std::size_t f, const std::ar
     L.kind = 1; L.id = e; L.t = t;
     return L;
   }
+  // a face point within `snap` of a corner (both other weights below it) is that corner, like an edge point: a
+  // singularity measured at a vertex sits 1e-3 inside its face, and the separatrices leaving it cross the edges
+  // next to that vertex within the edge snap, so they would all meet at the vertex and not at the singularity
+  for(int k = 0; k < 3; ++k)
+    if(w[(k + 1) % 3] < snap && w[(k + 2) % 3] < snap) { L.kind = 0; L.id = F.v[k]; return L; }
   L.kind = 2; L.id = f; L.w = w;
   return L;
 }
@@ -167,7 +172,7 @@ void build_surface_block_graph(const Tracer& tr, const std::vector<const Sep*>& 
   std::vector<long> sing_gid(spos.size(), -1);
   for(std::size_t k = 0; k < spos.size(); ++k)
   {
-    Surface_location L; L.kind = 2; L.id = spos[k].f; L.w = spos[k].w;
+    const Surface_location L = surface_location(tr, spos[k].f, spos[k].w, snap);
     sing_gid[k] = gid_of(L);
     record_face_point(L, sing_gid[k]);
   }

@@ -81,6 +81,11 @@ struct Surface_trace
   std::size_t start_index = 0, end_index = 0;
   int start_zero = -1, end_zero = -1; // which start direction of the singularity it leaves / arrives along
   bool failed = false; // the walk could not reach the singularity it was captured by
+  // where the tracing stood when it was captured (the points from `resume_points` on are the walk to the
+  // singularity): the slot resolution of trace_surface_separatrices() resumes a refused capture from there
+  std::size_t resume_points = 0, resume_f = 0;
+  std::array<double, 3> resume_w = {{ 1. / 3., 1. / 3., 1. / 3. }};
+  V2 resume_dir;
 };
 
 template <class TM, class FieldMap, class VPM>
@@ -363,6 +368,11 @@ struct Surface_tracing_data
   std::vector<double> capture;
   std::vector<char> active;
   std::vector<std::vector<double> > zeros; // start angles of the separatrices of each singularity (frame of its face)
+  // slot_closed[k][j]: no streamline may be captured by singularity k along its start direction j (empty: all
+  // open). Set by the slot resolution of trace_surface_separatrices() for the slots another separatrix holds.
+  std::vector<std::vector<char> > slot_closed;
+  bool slot_open(std::size_t k, int j) const
+  { return slot_closed.empty() || j < 0 || std::size_t(j) >= slot_closed[k].size() || !slot_closed[k][std::size_t(j)]; }
   std::vector<long> corner_vertex;   // dense vertex index of each corner
   std::vector<Vec3> cpos;
 };
@@ -453,7 +463,7 @@ void trace_surface_streamline(const Tracer& tr, const Surface_tracing_data& D, S
         if(dk < D.capture[k] && dk < best)
         {
           const int z = arrives_along_separatrix(tr, D, k, a, b);
-          if(z >= 0) { best = dk; hit = int(k); hit_zero = z; }
+          if(z >= 0 && D.slot_open(k, z)) { best = dk; hit = int(k); hit_zero = z; }
         }
         a = b;
       }
@@ -461,6 +471,7 @@ void trace_surface_streamline(const Tracer& tr, const Surface_tracing_data& D, S
     if(hit >= 0)
     {
       T.pts.resize(before); T.seg.resize(before - 1);
+      T.resume_points = before; T.resume_f = f; T.resume_w = w; T.resume_dir = dir;
       if(!tr.walk_to(f, w, D.sing[std::size_t(hit)], T)) { T.failed = true; }
       T.end_kind = Separatrix_end_kind::SINGULARITY;
       T.end_index = std::size_t(hit);
@@ -541,11 +552,13 @@ inline void dedupe_surface_trace(Surface_trace& T)
 {
   Surface_trace R = T;
   R.pts.clear(); R.seg.clear();
+  R.resume_points = 0;
   for(std::size_t i = 0; i < T.pts.size(); ++i)
   {
     if(i > 0 && T.pts[i].f == R.pts.back().f && T.pts[i].w == R.pts.back().w) continue;
     if(i > 0) R.seg.push_back(T.seg[i - 1]);
     R.pts.push_back(T.pts[i]);
+    if(i < T.resume_points) R.resume_points = R.pts.size();
   }
   T = R;
 }
@@ -699,6 +712,69 @@ inline std::vector<double> ideal_start_angles(const std::vector<double>& gv, int
   }
   std::sort(z.begin(), z.end());
   return z;
+}
+
+// The slot resolution of trace_surface_separatrices() (see there): refuses the captures into slots that another
+// kept trace holds and resumes those traces with the held slots closed. `dead` flags dropped traces (a failed
+// capture is resumed, so its flag is cleared).
+template <class Tracer, class SepSet>
+void resolve_surface_slots(const Tracer& tr, Surface_tracing_data& D, std::vector<Surface_trace>& traces,
+                           std::vector<char>& dead, SepSet& out)
+{
+  typedef std::pair<std::size_t, int> Slot;
+  std::map<Slot, std::vector<std::size_t> > users; // the kept traces that leave or arrive along each slot
+  std::vector<std::size_t> refused;
+  for(std::size_t i = 0; i < traces.size(); ++i)
+  {
+    if(out.separatrices[i].redundant) continue;
+    const Surface_trace& T = traces[i];
+    if(T.failed && T.resume_points > 0) { refused.push_back(i); continue; }
+    if(dead[i]) continue;
+    if(T.start_kind == Separatrix_end_kind::SINGULARITY && T.start_zero >= 0) users[Slot(T.start_index, T.start_zero)].push_back(i);
+    if(T.end_kind == Separatrix_end_kind::SINGULARITY && T.end_zero >= 0) users[Slot(T.end_index, T.end_zero)].push_back(i);
+  }
+  D.slot_closed.assign(D.zeros.size(), std::vector<char>());
+  for(std::size_t k = 0; k < D.zeros.size(); ++k) D.slot_closed[k].assign(D.zeros[k].size(), 0);
+  for(const auto& su : users)
+  {
+    D.slot_closed[su.first.first][std::size_t(su.first.second)] = 1;
+    if(su.second.size() < 2) continue;
+    long holder = -1;
+    for(std::size_t i : su.second)
+    {
+      const Surface_trace& T = traces[i];
+      if(T.start_kind == Separatrix_end_kind::SINGULARITY && T.start_index == su.first.first && T.start_zero == su.first.second) holder = long(i);
+    }
+    if(holder < 0)
+      for(std::size_t i : su.second)
+        if(holder < 0 || out.separatrices[i].length < out.separatrices[std::size_t(holder)].length) holder = long(i);
+    for(std::size_t i : su.second) if(long(i) != holder && traces[i].resume_points > 0) refused.push_back(i);
+  }
+  std::sort(refused.begin(), refused.end());
+  refused.erase(std::unique(refused.begin(), refused.end()), refused.end());
+  for(std::size_t i : refused)
+  {
+    Surface_trace& T = traces[i];
+    if(!T.failed) ++out.captures_refused;
+    T.pts.resize(T.resume_points);
+    T.seg.resize(T.resume_points - 1);
+    T.failed = false;
+    T.end_kind = Separatrix_end_kind::LENGTH_BOUND; T.end_zero = -1;
+    const std::size_t f = T.resume_f; const std::array<double, 3> w = T.resume_w; const V2 dir = T.resume_dir;
+    T.resume_points = 0;
+    trace_surface_streamline(tr, D, T, f, w, dir, -1);
+    dedupe_surface_trace(T);
+    dead[i] = T.failed ? 1 : 0;
+    if(T.failed) out.warnings.push_back("separatrix " + std::to_string(i) + " could not reach the singularity that captured it: removed");
+    if(!T.failed && T.end_kind == Separatrix_end_kind::SINGULARITY && T.end_zero >= 0)
+      D.slot_closed[T.end_index][std::size_t(T.end_zero)] = 1;
+    auto& s = out.separatrices[i];
+    fill_surface_separatrix(tr, s, T);
+    s.end_kind = T.end_kind; s.end_index = T.end_index;
+    s.removed = dead[i] != 0;
+  }
+  // the repair's continuations (continue_tracing) capture as before
+  D.slot_closed.clear();
 }
 
 // The surface version of `trace_separatrices()`, see there.
@@ -875,7 +951,7 @@ trace_surface_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   for(std::size_t i = 0; i < traces.size(); ++i)
   {
     is_limit[i] = traces[i].end_kind == Separatrix_end_kind::LENGTH_BOUND;
-    if(traces[i].failed) { dead[i] = 1; out.warnings.push_back("separatrix " + std::to_string(i) + " could not reach the singularity that captured it: removed"); }
+    if(traces[i].failed) { dead[i] = 1; out.warnings.push_back("separatrix " + std::to_string(i) + " could not reach the singularity that captured it: traced on past it"); }
   }
   // ---- conversion (the geometry is filled again after the limit cycles are cut)
   for(std::size_t i = 0; i < traces.size(); ++i)
@@ -1025,6 +1101,21 @@ trace_surface_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
       slots(std::size_t(victim), sl);
       for(const auto& x : sl) --use[x];
     }
+  }
+
+  // ---- Slot resolution: every slot must end up with exactly one curve, or the singularity cannot be a corner of
+  // 4 - k blocks (each extra curve in a slot makes a sliver with a zero angle there and leaves a block with a
+  // wrong number of corners). A streamline captured along a slot that another kept curve holds only passed by
+  // that singularity (a near miss through a hyperbolic sector, within the capture tolerances): its capture is
+  // refused and its tracing resumes where it was captured, with every held slot closed, so that it ends in a free
+  // slot, at the boundary, or at the length bound (a limit cycle, cut below at a crossing: a T-junction). A slot
+  // is held by its own separatrix if that one is kept, else by its shortest kept arrival. A trace that could not
+  // walk to the singularity that captured it resumes the same way instead of being dropped.
+  resolve_surface_slots(tr, D, traces, dead, out);
+  for(std::size_t i = 0; i < traces.size(); ++i)
+  {
+    is_limit[i] = !dead[i] && traces[i].end_kind == Separatrix_end_kind::LENGTH_BOUND;
+    out.separatrices[i].limit_cycle = is_limit[i] != 0;
   }
 
   // ---- limit cycles: cut at the first crossing (after 10 steps) with a separatrix that is not a limit cycle,
