@@ -823,7 +823,8 @@ int run(const Options& o, json& report, Written_outputs& written)
   if(o.stage >= Stage::BLOCKS) {
     blocks.emplace();
     Stopwatch sep_clock;
-    blocks->separatrices = CFQM::trace_separatrices(d.mesh, field->cross, field->singularities, analysis.corners);
+    blocks->separatrices = CFQM::trace_separatrices(d.mesh, field->cross, field->singularities, analysis.corners,
+                                                    QMP::sharp_edge_angle(o.sharp_edge_angle).feature_angle(o.feature_angle));
     timings["separatrices"] = sep_clock.seconds();
     progress("separatrices (" + std::to_string(blocks->separatrices.traced) + " traced)", sep_clock.seconds());
     for(const std::string& w : blocks->separatrices.warnings) std::cerr << "cfqm: warning: " << w << "\n";
@@ -831,7 +832,7 @@ int run(const Options& o, json& report, Written_outputs& written)
       report["singularities"][i]["on_boundary"] = on_boundary(blocks->separatrices, i, field->singularities[i]);
     Stopwatch block_clock;
     blocks->decomposition = CFQM::build_block_decomposition(d.mesh, blocks->separatrices, field->singularities,
-                                                            analysis.corners);
+                                                            analysis.corners, QMP::sharp_edge_angle(o.sharp_edge_angle).feature_angle(o.feature_angle));
     const auto& bd = blocks->decomposition;
     timings["blocks"] = block_clock.seconds();
     progress("blocks (" + std::to_string(bd.blocks.size()) + ")", block_clock.seconds());

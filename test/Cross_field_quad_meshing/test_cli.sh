@@ -109,6 +109,30 @@ if [ -s "$work/hemi.vtk" ] && [ "$(json_get "$work/hemi.json" "r['blocks']['vali
   ok "blocks hemisphere: output written, report says valid"; else fail "blocks hemisphere: $(json_get "$work/hemi.json" "r.get('blocks')")"; fi
 expect_success "blocks hemisphere to .msh" blocks "$data/bench/surfaces/hemisphere/small.off" -o "$work/hemi.msh" --quiet
 if grep -q '\$Entities' "$work/hemi.msh"; then ok "blocks hemisphere: .msh written"; else fail "blocks hemisphere: no .msh"; fi
+# --- sharp features: a cube (6 x 6 squares per face, each cut in two) meshes as its 6 faces: 8 valence-3 corners
+python3 - "$work/cube.off" <<'PY'
+import sys
+n = 6; vid = {}; V = []; F = []
+def v(g):
+    if g not in vid: vid[g] = len(V); V.append(g)
+    return vid[g]
+for axis in range(3):
+    for side in (0, n):
+        for i in range(n):
+            for j in range(n):
+                def p(a, b):
+                    c = [0, 0, 0]; c[axis] = side; c[(axis + 1) % 3] = a; c[(axis + 2) % 3] = b; return v(tuple(c))
+                q = [p(i, j), p(i + 1, j), p(i + 1, j + 1), p(i, j + 1)]
+                if side == 0: q.reverse()
+                F += [(q[0], q[1], q[2]), (q[0], q[2], q[3])]
+with open(sys.argv[1], "w") as f:
+    f.write("OFF\n%d %d 0\n" % (len(V), len(F)))
+    f.writelines("%g %g %g\n" % tuple(c / n for c in g) for g in V)
+    f.writelines("3 %d %d %d\n" % t for t in F)
+PY
+"$cfqm" mesh "$work/cube.off" -o "$work/cube.msh" --report "$work/cube.json" --quiet
+if [ "$(json_get "$work/cube.json" "(r['blocks']['count'], r['blocks']['valid'], r['quad_mesh']['irregular_interior_vertices'])")" = "(6, True, 8)" ]; then
+  ok "mesh cube: its sharp edges bound 6 blocks, 8 irregular corners"; else fail "mesh cube: $(json_get "$work/cube.json" "(r.get('blocks', {}).get('count'), r.get('quad_mesh', {}).get('irregular_interior_vertices'), r.get('error'))")"; fi
 # an invalid decomposition is an error unless --allow-invalid-blocks: the L-shape with its corners ignored
 # (--feature-angle 100: no boundary vertex turns by more) is one block with no corner
 expect_success "blocks lshape without corners, invalid allowed" blocks "$examples/lshape.poly" -o "$work/nocorner.vtk" --report "$work/nocorner.json" --feature-angle 100 --allow-invalid-blocks --quiet

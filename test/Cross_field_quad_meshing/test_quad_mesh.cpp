@@ -697,6 +697,60 @@ static void surface_pipeline_tests()
   }
 }
 
+// Polyhedra with sharp edges (quad_mesh_surface() with the default sharp_edge_angle, 60 degrees): their edges
+// (dihedral angle 90 degrees) align the field, stop the separatrices and bound the blocks. The cube: the 6 faces,
+// no separatrix, its 8 corners the only irregular vertices (valence 3). The L-shaped prism: the two concave
+// corners (270 degrees on the top and bottom faces) each start 2 separatrices splitting the L into 3 squares,
+// so 3 + 3 + 6 side blocks; its 10 convex corners have valence 3, the 2 concave ones valence 5. On both, every
+// quad lies in one axis-aligned plane: quad edges follow the sharp edges.
+static void sharp_feature_run(const std::string& name, const Mesh& tm, std::size_t blocks, std::size_t curves,
+                              std::size_t separatrices, std::size_t valence3, std::size_t valence5)
+{
+  std::cout << name << " (quad_mesh_surface, sharp edges)" << std::endl;
+  Mesh qm;
+  CFQM::Surface_quad_mesh_result<Mesh> r;
+  bool ok = true;
+  try { r = CFQM::quad_mesh_surface(tm, qm); }
+  catch(const std::exception& e) { ok = false; std::cout << "         " << e.what() << std::endl; }
+  check(ok && r.decomposition.valid && r.decomposition.blocks.size() == blocks,
+        name + ": " + std::to_string(blocks) + " valid blocks (" + std::to_string(r.decomposition.blocks.size()) + ")");
+  if(!ok) return;
+  std::size_t feature_curves = 0;
+  for(const auto& c : r.decomposition.curves) if(c.sharp_feature) ++feature_curves;
+  check(feature_curves == curves && r.separatrices.kept == separatrices,
+        name + ": " + std::to_string(curves) + " curves along sharp edges (" + std::to_string(feature_curves) + "), " +
+        std::to_string(separatrices) + " separatrices (" + std::to_string(r.separatrices.kept) + ")");
+  check(r.irregular_interior_vertices == valence3 + valence5 && r.interior_singularities == valence3 + valence5,
+        name + ": " + std::to_string(r.irregular_interior_vertices) + " irregular vertices, the " +
+        std::to_string(r.interior_singularities) + " corner singularities");
+  std::size_t straddling = 0;
+  for(const auto& q : r.blocks.mesh.quads)
+  {
+    bool planar = false;
+    for(int d = 0; d < 3; ++d)
+    {
+      bool same = true;
+      for(int k = 1; k < 4; ++k) same = same && std::abs(r.blocks.mesh.points[q[k]][d] - r.blocks.mesh.points[q[0]][d]) < 1e-9;
+      planar = planar || same;
+    }
+    if(!planar) ++straddling;
+  }
+  check(straddling == 0, name + ": every quad in one face plane (" + std::to_string(straddling) + " straddle a sharp edge)");
+  Surface_expect ex;
+  ex.valence3 = valence3;
+  ex.valence5 = valence5;
+  ex.eta_min = 0.99; // flat rectangles of integer sizes: structured grids
+  check_surface_quads(name, tm, r.blocks, r.decomposition.blocks.size(), r.target_edge_length, ex);
+}
+
+static void sharp_feature_tests()
+{
+  std::vector<char> unused;
+  sharp_feature_run("cube", cfqm_test::cube_sphere<Mesh>(12, unused, false), 6, 12, 0, 8, 0);
+  // 18 sharp edges; the 4 separatrices end on sharp edges (T-junctions), which splits 4 of them in two
+  sharp_feature_run("L-prism", cfqm_test::l_prism<Mesh>(8), 12, 22, 4, 10, 2);
+}
+
 static void surface_tests()
 {
   // cube-sphere: 6 blocks, 8 valence-3 corners, 12 great-circle arcs of 12 segments -> 6 x 12 x 12 quads
@@ -974,6 +1028,7 @@ int main()
 
   surface_tests();
   surface_pipeline_tests();
+  sharp_feature_tests();
 
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   std::cout << "total time " << secs << " s" << std::endl;

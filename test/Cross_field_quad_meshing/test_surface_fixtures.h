@@ -173,9 +173,9 @@ decomposition_from_marked_edges(const Mesh& tm, std::vector<char> marked /* by e
 }
 
 // the unit sphere as a projected cube of 6 N x N grids (each square cut in two); `cube_edge` marks the 12 arcs
-// of the cube's edges
+// of the cube's edges. Without `onto_sphere`: the cube [-1, 1]^3 itself, with its sharp edges.
 template <class Mesh>
-Mesh cube_sphere(int N, std::vector<char>& cube_edge)
+Mesh cube_sphere(int N, std::vector<char>& cube_edge, bool onto_sphere = true)
 {
   typedef typename Mesh::Point Point;
   typedef typename Mesh::Vertex_index V;
@@ -184,7 +184,8 @@ Mesh cube_sphere(int N, std::vector<char>& cube_edge)
   auto vert = [&](std::array<int, 3> g) {
     auto it = vid.find(g);
     if(it != vid.end()) return it->second;
-    const double x = 2. * g[0] / N - 1., y = 2. * g[1] / N - 1., z = 2. * g[2] / N - 1., r = std::sqrt(x * x + y * y + z * z);
+    const double x = 2. * g[0] / N - 1., y = 2. * g[1] / N - 1., z = 2. * g[2] / N - 1.;
+    const double r = onto_sphere ? std::sqrt(x * x + y * y + z * z) : 1.;
     V v = m.add_vertex(Point(x / r, y / r, z / r));
     vid[g] = v;
     return v;
@@ -213,6 +214,62 @@ Mesh cube_sphere(int N, std::vector<char>& cube_edge)
     if(same_extreme >= 2) cube_edge[e.idx()] = 1;
   }
   return m;
+}
+
+// A closed polyhedron made of axis-aligned rectangles, each an N-per-unit grid of squares cut in two: every
+// rectangle is (origin, u, v) with its outward normal along u x v, integer coordinates, lengths in units.
+template <class Mesh>
+Mesh rectangle_polyhedron(int N, const std::vector<std::array<std::array<int, 3>, 3> >& rects)
+{
+  typedef typename Mesh::Point Point;
+  typedef typename Mesh::Vertex_index V;
+  Mesh m;
+  std::map<std::array<long, 3>, V> vid;
+  auto vert = [&](const std::array<long, 3>& g) { // g: coordinates times N
+    auto it = vid.find(g);
+    if(it != vid.end()) return it->second;
+    const V v = m.add_vertex(Point(double(g[0]) / N, double(g[1]) / N, double(g[2]) / N));
+    vid[g] = v;
+    return v;
+  };
+  for(const auto& r : rects)
+  {
+    const auto& o = r[0]; const auto& u = r[1]; const auto& w = r[2];
+    const int nu = N * int(std::abs(u[0]) + std::abs(u[1]) + std::abs(u[2])), nw = N * int(std::abs(w[0]) + std::abs(w[1]) + std::abs(w[2]));
+    auto g = [&](int i, int j) {
+      std::array<long, 3> c;
+      for(int d = 0; d < 3; ++d) c[std::size_t(d)] = long(N) * o[std::size_t(d)] + (long(u[std::size_t(d)]) * N * i) / nu + (long(w[std::size_t(d)]) * N * j) / nw;
+      return vert(c);
+    };
+    for(int i = 0; i < nu; ++i)
+      for(int j = 0; j < nw; ++j)
+      {
+        const V a = g(i, j), b = g(i + 1, j), c = g(i + 1, j + 1), d = g(i, j + 1);
+        if((i + j) % 2 == 0) { m.add_face(a, b, c); m.add_face(a, c, d); }
+        else { m.add_face(a, b, d); m.add_face(b, c, d); }
+      }
+  }
+  return m;
+}
+
+// The L-shaped prism: the L of the unit squares [0,1]x[0,1], [1,2]x[0,1], [0,1]x[1,2], extruded over z in [0,1];
+// 18 sharp edges, 10 convex corners and one concave edge (angle 270 degrees at its two ends on the top and bottom).
+template <class Mesh>
+Mesh l_prism(int N)
+{
+  std::vector<std::array<std::array<int, 3>, 3> > r;
+  for(const auto& sq : std::vector<std::array<int, 2> >{{{0, 0}}, {{1, 0}}, {{0, 1}}})
+  {
+    r.push_back({{{{sq[0], sq[1], 1}}, {{1, 0, 0}}, {{0, 1, 0}}}}); // top, normal +z
+    r.push_back({{{{sq[0], sq[1], 0}}, {{0, 1, 0}}, {{1, 0, 0}}}}); // bottom, normal -z
+  }
+  const std::vector<std::array<int, 2> > outline = {{{0, 0}}, {{2, 0}}, {{2, 1}}, {{1, 1}}, {{1, 2}}, {{0, 2}}};
+  for(std::size_t k = 0; k < outline.size(); ++k) // counterclockwise: outward normal (dy, -dx) = u x z
+  {
+    const auto& a = outline[k]; const auto& b = outline[(k + 1) % outline.size()];
+    r.push_back({{{{a[0], a[1], 0}}, {{b[0] - a[0], b[1] - a[1], 0}}, {{0, 0, 1}}}});
+  }
+  return rectangle_polyhedron<Mesh>(N, r);
 }
 
 // a (nu x nv) periodic-or-not grid mapped by `f(u, v)`, u in [0,1) periodic if `pu`, v likewise

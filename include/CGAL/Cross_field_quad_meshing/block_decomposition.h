@@ -65,6 +65,7 @@ struct Block_decomposition
     std::size_t source = 0, target = 0; ///< node indices
     int separatrix = -1;           ///< id of the separatrix it comes from, or -1
     int boundary_loop = -1;        ///< index of the boundary loop it comes from, or -1
+    bool sharp_feature = false;    ///< it follows sharp feature edges of the input surface
     /// the vertices of `triangulation` along the curve: `Mesh::Vertex_index(vertices[i])` is at `points[i]`
     /// (planar domains: in the plane z of the input), consecutive ones are joined by an edge of `triangulation`, the
     /// first and the last are the `vertex` of the source and target nodes
@@ -225,7 +226,10 @@ namespace Cross_field_quad_meshing {
  * \param singularities, corners the ones given to `trace_separatrices()` (a singularity that separatrices start
  *        from, `Separatrix_set::singularity_interior`, that is not a node makes the decomposition invalid)
  * \param np `vertex_point_map`, and `repair_triangular_blocks` (bool, default `true`: repair them; `false`:
- *        leave them, e.g. to look at them)
+ *        leave them, e.g. to look at them); on a curved surface `sharp_edge_angle` and `edge_is_constrained_map` as
+ *        given to `trace_separatrices()`: the sharp feature edges are curves of the graph (`Curve::sharp_feature`),
+ *        so no block straddles a feature and the quad edges of the next stage follow it; with `feature_angle`,
+ *        the vertices where a feature turns are nodes (kind `CORNER`, `corner == -1`).
  * \throws Invalid_input if `tm` is empty or not a triangle mesh
  */
 template <class TriangleMesh, class NamedParameters = parameters::Default_named_parameters>
@@ -243,7 +247,8 @@ build_block_decomposition(const TriangleMesh& tm, Separatrix_set<TriangleMesh>& 
   {
     Block_decomposition<TriangleMesh> sbd;
     internal::build_surface_block_decomposition(tm, vpm, separatrices, singularities, corners,
-      choose_parameter(get_parameter(np, internal_np::repair_triangular_blocks), true), sbd);
+      choose_parameter(get_parameter(np, internal_np::repair_triangular_blocks), true), sbd,
+      internal::sharp_feature_edges(tm, vpm, np), choose_parameter(get_parameter(np, internal_np::feature_angle), 30.));
     return sbd;
   }
   const internal::Streamline_tracer<TriangleMesh, int, VPM> tr(tm, 0, vpm);

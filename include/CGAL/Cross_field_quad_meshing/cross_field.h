@@ -14,6 +14,7 @@
 #include <CGAL/Cross_field_quad_meshing/errors.h>
 #include <CGAL/Cross_field_quad_meshing/internal/edge_frames.h>
 #include <CGAL/Cross_field_quad_meshing/internal/ginzburg_landau.h>
+#include <CGAL/Cross_field_quad_meshing/internal/sharp_features.h>
 
 #include <CGAL/boost/graph/helpers.h>
 #include <CGAL/boost/graph/iterator.h>
@@ -380,18 +381,10 @@ Cross_field_result compute_cross_field(const TriangleMesh& tm, EdgeCrossMap cros
   if(bc == Boundary_condition::WEAK && (!(beta > 0.) || !std::isfinite(beta)))
     throw Invalid_input("compute_cross_field: the boundary penalty must be a positive number");
 
-  // aligned edges: border, sharp, user-marked
-  const double cos_sharp = std::cos(sharp_angle * CGAL_PI / 180.);
-  std::vector<char> aligned(d.n_edges, 0);
+  // aligned edges: border, sharp (curved surfaces only), user-marked; the later stages see the same features
+  std::vector<char> aligned = internal::sharp_feature_edges(tm, vpm, sharp_angle, ecm, !d.planar);
   for(std::size_t i = 0; i < d.n_edges; ++i)
-  {
-    if(d.edge_on_border[i] || get(ecm, edges_v[i])) { aligned[i] = 1; continue; }
-    if(d.planar) continue;
-    const auto h = halfedge(edges_v[i], tm);
-    const internal::Vec3& n1 = d.face_normal[get(fidx, face(h, tm))];
-    const internal::Vec3& n2 = d.face_normal[get(fidx, face(opposite(h, tm), tm))];
-    if(n1.dot(n2) < cos_sharp) aligned[i] = 1;
-  }
+    if(d.edge_on_border[i]) aligned[i] = 1;
 
   std::vector<char> fixed(d.n_edges, 0);
   std::vector<double> penalty(d.n_edges, 0.);

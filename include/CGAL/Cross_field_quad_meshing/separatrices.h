@@ -562,6 +562,24 @@ namespace Cross_field_quad_meshing {
  *     \cgalParamType{double}
  *     \cgalParamDefault{3 times the length of the boundary}
  *   \cgalParamNEnd
+ *   \cgalParamNBegin{sharp_edge_angle}
+ *     \cgalParamDescription{on a curved surface, the dihedral angle (degrees) above which an edge is a sharp feature:
+ *       separatrices stop on sharp edges as on the boundary (give the value `compute_cross_field()` was given)}
+ *     \cgalParamType{double}
+ *     \cgalParamDefault{60}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{feature_angle}
+ *     \cgalParamDescription{on a curved surface, a sector between two sharp edges at a vertex whose angle differs from
+ *       180 degrees by more than this (degrees) is a corner: a concave one (about 270) gets separatrices splitting it,
+ *       as a concave boundary corner does; where a feature curve ends inside the surface, one separatrix continues it}
+ *     \cgalParamType{double}
+ *     \cgalParamDefault{30}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{edge_is_constrained_map}
+ *     \cgalParamDescription{on a curved surface, further edges to treat as sharp features}
+ *     \cgalParamType{a class model of `ReadablePropertyMap` with `edge_descriptor` as key type and `bool` as value type}
+ *     \cgalParamDefault{no edge}
+ *   \cgalParamNEnd
  *   \cgalParamNBegin{vertex_point_map}
  *     \cgalParamDescription{a property map associating points to the vertices of `tm`}
  *     \cgalParamType{a class model of `ReadablePropertyMap` with `vertex_descriptor` as key type and `%Point_3` as value type}
@@ -591,7 +609,9 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
     return trace_surface_separatrices(tm, field, singularities, corners, vpm,
                                       choose_parameter(get_parameter(np, internal_np::tracing_step), 0.),
                                       choose_parameter(get_parameter(np, internal_np::patch_radius), 0.),
-                                      choose_parameter(get_parameter(np, internal_np::max_separatrix_length), 0.));
+                                      choose_parameter(get_parameter(np, internal_np::max_separatrix_length), 0.),
+                                      sharp_feature_edges(tm, vpm, np),
+                                      choose_parameter(get_parameter(np, internal_np::feature_angle), 30.));
   auto ctx = std::make_shared<Tracing_context<Tracer> >(tm, field, vpm);
   const Tracer& tr = ctx->tr;
 

@@ -122,7 +122,8 @@ void build_surface_block_graph(const Tracer& tr, const std::vector<const Sep*>& 
                                const std::vector<Surface_point>& spos, const std::vector<char>& s_interior,
                                const std::vector<int>& s_quarters, const std::vector<std::size_t>& corner_vertices,
                                int euler_characteristic, BD& bd, std::vector<std::vector<std::size_t> >& triangular,
-                               std::vector<Surface_cut_start>* cut_starts = nullptr)
+                               std::vector<Surface_cut_start>* cut_starts = nullptr,
+                               const std::vector<std::size_t>& feature_corner_vertices = std::vector<std::size_t>())
 {
   typedef typename BD::Point_3 Point_3;
   typedef typename BD::Mesh Mesh;
@@ -345,6 +346,17 @@ void build_surface_block_graph(const Tracer& tr, const std::vector<const Sep*>& 
     for(std::size_t i = 0; i + 1 < pts.size(); ++i)
       if(pts[i].first >= lo && pts[i + 1].first <= hi) sep_edge.insert(std::make_pair(ekey(pts[i].second, pts[i + 1].second), a.sep));
   }
+  // sharp feature edges: their pieces between the points inserted on them (the ends of separatrices that
+  // stopped there) are curves of the graph, like the border
+  std::set<std::pair<long, long> > feature_piece;
+  for(std::size_t e = 0; e < tr.edge_of.size(); ++e)
+  {
+    if(!tr.is_feature(e)) continue;
+    const auto h = halfedge(tr.edge_of[e], tr.tm);
+    long prev = long(tr.vertex_index(source(h, tr.tm)));
+    for(const auto& pt : on_edge[e]) { feature_piece.insert(ekey(prev, pt.second)); prev = pt.second; }
+    feature_piece.insert(ekey(prev, long(tr.vertex_index(target(h, tr.tm)))));
+  }
   const std::size_t nv = M.number_of_vertices();
   auto vpt = [&](VI v) { return gpos[v.idx()]; };
   std::vector<int> edge_sep(M.number_of_edges(), -1);
@@ -355,6 +367,7 @@ void build_surface_block_graph(const Tracer& tr, const std::vector<const Sep*>& 
     if(M.is_border(e)) constrained[e.idx()] = 1;
     auto it = sep_edge.find(ekey(long(M.source(h).idx()), long(M.target(h).idx())));
     if(it != sep_edge.end()) { constrained[e.idx()] = 1; edge_sep[e.idx()] = it->second; }
+    if(!feature_piece.empty() && feature_piece.count(ekey(long(M.source(h).idx()), long(M.target(h).idx())))) constrained[e.idx()] = 1;
   }
   // border loops of the triangulation
   std::vector<int> edge_loop(M.number_of_edges(), -1);
@@ -380,6 +393,8 @@ void build_surface_block_graph(const Tracer& tr, const std::vector<const Sep*>& 
   std::map<long, int> sing_at, corner_at;
   for(std::size_t k = 0; k < spos.size(); ++k) if(s_interior[k] || degree[std::size_t(sing_gid[k])] > 0) sing_at[sing_gid[k]] = int(k);
   for(std::size_t k = 0; k < corner_vertices.size(); ++k) corner_at[long(corner_vertices[k])] = int(k);
+  // corners of sharp features: nodes (kind CORNER, no domain corner index) even where only two feature edges meet
+  for(std::size_t v : feature_corner_vertices) if(!corner_at.count(long(v))) corner_at[long(v)] = -1;
   std::vector<int> node_of(nv, -1);
   std::vector<std::size_t> node_vertex;
   auto make_node = [&](std::size_t v, Block_node_kind kind) {
@@ -445,6 +460,7 @@ void build_surface_block_graph(const Tracer& tr, const std::vector<const Sep*>& 
     const std::size_t e0 = edge_index(seq[0], seq[1]);
     c.separatrix = edge_sep[e0];
     c.boundary_loop = edge_loop[e0];
+    c.sharp_feature = feature_piece.count(ekey(long(seq[0]), long(seq[1]))) > 0;
     const int cid = int(bd.curves.size());
     for(std::size_t k = 0; k + 1 < seq.size(); ++k)
     {
@@ -473,7 +489,7 @@ void build_surface_block_graph(const Tracer& tr, const std::vector<const Sep*>& 
     bd.graph_components = 0;
     for(std::size_t i = 0; i < parent.size(); ++i) if(find(i) == i) ++bd.graph_components;
   }
-  bd.holes = tr.number_of_loops > 0 ? tr.number_of_loops - 1 : 0;
+  bd.holes = tr.number_of_border_loops > 0 ? tr.number_of_border_loops - 1 : 0;
 
   // ---- blocks: faces connected across unconstrained edges
   bd.face_block.assign(M.number_of_faces(), -1);
@@ -715,11 +731,13 @@ void build_surface_block_graph(const Tracer& tr, const std::vector<const Sep*>& 
 template <class TriangleMesh, class VPM, class BD>
 void build_surface_block_decomposition(const TriangleMesh& tm, const VPM& vpm, Separatrix_set<TriangleMesh>& separatrices,
                                        const std::vector<Singularity<TriangleMesh> >& singularities,
-                                       const std::vector<Domain_corner<TriangleMesh> >& corners, bool repair, BD& bd)
+                                       const std::vector<Domain_corner<TriangleMesh> >& corners, bool repair, BD& bd,
+                                       const std::vector<char>& features = std::vector<char>(), double feature_angle = 30.)
 {
   typedef Surface_tracer<TriangleMesh, int, VPM> Tracer;
   typedef Separatrix<TriangleMesh> Sep;
-  const Tracer tr(tm, 0, vpm, false);
+  const Tracer tr(tm, 0, vpm, false, features);
+  const std::vector<std::size_t> feature_corners = surface_feature_corners(tr, feature_angle);
   std::vector<Surface_point> spos;
   std::vector<char> s_interior;
   std::vector<int> s_quarters;
@@ -752,7 +770,7 @@ void build_surface_block_decomposition(const TriangleMesh& tm, const VPM& vpm, S
       use.push_back(p);
     }
     out = BD();
-    build_surface_block_graph(tr, use, spos, s_interior, s_quarters, cv, chi, out, tri, starts);
+    build_surface_block_graph(tr, use, spos, s_interior, s_quarters, cv, chi, out, tri, starts, feature_corners);
   };
   const std::size_t none = std::numeric_limits<std::size_t>::max();
 

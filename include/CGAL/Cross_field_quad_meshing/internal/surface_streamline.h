@@ -121,12 +121,19 @@ public:
   std::vector<vertex_descriptor> vertex_of;
   std::vector<edge_descriptor> edge_of;
   std::vector<Vec3> vpos;
-  std::vector<long> border_loop;    // by dense edge index: loop of a border edge, -1 inside
-  std::size_t number_of_loops = 0;
+  std::vector<long> border_loop;    // by dense edge index: loop of a border edge (or feature curve), -1 inside
+  std::size_t number_of_loops = 0;  // border loops, then connected sets of sharp feature edges
+  std::size_t number_of_border_loops = 0;
+  std::vector<char> feature_edge;   // by dense edge index: a sharp feature edge (sharp_features.h); empty: none
   double mean_edge_length = 0., boundary_length = 0., area = 0., diagonal = 0.;
 
-  Surface_tracer(const TM& m, const FieldMap& field, VPM p, bool with_field) : tm(m), vpm(p)
+  // `features`: one flag per edge in the order of edges(tm), the sharp feature edges (empty: none). A walk treats
+  // a feature edge like a border edge: field lines stop on it, so the features become curves of the block graph.
+  Surface_tracer(const TM& m, const FieldMap& field, VPM p, bool with_field, const std::vector<char>& features = std::vector<char>())
+    : tm(m), vpm(p), feature_edge(features)
   {
+    if(!feature_edge.empty() && feature_edge.size() != num_edges(tm))
+      throw Invalid_input("separatrices: the sharp feature flags do not match the mesh's edges");
     auto vidx = get(CGAL::dynamic_vertex_property_t<std::size_t>(), tm);
     auto eidx = get(CGAL::dynamic_edge_property_t<std::size_t>(), tm);
     auto fidx = get(CGAL::dynamic_face_property_t<std::size_t>(), tm);
@@ -163,7 +170,7 @@ public:
         D.p[k] = vpos[D.v[k]];
         D.e[k] = get(eidx, edge(h, tm));
         const halfedge_descriptor o = opposite(h, tm);
-        D.nb[k] = is_border(o, tm) ? -1 : long(get(fidx, face(o, tm)));
+        D.nb[k] = (is_border(o, tm) || is_feature(D.e[k])) ? -1 : long(get(fidx, face(o, tm)));
       }
       D.frame = face_frame_3(tm, f, vpm);
       for(int k = 0; k < 3; ++k)
@@ -204,12 +211,44 @@ public:
       } while(h != h0);
       ++number_of_loops;
     }
+    number_of_border_loops = number_of_loops;
+    add_feature_loops(vidx);
     dense_face_ = fidx;
     dense_vertex_ = vidx;
+    dense_edge_ = eidx;
+  }
+
+  bool is_feature(std::size_t e) const { return !feature_edge.empty() && feature_edge[e] != 0; }
+
+  // Each connected set of feature edges (joined at shared vertices) gets a "loop" index after the border loops:
+  // a separatrix that stops on a feature ends on that loop, as one that stops on the border ends on its loop.
+  template <class VIdx>
+  void add_feature_loops(const VIdx& vidx)
+  {
+    if(feature_edge.empty()) return;
+    std::vector<std::size_t> parent(vpos.size());
+    for(std::size_t i = 0; i < parent.size(); ++i) parent[i] = i;
+    auto find = [&parent](std::size_t i) { while(parent[i] != i) i = parent[i] = parent[parent[i]]; return i; };
+    for(std::size_t e = 0; e < edge_of.size(); ++e)
+      if(is_feature(e))
+      {
+        const halfedge_descriptor h = halfedge(edge_of[e], tm);
+        parent[find(get(vidx, source(h, tm)))] = find(get(vidx, target(h, tm)));
+      }
+    std::vector<long> loop_of_root(vpos.size(), -1);
+    for(std::size_t e = 0; e < edge_of.size(); ++e)
+      if(is_feature(e))
+      {
+        const halfedge_descriptor h = halfedge(edge_of[e], tm);
+        const std::size_t r = find(get(vidx, source(h, tm)));
+        if(loop_of_root[r] < 0) loop_of_root[r] = long(number_of_loops++);
+        border_loop[e] = loop_of_root[r];
+      }
   }
 
   std::size_t face_index(face_descriptor f) const { return get(dense_face_, f); }
   std::size_t vertex_index(vertex_descriptor v) const { return get(dense_vertex_, v); }
+  std::size_t edge_index(edge_descriptor e) const { return get(dense_edge_, e); }
 
   V2 point2(std::size_t f, const std::array<double, 3>& w) const
   {
@@ -357,6 +396,7 @@ public:
 private:
   typename boost::property_map<TM, CGAL::dynamic_face_property_t<std::size_t> >::const_type dense_face_;
   typename boost::property_map<TM, CGAL::dynamic_vertex_property_t<std::size_t> >::const_type dense_vertex_;
+  typename boost::property_map<TM, CGAL::dynamic_edge_property_t<std::size_t> >::const_type dense_edge_;
 };
 
 // what the tracer needs besides the mesh and the field
@@ -373,7 +413,8 @@ struct Surface_tracing_data
   std::vector<std::vector<char> > slot_closed;
   bool slot_open(std::size_t k, int j) const
   { return slot_closed.empty() || j < 0 || std::size_t(j) >= slot_closed[k].size() || !slot_closed[k][std::size_t(j)]; }
-  std::vector<long> corner_vertex;   // dense vertex index of each corner
+  std::vector<long> corner_vertex;   // dense vertex index of each corner (the domain's, then the feature corners)
+  std::size_t feature_corner_count = 0;
   std::vector<Vec3> cpos;
 };
 
@@ -523,7 +564,7 @@ struct Surface_tracing_context
   Tracer tr;
   Surface_tracing_data D;
   template <class TM, class FM, class VPM>
-  Surface_tracing_context(const TM& tm, const FM& f, VPM vpm) : tr(tm, f, vpm, true) {}
+  Surface_tracing_context(const TM& tm, const FM& f, VPM vpm, const std::vector<char>& features) : tr(tm, f, vpm, true, features) {}
 };
 
 template <class Tracer, class Sep>
@@ -777,18 +818,103 @@ void resolve_surface_slots(const Tracer& tr, Surface_tracing_data& D, std::vecto
   D.slot_closed.clear();
 }
 
+// A fan: the faces around a vertex between two barriers (border or sharp feature edges), as (face, slot of the
+// vertex), walked from the side (slot + 2) to the side slot of each face, with the angles of its faces there.
+struct Surface_fan
+{
+  std::vector<std::pair<std::size_t, int> > faces;
+  std::vector<double> angles;
+  double total = 0.;
+};
+
+// h points to the vertex v (dense index), in the fan's first face; the walk crosses the edges out of v until
+// `stop(the halfedge of the current face leaving v)`
+template <class Tracer, class Halfedge, class Stop>
+Surface_fan surface_fan(const Tracer& tr, Halfedge h, std::size_t v, const Stop& stop)
+{
+  Surface_fan fan;
+  for(int guard = 0; guard < 1000; ++guard)
+  {
+    const std::size_t f = tr.face_index(face(h, tr.tm));
+    int slot = 0;
+    for(int k = 0; k < 3; ++k) if(tr.fd[f].v[k] == v) slot = k;
+    const auto& F = tr.fd[f];
+    const V2 a = F.q[(slot + 1) % 3] - F.q[slot], b = F.q[(slot + 2) % 3] - F.q[slot];
+    fan.faces.push_back(std::make_pair(f, slot));
+    fan.angles.push_back(std::atan2(std::abs(cross(a, b)), dot(a, b)));
+    fan.total += fan.angles.back();
+    const Halfedge n = next(h, tr.tm); // leaves v
+    if(stop(n)) break;
+    h = opposite(n, tr.tm);
+  }
+  return fan;
+}
+
+// The sectors of the vertices inside the surface that sharp feature edges cut: for each, its fan (from a feature
+// edge to the next one) and the vertex's number of feature edges.
+struct Surface_feature_sector
+{
+  std::size_t vertex = 0;
+  Surface_fan fan;
+  int feature_degree = 0;
+  // a sector far from flat is a corner of the blocks on that side; one feature edge only: a feature curve ends there
+  bool is_corner(double feature_angle_degrees) const
+  { return feature_degree == 1 || std::abs(180. - fan.total * 180. / CGAL_PI) > feature_angle_degrees; }
+};
+
+template <class Tracer>
+std::vector<Surface_feature_sector> surface_feature_sectors(const Tracer& tr)
+{
+  std::vector<Surface_feature_sector> out;
+  if(tr.feature_edge.empty()) return out;
+  const auto& tm = tr.tm;
+  std::vector<int> feature_degree(tr.vpos.size(), 0);
+  for(std::size_t e = 0; e < tr.edge_of.size(); ++e)
+    if(tr.is_feature(e))
+    {
+      const auto h = halfedge(tr.edge_of[e], tm);
+      ++feature_degree[tr.vertex_index(source(h, tm))];
+      ++feature_degree[tr.vertex_index(target(h, tm))];
+    }
+  auto feature = [&](decltype(halfedge(tr.edge_of[0], tm)) h) { return tr.is_feature(tr.edge_index(edge(h, tm))); };
+  for(std::size_t v = 0; v < tr.vpos.size(); ++v)
+  {
+    if(feature_degree[v] == 0 || bool(is_border(tr.vertex_of[v], tm))) continue;
+    for(auto h : halfedges_around_target(halfedge(tr.vertex_of[v], tm), tm))
+    {
+      if(!feature(h)) continue;
+      Surface_feature_sector s;
+      s.vertex = v; s.feature_degree = feature_degree[v];
+      s.fan = surface_fan(tr, h, v, feature);
+      out.push_back(s);
+    }
+  }
+  return out;
+}
+
+// the vertices where some feature sector is a corner (see Surface_feature_sector::is_corner), in increasing order
+template <class Tracer>
+std::vector<std::size_t> surface_feature_corners(const Tracer& tr, double feature_angle_degrees)
+{
+  std::vector<std::size_t> out;
+  for(const auto& s : surface_feature_sectors(tr))
+    if(s.is_corner(feature_angle_degrees) && (out.empty() || out.back() != s.vertex)) out.push_back(s.vertex);
+  return out;
+}
+
 // The surface version of `trace_separatrices()`, see there.
 template <class TriangleMesh, class EdgeCrossMap, class VPM>
 Separatrix_set<TriangleMesh>
 trace_surface_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
                            const std::vector<Singularity<TriangleMesh> >& singularities,
                            const std::vector<Domain_corner<TriangleMesh> >& corners,
-                           const VPM& vpm, double fixed_step, double fixed_patch, double length_bound_in)
+                           const VPM& vpm, double fixed_step, double fixed_patch, double length_bound_in,
+                           const std::vector<char>& features = std::vector<char>(), double feature_angle = 30.)
 {
   typedef Surface_tracer<TriangleMesh, EdgeCrossMap, VPM> Tracer;
   typedef Separatrix<TriangleMesh> Sep;
 
-  auto ctx = std::make_shared<Surface_tracing_context<Tracer> >(tm, field, vpm);
+  auto ctx = std::make_shared<Surface_tracing_context<Tracer> >(tm, field, vpm, features);
   const Tracer& tr = ctx->tr;
   Surface_tracing_data& D = ctx->D;
   // the default bound: three boundary lengths, and at least four times the square root of the area (a closed
@@ -882,67 +1008,81 @@ trace_surface_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
     }
   }
 
+  typedef typename boost::graph_traits<TriangleMesh>::halfedge_descriptor halfedge_descriptor;
+  // a separatrix from the fan's vertex, along the branch closest to the direction at `angle` from the fan's first side
+  auto start_in_fan = [&](const Surface_fan& fan, double angle, std::size_t corner_id) {
+    if(fan.faces.empty()) return;
+    double target = angle;
+    std::size_t i = 0;
+    while(i + 1 < fan.faces.size() && target > fan.angles[i]) { target -= fan.angles[i]; ++i; }
+    const auto& F = tr.fd[fan.faces[i].first];
+    const int s = fan.faces[i].second;
+    // faces are counterclockwise: the fan turns from edge (s, s+2)... measure from the edge to corner s+1
+    const V2 e1 = unit(F.q[(s + 1) % 3] - F.q[s]), e2 = unit(F.q[(s + 2) % 3] - F.q[s]);
+    // the fan order walks from the side (s -> s+2) to (s -> s+1) or the reverse: pick the start side so that
+    // the walk over the fan is consistent (the first face's barrier side)
+    const bool from_e2 = (i == 0) ? (tr.fd[fan.faces[0].first].nb[(s + 2) % 3] < 0) : true;
+    const V2 start = from_e2 ? e2 : e1;
+    const double sign = from_e2 ? (cross(e2, e1) > 0. ? 1. : -1.) : (cross(e1, e2) > 0. ? 1. : -1.);
+    const V2 ideal = rotate2(start, sign * target);
+    std::array<double, 3> w = {{ 0., 0., 0. }};
+    w[s] = 1.;
+    // the branch closest to the ideal direction, taken a little inside the face
+    std::array<double, 3> wi = w;
+    for(int k = 0; k < 3; ++k) wi[k] = 0.8 * wi[k] + 0.2 / 3.;
+    const V2 dir = tr.closest_branch(fan.faces[i].first, wi, ideal);
+    Surface_trace T;
+    Surface_point sp; sp.f = fan.faces[i].first; sp.w = w;
+    T.pts.push_back(sp);
+    T.start_kind = Separatrix_end_kind::CORNER;
+    T.start_index = corner_id;
+    trace_surface_streamline(tr, D, T, fan.faces[i].first, w, dir, -1);
+    traces.push_back(T);
+  };
+
   // ---- starts at concave corners: n - 1 directions splitting the corner's angle (sum of its face angles)
   for(std::size_t ci = 0; ci < corners.size(); ++ci)
   {
     const auto& C = corners[ci];
     if(C.ideal_valence < 2) continue;
     // the fan of faces around the corner, from the border: halfedges pointing to the vertex, interior side
-    typedef typename boost::graph_traits<TriangleMesh>::halfedge_descriptor halfedge_descriptor;
     halfedge_descriptor hb = boost::graph_traits<TriangleMesh>::null_halfedge();
     for(auto h : halfedges_around_target(halfedge(C.vertex, tm), tm)) if(is_border(h, tm)) hb = h;
     if(hb == boost::graph_traits<TriangleMesh>::null_halfedge())
     { out.warnings.push_back("corner " + std::to_string(ci) + " is not on the border: skipped"); continue; }
     // next(hb) is a border halfedge leaving the corner; its opposite lies in the first face of the fan
-    std::vector<std::pair<std::size_t, int> > fan; // (face, corner slot of the vertex)
-    halfedge_descriptor h = opposite(next(hb, tm), tm); // points to the corner, in the first face
-    for(int guard = 0; guard < 1000 && !is_border(h, tm); ++guard)
-    {
-      const std::size_t f = tr.face_index(face(h, tm));
-      int slot = -1;
-      for(int k = 0; k < 3; ++k) if(tr.fd[f].v[k] == tr.vertex_index(C.vertex)) slot = k;
-      fan.push_back(std::make_pair(f, slot));
-      h = opposite(next(h, tm), tm);
-    }
-    double total = 0.;
-    std::vector<double> ang;
-    for(const auto& fs : fan)
-    {
-      const auto& F = tr.fd[fs.first];
-      const V2 a = F.q[(fs.second + 1) % 3] - F.q[fs.second], b = F.q[(fs.second + 2) % 3] - F.q[fs.second];
-      ang.push_back(std::atan2(std::abs(cross(a, b)), dot(a, b)));
-      total += ang.back();
-    }
+    const Surface_fan fan = surface_fan(tr, opposite(next(hb, tm), tm), tr.vertex_index(C.vertex),
+                             [&](halfedge_descriptor n) { return is_border(opposite(n, tm), tm); });
     const int n = C.ideal_valence;
-    for(int j = 1; j < n; ++j)
+    for(int j = 1; j < n; ++j) start_in_fan(fan, fan.total * j / n, ci);
+  }
+
+  // ---- starts at sharp feature corners inside the surface. The feature edges cut the fan of a vertex into
+  // sectors; a sector whose angle is far from 180 degrees (more than `feature_angle`) is a corner of the blocks on
+  // that side, and a concave one (about 270 degrees: ideal valence n = round(angle / 90) >= 2) gets n - 1
+  // separatrices splitting it, as a concave boundary corner does. Where a feature curve ends inside the surface
+  // (one feature edge at the vertex: its one sector is about 360 degrees), one separatrix continues the feature,
+  // so that no block is slit. These corners are numbered after `corners` (start_index >= corners.size()).
+  {
+    const auto sectors = surface_feature_sectors(tr);
+    for(std::size_t i = 0; i < sectors.size();)
     {
-      double target = total * j / n;
-      std::size_t i = 0;
-      while(i + 1 < fan.size() && target > ang[i]) { target -= ang[i]; ++i; }
-      if(fan.empty()) break;
-      const auto& F = tr.fd[fan[i].first];
-      const int s = fan[i].second;
-      // faces are counterclockwise: the fan turns from edge (s, s+2)... measure from the edge to corner s+1
-      const V2 e1 = unit(F.q[(s + 1) % 3] - F.q[s]), e2 = unit(F.q[(s + 2) % 3] - F.q[s]);
-      // the fan order walks from the side (s -> s+2) to (s -> s+1) or the reverse: pick the start side so that
-      // the walk over the fan is consistent (the first face's border-adjacent side)
-      const bool from_e2 = (i == 0) ? (tr.fd[fan[0].first].nb[(s + 2) % 3] < 0) : true;
-      const V2 start = from_e2 ? e2 : e1;
-      const double sign = from_e2 ? (cross(e2, e1) > 0. ? 1. : -1.) : (cross(e1, e2) > 0. ? 1. : -1.);
-      const V2 ideal = rotate2(start, sign * target);
-      std::array<double, 3> w = {{ 0., 0., 0. }};
-      w[s] = 1.;
-      // the branch closest to the ideal direction, taken a little inside the face
-      std::array<double, 3> wi = w;
-      for(int k = 0; k < 3; ++k) wi[k] = 0.8 * wi[k] + 0.2 / 3.;
-      const V2 dir = tr.closest_branch(fan[i].first, wi, ideal);
-      Surface_trace T;
-      Surface_point sp; sp.f = fan[i].first; sp.w = w;
-      T.pts.push_back(sp);
-      T.start_kind = Separatrix_end_kind::CORNER;
-      T.start_index = ci;
-      trace_surface_streamline(tr, D, T, fan[i].first, w, dir, -1);
-      traces.push_back(T);
+      const std::size_t v = sectors[i].vertex, corner_id = corners.size() + D.feature_corner_count;
+      bool corner = false;
+      for(; i < sectors.size() && sectors[i].vertex == v; ++i)
+      {
+        const auto& S = sectors[i];
+        if(!S.is_corner(feature_angle)) continue;
+        corner = true;
+        if(S.feature_degree == 1) { start_in_fan(S.fan, 0.5 * S.fan.total, corner_id); continue; }
+        const int n = (std::max)(1, int(std::lround(S.fan.total * 180. / CGAL_PI / 90.)));
+        for(int j = 1; j < n; ++j) start_in_fan(S.fan, S.fan.total * j / n, corner_id);
+      }
+      if(!corner) continue;
+      // a feature corner: separatrices ending next to it snap to it, as to a boundary corner
+      D.corner_vertex.push_back(long(v));
+      D.cpos.push_back(tr.vpos[v]);
+      ++D.feature_corner_count;
     }
   }
   for(auto& T : traces) dedupe_surface_trace(T);
