@@ -752,6 +752,8 @@ void build_surface_block_decomposition(const TriangleMesh& tm, const VPM& vpm, S
     s_interior.push_back(!near_border);
     s_quarters.push_back(s.index_quarters);
   }
+  // the tracing's own record when there is one (it also merges singularities with sharp feature corners)
+  if(separatrices.singularity_interior.size() == singularities.size()) s_interior = separatrices.singularity_interior;
   std::vector<std::size_t> cv;
   for(const auto& c : corners) cv.push_back(tr.vertex_index(c.vertex));
   const int chi = int(vertices(tm).size()) - int(edges(tm).size()) + int(faces(tm).size());

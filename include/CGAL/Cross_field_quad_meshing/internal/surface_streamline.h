@@ -931,6 +931,10 @@ trace_surface_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
 
   // singularities: nudged 1e-3 into the interior of their face (a point on an edge would be a vertex of one
   // face only once the separatrices are inserted)
+  // a singularity within its critical patch of a sharp feature corner is that corner's (on a CAD part the field's
+  // index of a corner is measured in a face next to it): the corner's sectors start what the corner needs, as a
+  // singularity next to a boundary corner is merged with it on planar domains
+  const std::vector<std::size_t> feature_corners = surface_feature_corners(tr, feature_angle);
   for(const auto& s : singularities)
   {
     const std::size_t f = tr.face_index(s.face);
@@ -948,6 +952,7 @@ trace_surface_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
     for(int k = 0; k < 3; ++k)
       if(tr.fd[f].nb[k] < 0 &&
          point_segment_distance3(D.spos.back(), tr.fd[f].p[k], tr.fd[f].p[(k + 1) % 3]) < 1e-3 * tr.fd[f].size) near_border = true;
+    for(std::size_t v : feature_corners) if((tr.vpos[v] - D.spos.back()).norm() < r) near_border = true;
     D.active.push_back(!near_border);
   }
   out.patch_radius = D.capture;
