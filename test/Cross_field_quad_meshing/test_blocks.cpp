@@ -79,6 +79,7 @@ struct Summary
   std::size_t singularities = 0, traced = 0, kept = 0, blocks = 0, limit_cycles = 0, repairs = 0, continued = 0, redundant = 0, anomalies = 0;
   std::size_t merged = 0; // singularities merged with a corner
   std::size_t blended = 0; // connections traced from both ends kept as their blend
+  std::size_t on_tile = 0; // singularities whose start directions came from their tile contour
   bool all_valid = false;
 };
 
@@ -221,6 +222,7 @@ static Summary run(const std::string& name, const Mesh& mesh, int expected_block
   s.traced = seps.traced; s.kept = seps.kept; s.blocks = bd.blocks.size();
   s.limit_cycles = seps.limit_cycles; s.repairs = bd.stats.triangular_blocks_repaired; s.continued = bd.stats.separatrices_continued;
   s.redundant = seps.redundant_removed; s.anomalies = seps.start_anomalies; s.blended = seps.connections_blended;
+  s.on_tile = seps.starts_on_tile;
   s.all_valid = bd.valid;
   for(int c : seps.singularity_corner) if(c >= 0) ++s.merged;
   if(verbose)
@@ -959,7 +961,13 @@ int main()
       // corner's patch and a close singularity meet; see scripts/sweep_planar.sh): structure only for them
       const bool fixed = in.first == "double_hex3.poly";
       const Summary r = run("public " + in.first, m, -1, -1, -1, fixed);
-      std::cout << "    " << r.merged << " of " << r.singularities << " singularities merged with a corner" << std::endl;
+      std::cout << "    " << r.merged << " of " << r.singularities << " singularities merged with a corner, " << r.on_tile
+                << " with their start directions from the tile contour" << std::endl;
+      // flatmesh.off: singularities within a tenth of an edge of a hole, whose start circle (radius half that
+      // distance) crosses one edge far from its midpoint, where the field jumps by 15-30 degrees: 4 directions
+      // were found for index -1/4 on it; the tile contour, where the field is continuous, gives 5
+      if(in.first == "flatmesh.off")
+        check(r.anomalies == 0, "flatmesh: every singularity gets 4 - k start directions (" + std::to_string(r.anomalies) + " do not)");
       if(in.first == "double_hex3.poly")
         check(r.merged == 4 && r.singularities == 4, "double_hex3: the 4 singularities next to 240-degree corners merged with them");
     }

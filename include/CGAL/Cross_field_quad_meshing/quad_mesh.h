@@ -469,6 +469,7 @@ void append_separatrices(Separatrix_set<TriangleMesh>& all, const Separatrix_set
   all.traced += p.traced; all.kept += p.kept; all.redundant_removed += p.redundant_removed;
   all.limit_cycles += p.limit_cycles; all.limit_cycles_cut += p.limit_cycles_cut;
   all.limit_cycles_removed += p.limit_cycles_removed; all.start_anomalies += p.start_anomalies;
+  all.starts_on_tile += p.starts_on_tile;
   all.patch_radius.insert(all.patch_radius.end(), p.patch_radius.begin(), p.patch_radius.end());
   all.singularity_interior.insert(all.singularity_interior.end(), p.singularity_interior.begin(), p.singularity_interior.end());
   for(int c : p.singularity_corner) all.singularity_corner.push_back(c >= 0 && std::size_t(c) < k.corner.size() ? k.corner[std::size_t(c)] : c);

@@ -95,6 +95,7 @@ struct Separatrix_set
   std::size_t limit_cycles_cut = 0;   ///< ... and were cut at their first crossing with a separatrix (T-junction)
   std::size_t limit_cycles_removed = 0; ///< ... and were removed (no crossing to cut at)
   std::size_t start_anomalies = 0;    ///< singularities whose number of radial branches is not 4 - k
+  std::size_t starts_on_tile = 0;     ///< singularities whose start directions were found on their tile contour, not the circle
   std::size_t connections_blended = 0; ///< connections traced from both ends kept as the blend of the two (see `trace_separatrices()`)
   std::size_t captures_refused = 0;    ///< surfaces: captures into a slot another separatrix holds, refused (the tracing went on)
   std::vector<double> patch_radius;   ///< critical patch radius used for each singularity
@@ -369,6 +370,111 @@ std::vector<double> radial_branches(const Tracer& tr, const V2& c, double r, int
   }, expected);
 }
 
+// The boundary of the tile on which detect_singularities() measured the winding of singularity `s`, as segments:
+// the middle triangle of its face (between the edge midpoints), or, for the star of a vertex v, in each face of the
+// star the segment between the midpoints of its two edges at v. In a face the Crouzeix-Raviart interpolant is the
+// linear one of that face, and at the segment ends (edge midpoints) both faces of the edge share its value: the field
+// is continuous along the tile boundary and turns by exactly the singularity's index. A circle crosses edges away from
+// their midpoints, where the field jumps: next to a zero, where |U| is small, by up to 30 degrees of cross angle
+// (flatmesh.off). The star of a border vertex is closed, as in detect_singularities(), along its border edges
+// (midpoint to v) with the aligned cross: `aligned[i]` is the angle of the border edge that segment i lies on, NaN for
+// the segments inside faces. Empty when the singularity's faces are neither one face nor a vertex star.
+struct Tile_contour
+{
+  std::vector<std::pair<V2, V2> > segments;
+  std::vector<double> aligned;
+};
+
+template <class TM, class VPM, class Sing>
+Tile_contour critical_tile_contour(const TM& tm, VPM vpm, const Sing& s)
+{
+  typedef boost::graph_traits<TM> GT;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto at = [&](typename GT::vertex_descriptor v) {
+    const auto& q = get(vpm, v);
+    return V2(CGAL::to_double(q.x()), CGAL::to_double(q.y()));
+  };
+  auto mid = [&](typename GT::halfedge_descriptor h) { return (at(source(h, tm)) + at(target(h, tm))) * 0.5; };
+  Tile_contour T;
+  if(s.critical_faces.size() == 1)
+  {
+    const auto h0 = halfedge(s.critical_faces.front(), tm);
+    for(auto h : CGAL::halfedges_around_face(h0, tm))
+    {
+      T.segments.push_back(std::make_pair(mid(h), mid(next(h, tm))));
+      T.aligned.push_back(nan);
+    }
+    return T;
+  }
+  if(s.critical_faces.empty()) return T;
+  // the star's vertex: the one of the first face whose faces are exactly the star's
+  for(auto v : CGAL::vertices_around_face(halfedge(s.critical_faces.front(), tm), tm))
+  {
+    std::size_t n = 0, in = 0; // faces around v, and those among the star's
+    for(auto h : CGAL::halfedges_around_target(halfedge(v, tm), tm))
+      if(!is_border(h, tm))
+      {
+        ++n;
+        if(std::find(s.critical_faces.begin(), s.critical_faces.end(), face(h, tm)) != s.critical_faces.end()) ++in;
+      }
+    if(n != s.critical_faces.size() || in != n) continue;
+    const V2 pv = at(v);
+    for(auto h : CGAL::halfedges_around_target(halfedge(v, tm), tm)) // h = (u -> v)
+    {
+      if(!is_border(h, tm))
+      { // in the face of h, its edges at v are h and next(h)
+        T.segments.push_back(std::make_pair(mid(h), mid(next(h, tm))));
+        T.aligned.push_back(nan);
+      }
+      if(is_border(h, tm) || is_border(opposite(h, tm), tm))
+      {
+        T.segments.push_back(std::make_pair(mid(h), pv));
+        T.aligned.push_back(angle_of(at(source(h, tm)) - pv));
+      }
+    }
+    return T;
+  }
+  return T;
+}
+
+inline double distance_to_segments(const V2& p, const std::vector<std::pair<V2, V2> >& segs)
+{
+  double d = std::numeric_limits<double>::infinity();
+  for(const auto& sg : segs) d = (std::min)(d, point_segment_distance(p, sg.first, sg.second));
+  return d;
+}
+
+// The start directions of a singularity at c found on its tile boundary (critical_tile_contour()) instead of a
+// circle: the angles phi where the cross branch at q(phi), the first point of the tile boundary on the ray from o at
+// angle phi, is radial (radial_zeros()). o is c, or, when c lies closer to the tile boundary than a quarter of the
+// distance of the tile's centre (the mean of the segment ends) to it (a position clamped onto the tile's side, or a
+// border star), the first of the points a quarter, half, ... of the way from c to the centre that does not.
+template <class Tracer>
+std::vector<double> tile_radial_branches(const Tracer& tr, const V2& c, const Tile_contour& T, int expected)
+{
+  V2 centre(0., 0.);
+  for(const auto& sg : T.segments) centre = centre + (sg.first + sg.second) * (0.5 / double(T.segments.size()));
+  const double dm = distance_to_segments(centre, T.segments);
+  V2 o = c;
+  for(int j = 1; j <= 4 && distance_to_segments(o, T.segments) < 0.25 * dm; ++j) o = c + (centre - c) * (0.25 * j);
+  auto theta_at = [&](double phi) { // the cross angle where the ray from o at angle phi first meets the tile boundary
+    const V2 d(std::cos(phi), std::sin(phi));
+    double best = std::numeric_limits<double>::infinity(), theta = 0.;
+    for(std::size_t i = 0; i < T.segments.size(); ++i)
+    {
+      const V2 a = T.segments[i].first, e = T.segments[i].second - a;
+      const double den = cross(d, e);
+      if(std::abs(den) <= 1e-300) continue;
+      const double t = cross(a - o, e) / den, sp = cross(a - o, d) / den;
+      if(!(t > 0.) || sp < -1e-9 || sp > 1. + 1e-9 || t >= best) continue;
+      best = t;
+      theta = std::isnan(T.aligned[i]) ? tr.branch_angle(o + d * t) : T.aligned[i];
+    }
+    return std::isfinite(best) ? theta : phi; // (no hit: not radial)
+  };
+  return radial_zeros([&](double phi) { return wrap_quarter(theta_at(phi) - phi); }, expected);
+}
+
 // How far (radians) the separatrix `a`, ending at a singularity of index k/4, arrives off the direction its copy `b`
 // leaves that singularity along (a start direction): the angle at the singularity between the last point of `a`
 // before the capture and the first point of `b` after it.
@@ -478,7 +584,13 @@ namespace Cross_field_quad_meshing {
  * \f$ \mathrm{wrap}_{\pi/2}(\theta(\varphi) - \varphi) \f$ (equations 11–12 of the paper); an isolated
  * singularity has \f$ 4 - k \f$ of them (only the zeros where \f$ \mathrm{wrap}_{\pi/2}(\theta - \varphi) \f$ has the slope
  * of \f$ (k - 4)\varphi/4 \f$ count, and zeros closer than a quarter of the ideal spacing are merged: the
- * Crouzeix–Raviart field jumps slightly across edges). Another count is an anomaly: it is counted in `start_anomalies`,
+ * Crouzeix–Raviart field jumps slightly across edges). When the circle is much smaller than the faces (a singularity
+ * close to the boundary) it may cross an edge far from its midpoint, where the jump next to the zero (small
+ * \f$ |U| \f$) reaches tens of degrees and changes the count; planar singularities then take the zeros found on the
+ * boundary of the tile where their winding was measured (`starts_on_tile`): the middle triangle of their face or the
+ * polygon through the edge midpoints around their vertex (closed along the border with the aligned cross for a
+ * border vertex), along which the field is continuous, sampled on the rays from the singularity. If that fails too,
+ * the count is an anomaly: it is counted in `start_anomalies`,
  * described in `warnings`, and the zeros found are used (on surfaces: the 4 - k directions of the ideal singularity
  * fitted to the samples, each replaced by a found zero within a quarter of their spacing). At each corner of valence \f$ n > 1 \f$
  * (`corner_valence`: its ideal valence, interior angle about \f$ 90 n \f$ degrees, changed by the merged
@@ -706,7 +818,16 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
     const auto& S = singularities[k];
     if(!active[k]) continue;
     const int expected = 4 - S.index_quarters;
-    const std::vector<double> zeros = radial_branches(tr, spos[k], radius[k], expected);
+    std::vector<double> zeros = radial_branches(tr, spos[k], radius[k], expected);
+    if(int(zeros.size()) != expected)
+    { // the circle crossed edges where the field jumps: the tile contour, along which it is continuous
+      const Tile_contour tile = critical_tile_contour(tm, vpm, S);
+      if(!tile.segments.empty())
+      {
+        std::vector<double> tz = tile_radial_branches(tr, spos[k], tile, expected);
+        if(int(tz.size()) == expected) { zeros.swap(tz); ++out.starts_on_tile; }
+      }
+    }
     if(int(zeros.size()) != expected)
     {
       ++out.start_anomalies;
