@@ -861,14 +861,15 @@ int main()
       const auto sings = CFQM::detect_singularities(m, field);
       const auto dom = CFQM::analyze_domain(m);
       const auto seps = CFQM::trace_separatrices(m, field, sings, dom.corners);
-      // (a singularity detected on the border is not traced from)
+      // (a singularity detected on the border, or merged with a sharp feature corner -- cat_head is coarse: some of
+      // its edges are above the 60-degree sharp-edge angle -- is not traced from: singularity_interior is false)
       bool starts = seps.start_anomalies > 0;
       for(std::size_t k = 0; k < sings.size() && starts; ++k)
       {
         int count = 0;
         for(const auto& s : seps.separatrices)
           if(s.start_kind == CFQM::Separatrix_end_kind::SINGULARITY && s.start_index == k) ++count;
-        if(count != 4 - sings[k].index_quarters && !(count == 0 && sings[k].on_boundary)) starts = false;
+        if(count != 4 - sings[k].index_quarters && !(count == 0 && (sings[k].on_boundary || !seps.singularity_interior[k]))) starts = false;
       }
       check(starts, "cat_head: " + std::to_string(seps.start_anomalies) + " singularities without 4 - k sampled radial branches, yet each starts 4 - k separatrices");
       auto defects = [](const BD& bd) {
