@@ -172,6 +172,15 @@ decomposition_from_marked_edges(const Mesh& tm, std::vector<char> marked /* by e
   return bd;
 }
 
+// the square (a, b, c, d), counterclockwise, as two triangles; `flip` picks the other diagonal (grids alternate
+// them so that no direction is favoured)
+template <class Mesh, class V>
+void add_square_as_triangles(Mesh& m, V a, V b, V c, V d, bool flip)
+{
+  if(!flip) { m.add_face(a, b, c); m.add_face(a, c, d); }
+  else { m.add_face(a, b, d); m.add_face(b, c, d); }
+}
+
 // the unit sphere as a projected cube of 6 N x N grids (each square cut in two); `cube_edge` marks the 12 arcs
 // of the cube's edges. Without `onto_sphere`: the cube [-1, 1]^3 itself, with its sharp edges.
 template <class Mesh>
@@ -200,8 +209,7 @@ Mesh cube_sphere(int N, std::vector<char>& cube_edge, bool onto_sphere = true)
           // (a1, a2, axis) is right-handed: counterclockwise seen from +axis
           std::array<V, 4> q = {{g(0, 0), g(1, 0), g(1, 1), g(0, 1)}};
           if(side == 0) std::swap(q[1], q[3]);
-          if((i + j) % 2 == 0) { m.add_face(q[0], q[1], q[2]); m.add_face(q[0], q[2], q[3]); }
-          else { m.add_face(q[0], q[1], q[3]); m.add_face(q[1], q[2], q[3]); }
+          add_square_as_triangles(m, q[0], q[1], q[2], q[3], (i + j) % 2 != 0);
         }
   std::map<V, std::array<int, 3> > grid;
   for(const auto& e : vid) grid[e.second] = e.first;
@@ -244,9 +252,8 @@ Mesh rectangle_polyhedron(int N, const std::vector<std::array<std::array<int, 3>
     for(int i = 0; i < nu; ++i)
       for(int j = 0; j < nw; ++j)
       {
-        const V a = g(i, j), b = g(i + 1, j), c = g(i + 1, j + 1), d = g(i, j + 1);
-        if((i + j) % 2 == 0) { m.add_face(a, b, c); m.add_face(a, c, d); }
-        else { m.add_face(a, b, d); m.add_face(b, c, d); }
+        const V a = g(i, j), b = g(i + 1, j), c = g(i + 1, j + 1), d = g(i, j + 1); // created in this order
+        add_square_as_triangles(m, a, b, c, d, (i + j) % 2 != 0);
       }
   }
   return m;
@@ -286,9 +293,7 @@ Mesh param_grid(int nu, int nv, bool pu, bool pv, const std::function<typename M
   for(int j = 0; j < nv; ++j)
     for(int i = 0; i < nu; ++i)
     {
-      const V a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1), d = at(i, j + 1);
-      if((i + j) % 2 == 0) { m.add_face(a, b, c); m.add_face(a, c, d); }
-      else { m.add_face(a, b, d); m.add_face(b, c, d); }
+      add_square_as_triangles(m, at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1), (i + j) % 2 != 0);
     }
   return m;
 }
