@@ -739,21 +739,23 @@ void build_surface_block_decomposition(const TriangleMesh& tm, const VPM& vpm, S
   const Tracer tr(tm, 0, vpm, false, features);
   const std::vector<std::size_t> feature_corners = surface_feature_corners(tr, feature_angle);
   std::vector<Surface_point> spos;
-  std::vector<char> s_interior;
   std::vector<int> s_quarters;
+  // the singularities that are block corners: the tracing's own record (it also merges singularities with sharp
+  // feature corners), or, for a hand-made set without it, the ones not measured on the border or a feature
+  const bool recorded = separatrices.singularity_interior.size() == singularities.size();
+  std::vector<char> s_interior = recorded ? separatrices.singularity_interior : std::vector<char>();
   for(const auto& s : singularities)
   {
     spos.push_back(surface_singularity_point(tr, s));
+    s_quarters.push_back(s.index_quarters);
+    if(recorded) continue;
     const std::size_t f = spos.back().f;
     bool near_border = false;
     const Vec3 p = tr.point3(spos.back());
     for(int k = 0; k < 3; ++k)
       if(tr.fd[f].nb[k] < 0 && point_segment_distance3(p, tr.fd[f].p[k], tr.fd[f].p[(k + 1) % 3]) < 1e-3 * tr.fd[f].size) near_border = true;
     s_interior.push_back(!near_border);
-    s_quarters.push_back(s.index_quarters);
   }
-  // the tracing's own record when there is one (it also merges singularities with sharp feature corners)
-  if(separatrices.singularity_interior.size() == singularities.size()) s_interior = separatrices.singularity_interior;
   std::vector<std::size_t> cv;
   for(const auto& c : corners) cv.push_back(tr.vertex_index(c.vertex));
   const int chi = int(vertices(tm).size()) - int(edges(tm).size()) + int(faces(tm).size());

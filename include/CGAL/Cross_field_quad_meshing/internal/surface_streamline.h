@@ -893,13 +893,18 @@ std::vector<Surface_feature_sector> surface_feature_sectors(const Tracer& tr)
 }
 
 // the vertices where some feature sector is a corner (see Surface_feature_sector::is_corner), in increasing order
+inline std::vector<std::size_t> surface_feature_corners(const std::vector<Surface_feature_sector>& sectors, double feature_angle_degrees)
+{
+  std::vector<std::size_t> out;
+  for(const auto& s : sectors)
+    if(s.is_corner(feature_angle_degrees) && (out.empty() || out.back() != s.vertex)) out.push_back(s.vertex);
+  return out;
+}
+
 template <class Tracer>
 std::vector<std::size_t> surface_feature_corners(const Tracer& tr, double feature_angle_degrees)
 {
-  std::vector<std::size_t> out;
-  for(const auto& s : surface_feature_sectors(tr))
-    if(s.is_corner(feature_angle_degrees) && (out.empty() || out.back() != s.vertex)) out.push_back(s.vertex);
-  return out;
+  return surface_feature_corners(surface_feature_sectors(tr), feature_angle_degrees);
 }
 
 // The surface version of `trace_separatrices()`, see there.
@@ -934,7 +939,8 @@ trace_surface_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   // a singularity within its critical patch of a sharp feature corner is that corner's (on a CAD part the field's
   // index of a corner is measured in a face next to it): the corner's sectors start what the corner needs, as a
   // singularity next to a boundary corner is merged with it on planar domains
-  const std::vector<std::size_t> feature_corners = surface_feature_corners(tr, feature_angle);
+  const std::vector<Surface_feature_sector> sectors = surface_feature_sectors(tr);
+  const std::vector<std::size_t> feature_corners = surface_feature_corners(sectors, feature_angle);
   for(const auto& s : singularities)
   {
     const std::size_t f = tr.face_index(s.face);
@@ -1069,7 +1075,6 @@ trace_surface_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   // (one feature edge at the vertex: its one sector is about 360 degrees), one separatrix continues the feature,
   // so that no block is slit. These corners are numbered after `corners` (start_index >= corners.size()).
   {
-    const auto sectors = surface_feature_sectors(tr);
     for(std::size_t i = 0; i < sectors.size();)
     {
       const std::size_t v = sectors[i].vertex, corner_id = corners.size() + D.feature_corner_count;
