@@ -85,6 +85,7 @@ struct Options
   bool allow_invalid_blocks = false;
   int smoothing_iterations = 30;
   int finishing_sweeps = 2;
+  double boundary_node_distance = 0.0; // 0: boundary nodes only as the second try of an invalid decomposition
 };
 
 const char* const usage_head =
@@ -115,6 +116,9 @@ po::options_description make_option_descriptions(Options& o)
      "blocks: write the decomposition even when some block is not four-sided (exit status 0, with a warning)")
     ("feature-angle", po::value<double>(&o.feature_angle)->default_value(30.0),
      "a boundary vertex turning by more than this (degrees) is a corner")
+    ("boundary-node-distance", po::value<double>(&o.boundary_node_distance)->default_value(0.0),
+     "planar inputs: a singularity of negative index closer to the boundary than this many edge lengths becomes a "
+     "node on the boundary (an irregular boundary vertex); 0: only when the blocks are invalid otherwise, at 1")
     ("min-angle", po::value<double>(&o.minimum_angle)->default_value(20.7),
      "smallest triangle angle asked of the triangulation (degrees, at most 20.7)")
     ("epsilon", po::value<double>(), "Ginzburg-Landau coherence length; default: mean edge length")
@@ -183,6 +187,8 @@ bool parse_command_line(int argc, char** argv, Options& o)
     throw Usage_error("--boundary must be 'strong' or 'weak', got '" + o.boundary + "'");
   if(!(o.feature_angle >= 0 && o.feature_angle < 180)) throw Usage_error("--feature-angle must be in [0, 180)");
   if(!(o.minimum_angle > 0 && o.minimum_angle <= 20.7)) throw Usage_error("--min-angle must be in (0, 20.7]");
+  if(!(o.boundary_node_distance >= 0 && std::isfinite(o.boundary_node_distance)))
+    throw Usage_error("--boundary-node-distance must be a finite number >= 0");
   if(o.max_newton_iterations < 0) throw Usage_error("--max-newton-iterations must be >= 0");
   if(!finite_positive(o.newton_tolerance)) throw Usage_error("--newton-tolerance must be a positive number");
   if(o.smoothing_iterations < 0) throw Usage_error("--smoothing-iterations must be >= 0");
@@ -518,6 +524,19 @@ bool on_boundary(const CFQM::Separatrix_set<Mesh>& seps, std::size_t i, const CF
   return i < seps.singularity_interior.size() ? !seps.singularity_interior[i] : s.on_boundary;
 }
 
+// A singularity made a boundary node (next to a smooth part of the boundary, see trace_separatrices()): the report
+// says so, with the boundary point and the number of blocks there, since its quad-mesh vertex is an irregular
+// boundary vertex that is not at a domain corner.
+void add_boundary_node(json& sing, const CFQM::Separatrix_set<Mesh>& seps, std::size_t i, const std::optional<CFQM::Plane_frame<K>>& frame)
+{
+  const bool node = i < seps.singularity_boundary_blocks.size() && seps.singularity_boundary_blocks[i] > 0;
+  sing["boundary_node"] = node;
+  if(!node) return;
+  const Point_3 p = frame ? frame->from_plane(seps.singularity_node[i]) : seps.singularity_node[i];
+  sing["boundary_node_position"] = point_json(p);
+  sing["boundary_node_blocks"] = seps.singularity_boundary_blocks[i];
+}
+
 json cross_field_json(const CFQM::Cross_field_result& r)
 {
   return {{"newton_iterations", r.newton_iterations}, {"energy", r.energy}, {"residual", r.residual},
@@ -574,7 +593,8 @@ void run_surface_quad_meshing(const Options& o, Domain& d, json& report, json& t
                             {"redundant_removed", bd.stats.redundant_removed}, {"limit_cycles", bd.stats.limit_cycles}};
   report["blocks"] = {{"count", bd.blocks.size()}, {"nodes", bd.nodes.size()}, {"t_junctions", bd.stats.t_junctions},
                       {"triangular_blocks_repaired", bd.stats.triangular_blocks_repaired},
-                      {"non_disk_cuts", bd.stats.non_disk_cuts}, {"valid", bd.valid}};
+                      {"non_disk_cuts", bd.stats.non_disk_cuts}, {"boundary_node_retry", bd.stats.boundary_node_retry},
+                      {"valid", bd.valid}};
   std::size_t refined = r.blocks.blocks_refined, tutte = r.blocks.blocks_barycentric;
   report["quad_mesh"] = {{"vertices", quads.number_of_vertices()},
                          {"quads", quads.number_of_faces()},
@@ -649,7 +669,8 @@ void run_quad_meshing(const Options& o, Domain& d, const CFQM::Domain_analysis<M
               .newton_tolerance(o.newton_tolerance)
               .feature_angle(o.feature_angle)
               .smoothing_iterations(o.smoothing_iterations)
-              .finishing_sweeps(o.finishing_sweeps);
+              .finishing_sweeps(o.finishing_sweeps)
+              .boundary_node_distance(o.boundary_node_distance);
   const CFQM::Quad_mesh_result<Mesh> r = o.boundary_penalty > 0
     ? CFQM::quad_mesh_planar_domain(d.mesh, quads, np.boundary_penalty(o.boundary_penalty))
     : CFQM::quad_mesh_planar_domain(d.mesh, quads, np);
@@ -660,6 +681,7 @@ void run_quad_meshing(const Options& o, Domain& d, const CFQM::Domain_analysis<M
     const auto& s = r.singularities[i];
     const Point_3 p = d.frame ? d.frame->from_plane(s.position) : s.position;
     sings.push_back({{"position", point_json(p)}, {"index", s.index()}, {"on_boundary", on_boundary(r.separatrices, i, s)}});
+    add_boundary_node(sings.back(), r.separatrices, i, d.frame);
   }
   report["singularities"] = sings;
   report["poincare_hopf"] = {{"sum_of_indices", r.poincare_hopf.sum_of_indices},
@@ -669,12 +691,14 @@ void run_quad_meshing(const Options& o, Domain& d, const CFQM::Domain_analysis<M
                             {"redundant_removed", bd.stats.redundant_removed}, {"limit_cycles", bd.stats.limit_cycles}};
   report["blocks"] = {{"count", bd.blocks.size()}, {"nodes", bd.nodes.size()}, {"t_junctions", bd.stats.t_junctions},
                       {"triangular_blocks_repaired", bd.stats.triangular_blocks_repaired},
-                      {"non_disk_cuts", bd.stats.non_disk_cuts}, {"valid", bd.valid}};
+                      {"non_disk_cuts", bd.stats.non_disk_cuts}, {"boundary_node_retry", bd.stats.boundary_node_retry},
+                      {"valid", bd.valid}};
   report["quad_mesh"] = {{"vertices", quads.number_of_vertices()},
                          {"quads", quads.number_of_faces()},
                          {"irregular_interior_vertices", r.irregular_interior_vertices},
                          {"irregular_boundary_vertices", r.irregular_boundary_vertices},
                          {"interior_singularities", r.interior_singularities},
+                         {"boundary_node_singularities", r.boundary_node_singularities},
                          {"quality", quality_json(r.summary)},
                          {"quality_before_smoothing", quality_json(r.summary_tfi)},
                          {"quality_after_winslow", quality_json(r.summary_winslow)},
@@ -824,15 +848,23 @@ int run(const Options& o, json& report, Written_outputs& written)
     blocks.emplace();
     Stopwatch sep_clock;
     blocks->separatrices = CFQM::trace_separatrices(d.mesh, field->cross, field->singularities, analysis.corners,
-                                                    QMP::sharp_edge_angle(o.sharp_edge_angle).feature_angle(o.feature_angle));
+                                                    QMP::sharp_edge_angle(o.sharp_edge_angle).feature_angle(o.feature_angle)
+                                                      .boundary_node_distance(o.boundary_node_distance));
     timings["separatrices"] = sep_clock.seconds();
     progress("separatrices (" + std::to_string(blocks->separatrices.traced) + " traced)", sep_clock.seconds());
-    for(const std::string& w : blocks->separatrices.warnings) std::cerr << "cfqm: warning: " << w << "\n";
-    for(std::size_t i = 0; i < field->singularities.size(); ++i)
-      report["singularities"][i]["on_boundary"] = on_boundary(blocks->separatrices, i, field->singularities[i]);
     Stopwatch block_clock;
     blocks->decomposition = CFQM::build_block_decomposition(d.mesh, blocks->separatrices, field->singularities,
-                                                            analysis.corners, QMP::sharp_edge_angle(o.sharp_edge_angle).feature_angle(o.feature_angle));
+                                                            analysis.corners, QMP::sharp_edge_angle(o.sharp_edge_angle).feature_angle(o.feature_angle)
+                                                      .boundary_node_distance(o.boundary_node_distance));
+    CFQM::retry_with_boundary_nodes(d.mesh, field->cross, field->singularities, analysis.corners, blocks->separatrices,
+                                    blocks->decomposition, QMP::sharp_edge_angle(o.sharp_edge_angle).feature_angle(o.feature_angle)
+                                                      .boundary_node_distance(o.boundary_node_distance));
+    for(const std::string& w : blocks->separatrices.warnings) std::cerr << "cfqm: warning: " << w << "\n";
+    for(std::size_t i = 0; i < field->singularities.size(); ++i)
+    {
+      report["singularities"][i]["on_boundary"] = on_boundary(blocks->separatrices, i, field->singularities[i]);
+      add_boundary_node(report["singularities"][i], blocks->separatrices, i, d.frame);
+    }
     const auto& bd = blocks->decomposition;
     timings["blocks"] = block_clock.seconds();
     progress("blocks (" + std::to_string(bd.blocks.size()) + ")", block_clock.seconds());
@@ -852,6 +884,7 @@ int run(const Options& o, json& report, Written_outputs& written)
                         {"t_junctions", bd.stats.t_junctions},
                         {"triangular_blocks_repaired", bd.stats.triangular_blocks_repaired},
                         {"non_disk_cuts", bd.stats.non_disk_cuts},
+                        {"boundary_node_retry", bd.stats.boundary_node_retry},
                         {"four_sided", four_sided},
                         {"valid", bd.valid},
                         {"euler_relation_holds", bd.euler_relation_holds()}};

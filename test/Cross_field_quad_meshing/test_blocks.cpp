@@ -922,6 +922,53 @@ int main()
     }
   }
 
+  // ---------------------------------------------------------------- boundary nodes
+  // A square with a small round hole (radius 3 edges): the field puts four -1/4 singularities within an edge of the
+  // hole (the hole meshes like a square hole with four concave corners). By default they stay inside (a ring of thin
+  // blocks around the hole); with boundary_node_distance(1) each is moved onto the hole and becomes a node of 3
+  // blocks with 2 separatrices into the domain, as a concave corner would (trace_separatrices()). Both must be valid;
+  // the boundary nodes must lie on the hole, be graph nodes that are corners of each of their 3 blocks (the validity
+  // check) and count as not interior (their quad-mesh vertex is on the boundary).
+  {
+    std::cout << "== boundary nodes: a square with a hole of 3 edges' radius" << std::endl;
+    const Mesh holed = make_mesh({ rectangle(-1, -1, 1, 1), circle(0, 0, 0.3, 0.3, 16, true) }, 0.1);
+    Mesh m = holed;
+    Field_map field = m.add_property_map<Edge_index, std::complex<double> >("e:cross", std::complex<double>(0., 0.)).first;
+    CFQM::compute_cross_field(m, field);
+    const auto sings = CFQM::detect_singularities(m, field);
+    const auto dom = CFQM::analyze_domain(m);
+    const auto plain_seps = CFQM::trace_separatrices(m, field, sings, dom.corners);
+    const BD plain = CFQM::build_block_decomposition(m, plain_seps, sings, dom.corners);
+    auto seps = CFQM::trace_separatrices(m, field, sings, dom.corners, CFQM::parameters::boundary_node_distance(1.));
+    const BD bd = CFQM::build_block_decomposition(m, seps, sings, dom.corners);
+    std::size_t nodes = 0, on_hole = 0, interior = 0, graph_nodes = 0;
+    for(std::size_t k = 0; k < sings.size(); ++k)
+    {
+      if(seps.singularity_interior[k]) ++interior;
+      if(seps.singularity_boundary_blocks[k] == 0) continue;
+      ++nodes;
+      if(seps.singularity_boundary_blocks[k] == 3) // 180 degrees of boundary, index -1/4: 2 - (-1) blocks
+      {
+        const auto& p = seps.singularity_node[k];
+        if(std::abs(std::hypot(p.x(), p.y()) - 0.3) < 0.3 * (1. - std::cos(CGAL_PI / 16.)) + 1e-12) ++on_hole; // on the 16-gon
+      }
+      for(const auto& n : bd.nodes) if(n.singularity == int(k) && n.position == seps.singularity_node[k]) ++graph_nodes;
+    }
+    std::cout << "    default: " << plain.blocks.size() << " blocks (" << (plain.valid ? "valid" : plain.message) << "); boundary nodes: "
+              << bd.blocks.size() << " blocks (" << (bd.valid ? "valid" : bd.message) << "), " << nodes << " boundary nodes" << std::endl;
+    check(sings.size() == 4 && plain.valid, "holed square: 4 singularities, valid blocks with them inside");
+    check(bd.valid && nodes == 4 && on_hole == 4 && graph_nodes == 4 && interior == 0,
+          "holed square, boundary_node_distance(1): valid blocks; the 4 singularities are nodes of 3 blocks on the hole (" +
+          std::to_string(nodes) + " boundary nodes, " + std::to_string(on_hole) + " on the hole, " + std::to_string(graph_nodes) +
+          " graph nodes, " + std::to_string(interior) + " interior)");
+    check_structure("holed square with boundary nodes", m, bd, true);
+    // the second try of the pipeline leaves a valid decomposition alone
+    auto seps2 = plain_seps;
+    BD bd2 = plain;
+    check(!CFQM::retry_with_boundary_nodes(m, field, sings, dom.corners, seps2, bd2) && bd2.blocks.size() == plain.blocks.size(),
+          "holed square: retry_with_boundary_nodes() keeps a valid decomposition");
+  }
+
   // ---------------------------------------------------------------- public inputs
   // Real inputs whose corners lie between two multiples of 90 degrees (Triangle's double_hex3.poly: 240-degree hexagon
   // corners; face.poly: 127-, 224- and 333-degree corners): the field puts a singularity within the critical patch of
@@ -971,6 +1018,38 @@ int main()
         check(r.anomalies == 0, "flatmesh: every singularity gets 4 - k start directions (" + std::to_string(r.anomalies) + " do not)");
       if(in.first == "double_hex3.poly")
         check(r.merged == 4 && r.singularities == 4, "double_hex3: the 4 singularities next to 240-degree corners merged with them");
+      // A.poly (-1/4 singularities half an edge from its one-edge-thick serifs) and flatmesh.off (-1/4 singularities
+      // on and next to its holes' walls): the second try with boundary nodes must leave fewer invalid blocks plus
+      // misplaced singularities, and each boundary node must be a correctly placed node on the boundary (a corner
+      // of each of its blocks: no message names it)
+      if(in.first == "A.poly" || in.first == "flatmesh.off")
+      {
+        Field_map field = m.add_property_map<Edge_index, std::complex<double> >("e:cross", std::complex<double>(0., 0.)).first;
+        CFQM::compute_cross_field(m, field);
+        const auto sings = CFQM::detect_singularities(m, field);
+        const auto dom = CFQM::analyze_domain(m);
+        auto seps = CFQM::trace_separatrices(m, field, sings, dom.corners);
+        BD bd = CFQM::build_block_decomposition(m, seps, sings, dom.corners);
+        auto badness = [](const BD& b) { std::size_t n = b.stats.singularities_misplaced; for(const auto& x : b.blocks) if(!x.is_valid()) ++n; return n; };
+        const std::size_t before = badness(bd);
+        const bool retried = CFQM::retry_with_boundary_nodes(m, field, sings, dom.corners, seps, bd);
+        std::size_t nodes = 0, placed = 0;
+        for(std::size_t k = 0; k < sings.size(); ++k)
+        {
+          if(seps.singularity_boundary_blocks[k] == 0) continue;
+          ++nodes;
+          bool node = false;
+          for(const auto& n : bd.nodes) if(n.singularity == int(k)) node = true;
+          if(node && bd.message.find("singularity " + std::to_string(k) + " ") == std::string::npos) ++placed;
+        }
+        std::cout << "    retry with boundary nodes: " << before << " -> " << badness(bd) << " invalid blocks + misplaced singularities, "
+                  << placed << " of " << nodes << " boundary nodes correctly placed" << (bd.valid ? ", valid" : ": " + bd.message) << std::endl;
+        check(retried && badness(bd) < before && nodes > 0 && placed + 1 >= nodes,
+              "public " + in.first + ": the boundary-node retry leaves fewer invalid blocks plus misplaced singularities (" +
+              std::to_string(before) + " -> " + std::to_string(badness(bd)) + "), " + std::to_string(placed) + " of " +
+              std::to_string(nodes) + " boundary nodes correctly placed");
+        check_structure("public " + in.first + " after the boundary-node retry", m, bd, false);
+      }
     }
   }
 

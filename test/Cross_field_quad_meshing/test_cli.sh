@@ -219,6 +219,25 @@ QC
 # h/10, area within 1e-3, interior irregular vertices = the interior singularities, boundary irregular vertices at
 # most the corners, quality at least the paper's Table 1 (face.poly's blocks are valid, but its quad mesh is not yet
 # there: an inverted quad; see scripts/sweep_planar.sh)
+# --- mesh with boundary nodes: a square with a hole of 3 edges' radius, whose four -1/4 singularities lie within an
+# edge and a half of the hole; with --boundary-node-distance 1.5 they become nodes on the hole (3 blocks each, like concave
+# corners): valid blocks, no interior irregular vertex, and the four boundary irregular vertices are the nodes the
+# report lists (boundary_node_singularities), judged by quadcheck.py against the triangulated domain
+expect_success "mesh with boundary nodes" mesh "$data/handmade/square_small_hole.poly" --size 0.1 --boundary-node-distance 1.5 \
+  -o "$work/q_bnodes.msh" --report "$work/q_bnodes.json" --quiet
+if [ "$(json_get "$work/q_bnodes.json" "r['blocks']['valid'] and r['quad_mesh']['irregular_interior_vertices'] == 0 == sum(1 for s in r['singularities'] if not s['on_boundary']) and r['quad_mesh']['boundary_node_singularities'] == 4 == sum(1 for s in r['singularities'] if s['boundary_node'] and s['boundary_node_blocks'] == 3) and r['quad_mesh']['irregular_boundary_vertices'] == 4")" = "True" ]; then
+  ok "square_small_hole.poly: 4 singularities made boundary nodes of 3 blocks, 4 irregular boundary vertices, none inside"
+else fail "square_small_hole.poly with boundary nodes: $(json_get "$work/q_bnodes.json" "(r.get('blocks'), r.get('quad_mesh'), r.get('error'))" 2>&1 | head -c 400)"; fi
+if [ -n "$shared" ] && [ -f "$shared/tools/quadcheck.py" ] && [ -f "$work/q_bnodes.msh" ]; then
+  "$cfqm" triangulate "$data/handmade/square_small_hole.poly" --size 0.1 -o "$work/dom_bnodes.off" --quiet
+  python3 "$shared/tools/quadcheck.py" "$work/q_bnodes.msh" --domain "$work/dom_bnodes.off" --json "$work/qc_bnodes.json" >/dev/null 2>&1
+  verdict=$(planar_quadcheck_verdict "$work/qc_bnodes.json" "$work/q_bnodes.json")
+  if [ "$verdict" = "ok" ] && [ "$(json_get "$work/qc_bnodes.json" "r['irregular']['boundary_irregular']")" = "4" ]; then
+    ok "quadcheck.py: square_small_hole.poly with boundary nodes meets every criterion, 4 boundary irregular vertices"
+  else fail "quadcheck.py on square_small_hole.poly with boundary nodes: $verdict, boundary irregular $(json_get "$work/qc_bnodes.json" "r['irregular']['boundary_irregular']")"; fi
+fi
+expect_error "negative --boundary-node-distance" "boundary-node-distance must be a finite number >= 0" "$work/x.msh" mesh "$data/handmade/square_small_hole.poly" --boundary-node-distance -1 -o "$work/x.msh" --quiet
+
 for pub in double_hex3; do
   expect_success "mesh public $pub.poly" mesh "$data/public/$pub.poly" -o "$work/q_$pub.msh" --report "$work/q_$pub.json" --quiet
   if [ "$(json_get "$work/q_$pub.json" "r['blocks']['valid'] and r['quad_mesh']['irregular_interior_vertices'] == sum(1 for s in r['singularities'] if not s['on_boundary'])")" = "True" ]; then

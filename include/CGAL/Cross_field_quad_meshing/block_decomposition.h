@@ -105,6 +105,9 @@ struct Block_decomposition
     std::size_t separatrices_used = 0;           ///< separatrices in the final graph
     std::size_t singularities_misplaced = 0;     ///< interior singularities that are not a corner of exactly 4 - k blocks (k/4 the index)
     std::size_t non_disk_cuts = 0;               ///< field lines added by the cut rule to make non-disk blocks disks
+    /// `retry_with_boundary_nodes()` traced again with singularities next to the boundary made boundary nodes, and
+    /// kept that result (`Separatrix_set::singularity_boundary_blocks` lists them)
+    bool boundary_node_retry = false;
   };
 
   /// a block's interior angle at a node above this is a reflex turn (`Block::reflex_nodes`): within 20 degrees of
@@ -255,15 +258,18 @@ build_block_decomposition(const TriangleMesh& tm, Separatrix_set<TriangleMesh>& 
 
   std::vector<internal::V2> spos, cpos;
   std::vector<char> s_interior;
-  std::vector<int> s_quarters;
+  std::vector<int> s_quarters, s_wall; // s_wall: blocks at a boundary node (Separatrix_set::singularity_boundary_blocks), else 0
   // the singularities that must be block corners: the ones the tracing started from (not those on the boundary
   // or merged with a corner); for a hand-made set without that record, the ones strictly inside the domain
   const bool recorded = separatrices.singularity_interior.size() == singularities.size();
   for(std::size_t k = 0; k < singularities.size(); ++k)
   {
     const auto& s = singularities[k];
-    const internal::V2 c(CGAL::to_double(s.position.x()), CGAL::to_double(s.position.y()));
+    const bool node = separatrices.singularity_node.size() == singularities.size(); // the tracing's node position
+    const auto& p = node ? separatrices.singularity_node[k] : s.position;
+    const internal::V2 c(CGAL::to_double(p.x()), CGAL::to_double(p.y()));
     spos.push_back(c);
+    s_wall.push_back(separatrices.singularity_boundary_blocks.size() == singularities.size() ? separatrices.singularity_boundary_blocks[k] : 0);
     s_quarters.push_back(s.index_quarters);
     s_interior.push_back(recorded ? separatrices.singularity_interior[k]
                                   : char(tr.distance_to_boundary(c) > 1e-3 * tr.local_size(c) && tr.distance_to_domain(c) == 0.));
@@ -291,7 +297,7 @@ build_block_decomposition(const TriangleMesh& tm, Separatrix_set<TriangleMesh>& 
     }
     bd = Block_decomposition<TriangleMesh>();
     std::vector<std::vector<std::size_t> > triangular; // separatrix ids around each triangular block
-    internal::build_block_graph(tr, polylines, ids, spos, s_interior, s_quarters, cpos, bd, triangular);
+    internal::build_block_graph(tr, polylines, ids, spos, s_interior, s_quarters, s_wall, cpos, bd, triangular);
     // blocks that are not disks (an annulus without singularity, or one left by a repair) are cut by field lines
     if(cut_rounds < 4)
       if(const std::size_t added = internal::add_planar_cuts(bd, separatrices)) { cuts += added; ++cut_rounds; continue; }
@@ -302,7 +308,7 @@ build_block_decomposition(const TriangleMesh& tm, Separatrix_set<TriangleMesh>& 
     auto count_invalid = [&](const std::vector<std::vector<internal::V2> >& pl, const std::vector<std::size_t>& pid) {
       Block_decomposition<TriangleMesh> trial;
       std::vector<std::vector<std::size_t> > tri2;
-      internal::build_block_graph(tr, pl, pid, spos, s_interior, s_quarters, cpos, trial, tri2);
+      internal::build_block_graph(tr, pl, pid, spos, s_interior, s_quarters, s_wall, cpos, trial, tri2);
       std::size_t invalid = 0;
       for(const auto& b : trial.blocks) if(!b.is_valid()) ++invalid;
       return invalid + trial.stats.singularities_misplaced;
@@ -373,6 +379,49 @@ build_block_decomposition(const TriangleMesh& tm, const Separatrix_set<TriangleM
 {
   Separatrix_set<TriangleMesh> copy = separatrices;
   return build_block_decomposition(tm, copy, singularities, corners, np);
+}
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingBlocks
+ * \brief the second try of the planar pipeline when `decomposition` (built from `separatrices`) is not valid: traces
+ * the separatrices again with the named parameter `boundary_node_distance` set to 1, so that a singularity of
+ * negative index closer to a smooth part of the boundary than its face's mean edge length becomes a node on the
+ * boundary (see `trace_separatrices()`), builds the blocks again, and keeps the new pair when it has fewer invalid
+ * blocks plus misplaced singularities (`stats.boundary_node_retry` is then set). Such singularities' separatrices
+ * that point to the wall reach it at once or run along it and cut sliver blocks (Triangle's A.poly, whose serifs are
+ * one edge thick; Directional's flatmesh.off, whose holes have their four -1/4 singularities a third of an edge from
+ * the wall). Valid decompositions, surfaces, and runs that gave `boundary_node_distance` > 0 are left as they are: the bench
+ * plates mesh better with their singularities inside (a valence-5 vertex, 72-degree corners, instead of 60-degree
+ * quads at a boundary vertex of 3 quads).
+ *
+ * \param np the named parameters given to `trace_separatrices()` and `build_block_decomposition()`
+ * \return whether the pair was replaced
+ */
+template <class TriangleMesh, class EdgeCrossMap, class NamedParameters = parameters::Default_named_parameters>
+bool retry_with_boundary_nodes(const TriangleMesh& tm, const EdgeCrossMap& field,
+                               const std::vector<Singularity<TriangleMesh> >& singularities,
+                               const std::vector<Domain_corner<TriangleMesh> >& corners,
+                               Separatrix_set<TriangleMesh>& separatrices, Block_decomposition<TriangleMesh>& decomposition,
+                               const NamedParameters& np = parameters::default_values())
+{
+  if(decomposition.valid || decomposition.surface) return false;
+  if(parameters::choose_parameter(parameters::get_parameter(np, internal_np::boundary_node_distance), 0.) > 0.) return false;
+  auto badness = [](const Block_decomposition<TriangleMesh>& bd) {
+    std::size_t n = bd.stats.singularities_misplaced;
+    for(const auto& b : bd.blocks) if(!b.is_valid()) ++n;
+    return n;
+  };
+  const auto np2 = np.boundary_node_distance(internal::boundary_node_retry_distance);
+  Separatrix_set<TriangleMesh> seps = trace_separatrices(tm, field, singularities, corners, np2);
+  bool any = false;
+  for(int n : seps.singularity_boundary_blocks) if(n > 0) any = true;
+  if(!any) return false;
+  Block_decomposition<TriangleMesh> bd = build_block_decomposition(tm, seps, singularities, corners, np2);
+  if(!(badness(bd) < badness(decomposition))) return false;
+  bd.stats.boundary_node_retry = true;
+  separatrices = std::move(seps);
+  decomposition = std::move(bd);
+  return true;
 }
 
 } // namespace Cross_field_quad_meshing

@@ -35,6 +35,7 @@
   X(energy_history_t,        energy_history,        energy_history)          \
   X(tracing_step_t,          tracing_step,          tracing_step)            \
   X(patch_radius_t,          patch_radius,          patch_radius)            \
+  X(boundary_node_distance_t, boundary_node_distance, boundary_node_distance) \
   X(max_separatrix_length_t, max_separatrix_length, max_separatrix_length)   \
   X(repair_triangular_blocks_t, repair_triangular_blocks, repair_triangular_blocks) \
   X(smoothing_iterations_t,  smoothing_iterations,  smoothing_iterations)    \

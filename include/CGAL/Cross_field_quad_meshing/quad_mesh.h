@@ -95,6 +95,9 @@ struct Quad_mesh_result
   std::size_t irregular_interior_vertices = 0;               ///< interior vertices of valence not 4
   std::size_t irregular_boundary_vertices = 0;               ///< boundary vertices whose valence is not the ideal one
   std::size_t interior_singularities = 0;                    ///< singularities the separatrices start from (`Separatrix_set::singularity_interior`)
+  /// singularities made boundary nodes (`Separatrix_set::singularity_boundary_blocks`): each is an irregular boundary
+  /// vertex that is not at a domain corner
+  std::size_t boundary_node_singularities = 0;
   Timings timings;
   /// a domain of several connected components: the result of each, meshed on its own (see `quad_mesh_planar_domain()`);
   /// empty for a connected domain
@@ -180,10 +183,12 @@ void mesh_connected_domain(const TriangleMesh& tm, const VPM& vpm, double h, con
                                         boundary_turning_quarters(tm, cross));
   r.timings.singularities = clock.lap();
   r.separatrices = trace_separatrices(tm, cross, r.singularities, r.analysis.corners, np);
-  for(char interior : r.separatrices.singularity_interior) if(interior) ++r.interior_singularities;
   r.timings.separatrices = clock.lap();
   r.decomposition = build_block_decomposition(tm, r.separatrices, r.singularities, r.analysis.corners, np);
+  retry_with_boundary_nodes(tm, cross, r.singularities, r.analysis.corners, r.separatrices, r.decomposition, np);
   r.timings.blocks = clock.lap();
+  for(char interior : r.separatrices.singularity_interior) if(interior) ++r.interior_singularities;
+  for(int n : r.separatrices.singularity_boundary_blocks) if(n > 0) ++r.boundary_node_singularities;
   if(!r.decomposition.valid)
     throw std::runtime_error("quad_mesh_planar_domain: invalid block decomposition: " + r.decomposition.message);
 
@@ -472,6 +477,8 @@ void append_separatrices(Separatrix_set<TriangleMesh>& all, const Separatrix_set
   all.starts_on_tile += p.starts_on_tile;
   all.patch_radius.insert(all.patch_radius.end(), p.patch_radius.begin(), p.patch_radius.end());
   all.singularity_interior.insert(all.singularity_interior.end(), p.singularity_interior.begin(), p.singularity_interior.end());
+  all.singularity_boundary_blocks.insert(all.singularity_boundary_blocks.end(), p.singularity_boundary_blocks.begin(), p.singularity_boundary_blocks.end());
+  all.singularity_node.insert(all.singularity_node.end(), p.singularity_node.begin(), p.singularity_node.end());
   for(int c : p.singularity_corner) all.singularity_corner.push_back(c >= 0 && std::size_t(c) < k.corner.size() ? k.corner[std::size_t(c)] : c);
   for(std::size_t c = 0; c < p.corner_valence.size() && c < k.corner.size(); ++c)
     if(k.corner[c] >= 0 && std::size_t(k.corner[c]) < all.corner_valence.size()) all.corner_valence[std::size_t(k.corner[c])] = p.corner_valence[c];
@@ -517,6 +524,7 @@ void append_decomposition(Block_decomposition<TriangleMesh>& all, const Block_de
   S.t_junctions += P.t_junctions; S.triangular_blocks_repaired += P.triangular_blocks_repaired;
   S.separatrices_continued += P.separatrices_continued; S.separatrices_used += P.separatrices_used;
   S.singularities_misplaced += P.singularities_misplaced; S.non_disk_cuts += P.non_disk_cuts;
+  S.boundary_node_retry = S.boundary_node_retry || P.boundary_node_retry;
   all.area += p.area;
   all.holes += p.holes;                  // hole faces: the relation V - E + F = 1 + components still holds
   all.graph_components += p.graph_components;
@@ -657,6 +665,7 @@ void mesh_components(const TriangleMesh& tm, const VPM& vpm, double h, const Nam
     r.irregular_interior_vertices += c.irregular_interior_vertices;
     r.irregular_boundary_vertices += c.irregular_boundary_vertices;
     r.interior_singularities += c.interior_singularities;
+    r.boundary_node_singularities += c.boundary_node_singularities;
     auto& T = r.timings;
     const auto& ct = c.timings;
     T.analysis += ct.analysis; T.cross_field += ct.cross_field; T.singularities += ct.singularities;

@@ -38,7 +38,7 @@ namespace Cross_field_quad_meshing {
  */
 enum class Separatrix_end_kind
 {
-  SINGULARITY,  ///< at a singularity (`index` into the singularity vector); an end is exactly at its position
+  SINGULARITY,  ///< at a singularity (`index` into the singularity vector); an end is exactly at its node (`Separatrix_set::singularity_node`: its position, or the boundary point of a boundary node)
   CORNER,       ///< at a domain corner (`index` into the corner vector), exactly at its position
   BOUNDARY,     ///< on the boundary, exactly on the boundary edge it crosses (`index`: the boundary loop)
   T_JUNCTION,   ///< on another separatrix (`index`: its id): the cut of a limit cycle
@@ -104,6 +104,12 @@ struct Separatrix_set
   std::vector<char> singularity_interior;
   std::vector<int> singularity_corner; ///< per singularity: the domain corner it was merged with, or -1
   std::vector<int> corner_valence;     ///< per corner: the number of blocks meeting there (ideal valence minus the merged singularities' indices)
+  /// planar domains, per singularity: the number of blocks meeting at it when it was made a boundary node (a negative
+  /// index next to a smooth part of the boundary, moved onto it, see `trace_separatrices()`), 0 otherwise. Such a
+  /// singularity is not `singularity_interior`: its quad-mesh vertex is an irregular boundary vertex
+  std::vector<int> singularity_boundary_blocks;
+  /// planar domains, per singularity: where its node is, its position or, for a boundary node, the boundary point it was moved to
+  std::vector<typename Separatrix<TriangleMesh>::Point_3> singularity_node;
   std::vector<std::string> warnings;  ///< human-readable notes on anomalies
   double step = 0.;                   ///< tracing step used (0: relative to the local edge length)
   double length_bound = 0.;           ///< length bound used
@@ -214,7 +220,25 @@ struct Tracing_data
   std::vector<std::vector<V2> > corner_dirs;
   std::vector<double> corner_tolerance; // per corner: the largest angle (radians) between an arrival and a start direction
   std::vector<double> corner_start, corner_alpha; // per corner: direction angle of the edge the interior sector starts from (ccw), its angle (0: unknown)
+  // per singularity: the directions its separatrices leave along when it is a boundary node (empty otherwise), from
+  // its own position `wall_origin`, and the largest angle between an arrival and one of them; `spos` is then the
+  // boundary point
+  std::vector<std::vector<V2> > wall_dirs;
+  std::vector<V2> wall_origin;
+  std::vector<double> wall_tolerance;
 };
+
+// P comes to the node X along one of the directions `dirs` its own curves leave along (within `tol` radians)
+inline bool along_start_direction(const V2& X, const std::vector<V2>& dirs, double tol, const V2& P)
+{
+  const V2 r = P - X;
+  if(!(norm(r) > 0.)) return false;
+  for(const V2& d : dirs)
+    if(std::acos((std::max)(-1., (std::min)(1., dot(unit(r), d)))) < tol) return true;
+  return false;
+}
+
+inline bool is_wall_node(const Tracing_data& D, std::size_t k) { return k < D.wall_dirs.size() && !D.wall_dirs[k].empty(); }
 
 // A separatrix may end exactly at a domain corner of valence n > 1 only as a copy of one of the corner's own
 // separatrices: it comes from P along one of their start directions (within a quarter of their angular spacing, at
@@ -236,9 +260,7 @@ inline bool corner_accepts(const Tracing_data& D, std::size_t c, const V2& P)
     while(a >= 2. * CGAL_PI) a -= 2. * CGAL_PI;
     return a >= 0.25 * alpha && a <= 0.75 * alpha;
   }
-  for(const V2& d : D.corner_dirs[c])
-    if(std::acos((std::max)(-1., (std::min)(1., dot(unit(r), d)))) < D.corner_tolerance[c]) return true;
-  return false;
+  return along_start_direction(D.cpos[c], D.corner_dirs[c], D.corner_tolerance[c], P);
 }
 
 // traces from P (the last point of T) in the direction closest to dir until a stop; see trace_separatrices()
@@ -271,6 +293,11 @@ void trace_streamline(const Tracer& tr, const Tracing_data& D, Trace& T, V2 P, V
       for(std::size_t c = 0; c < D.cpos.size(); ++c)
         if(norm(X - D.cpos[c]) < 0.25 * hl && corner_accepts(D, c, P))
         { X = D.cpos[c]; T.end_kind = Separatrix_end_kind::CORNER; T.end_index = c; break; }
+      // a boundary node takes the end like a corner does: only along one of its own start directions
+      for(std::size_t k = 0; k < D.spos.size() && T.end_kind == Separatrix_end_kind::BOUNDARY; ++k)
+        if(is_wall_node(D, k) && !(int(k) == own_singularity && !left_own) && norm(X - D.spos[k]) < 0.25 * hl &&
+           along_start_direction(D.wall_origin[k], D.wall_dirs[k], D.wall_tolerance[k], P))
+        { X = D.spos[k]; T.end_kind = Separatrix_end_kind::SINGULARITY; T.end_index = k; }
       T.pts.push_back(X);
       return;
     }
@@ -282,6 +309,8 @@ void trace_streamline(const Tracer& tr, const Tracing_data& D, Trace& T, V2 P, V
       const int mc = D.merged_corner.empty() ? -1 : D.merged_corner[k];
       if(!D.active[k] && mc < 0) continue;
       if(mc >= 0 && !corner_accepts(D, std::size_t(mc), P)) continue;
+      const bool wall = is_wall_node(D, k);
+      if(wall && !along_start_direction(D.wall_origin[k], D.wall_dirs[k], D.wall_tolerance[k], P)) continue;
       if(int(k) == own_singularity && !left_own) continue;
       // from a corner: no capture before the step is 2 r away from it (a merged or close singularity's patch may
       // cover the corner itself, or a neighbouring corner)
@@ -290,7 +319,7 @@ void trace_streamline(const Tracer& tr, const Tracing_data& D, Trace& T, V2 P, V
       if(!(dk < D.capture[k] && dk < best)) continue;
       const V2 target = mc >= 0 ? D.cpos[std::size_t(mc)] : D.spos[k];
       double tb, sb; std::size_t segb;
-      if(tr.first_boundary_hit(P, target, 1e-9, tb, segb, sb) && !(mc >= 0 && tb > 1. - 1e-6)) continue;
+      if(tr.first_boundary_hit(P, target, 1e-9, tb, segb, sb) && !((mc >= 0 || wall) && tb > 1. - 1e-6)) continue;
       best = dk; hit = int(k);
     }
     if(hit >= 0)
@@ -357,6 +386,76 @@ std::vector<int> merge_singularities_with_corners(const std::vector<Sing>& singu
     active[k] = 0;
   }
   return merged;
+}
+
+// Singularities next to a smooth part of the boundary. The field puts a singularity of negative index where the
+// boundary turns by less than a corner would (a round hole gets four -1/4 ones: it meshes like a square hole, whose
+// concave corners have 3 quads), at about the coherence length from the wall. When that is less than an edge, the
+// singularity's separatrices that point to the wall may reach it at once or run along it, and cut sliver blocks that
+// are not four-sided (often they do not: the bench plates mesh well with such singularities inside). With the named
+// parameter `boundary_node_distance` d > 0, such a singularity (closer to the boundary than d times its face's mean
+// edge length, and farther than its patch radius from every corner) is made a node on the boundary: it moves to the closest
+// boundary point X, where the boundary's interior angle alpha (180 degrees inside a boundary edge) would hold
+// n_c = max(1, round(alpha / 90)) quads and the singularity of index k/4 makes it n = n_c - k, as a corner merged with
+// a singularity; of its 4 - k start directions it keeps the n - 1 that point farthest into the domain, like a corner
+// of valence n. The quad mesh gets an irregular boundary vertex there, not an interior one. The pipeline uses it only
+// as a second try when the blocks are not valid (`retry_with_boundary_nodes()`, at this distance).
+constexpr double boundary_node_retry_distance = 1.0;
+
+struct Wall_node
+{
+  V2 position;          // the boundary point the singularity moves to
+  double alpha = 180.;  // interior angle of the boundary there (degrees)
+  V2 inward;            // the mean direction from `position` into the domain
+  int blocks = 0;       // n: blocks meeting there
+};
+
+// the boundary point closest to c, its interior angle and the direction into the domain (sampled on a circle of
+// radius rho around it); false if no sample is inside
+template <class Tracer, class TM>
+bool wall_node_at(const Tracer& tr, const TM& tm, const V2& c, double rho, Wall_node& w)
+{
+  double best = std::numeric_limits<double>::infinity(), bt = 0.;
+  std::size_t bs = 0;
+  for(std::size_t i = 0; i < tr.boundary.size(); ++i)
+  {
+    const Boundary_segment& s = tr.boundary[i];
+    const V2 d = s.b - s.a;
+    const double l2 = dot(d, d);
+    const double t = l2 > 0. ? (std::min)(1., (std::max)(0., dot(c - s.a, d) / l2)) : 0.;
+    const double dist = norm(c - (s.a + d * t));
+    if(dist < best) { best = dist; bs = i; bt = t; }
+  }
+  if(!std::isfinite(best)) return false;
+  const Boundary_segment& s = tr.boundary[bs];
+  w.position = s.a + (s.b - s.a) * bt;
+  w.alpha = 180.;
+  if(bt <= 1e-9 || bt >= 1. - 1e-9)
+  { // at a boundary vertex: its angle is the sum of its faces' angles
+    const auto v = tr.vertex_of_index[bt <= 1e-9 ? s.va : s.vb];
+    w.position = bt <= 1e-9 ? s.a : s.b;
+    auto at = [&](typename boost::graph_traits<TM>::vertex_descriptor u) {
+      const auto& q = get(tr.vpm, u);
+      return V2(CGAL::to_double(q.x()), CGAL::to_double(q.y()));
+    };
+    double a = 0.;
+    for(auto h : halfedges_around_target(halfedge(v, tm), tm))
+      if(!is_border(h, tm))
+      {
+        const V2 p = at(v), e1 = at(source(h, tm)) - p, e2 = at(target(next(h, tm), tm)) - p;
+        a += std::atan2(std::abs(cross(e1, e2)), dot(e1, e2));
+      }
+    w.alpha = a * 180. / CGAL_PI;
+  }
+  V2 sum(0., 0.);
+  for(int j = 0; j < 72; ++j)
+  {
+    const V2 u(std::cos(2. * CGAL_PI * j / 72.), std::sin(2. * CGAL_PI * j / 72.));
+    if(tr.distance_to_domain(w.position + u * rho) == 0.) sum = sum + u;
+  }
+  if(!(norm(sum) > 0.)) return false;
+  w.inward = unit(sum);
+  return true;
 }
 
 // The start directions of a singularity of index k/4 at c (equations 11-12), `expected` = 4 - k: where a cross
@@ -604,6 +703,19 @@ namespace Cross_field_quad_meshing {
  * no separatrix starts from the singularity, and a separatrix that enters its patch ends at the corner
  * (`singularity_corner`, `singularity_interior`).
  *
+ * <b>Boundary nodes</b> (planar domains, named parameter `boundary_node_distance` d, default 0: none). A singularity
+ * of index \f$ k/4 < 0 \f$ closer to the boundary than d times its face's mean edge length, not merged with a corner
+ * and farther than its patch radius from every corner, moves to the closest boundary point X: a boundary vertex of
+ * angle \f$ \alpha \f$ or a point of a boundary edge (180 degrees) of ideal valence
+ * \f$ n_c = \max(1, \mathrm{round}(\alpha / 90^\circ)) \f$ becomes a node of \f$ n = n_c - k \f$ blocks (3 on a
+ * straight wall for -1/4). Of its start directions (found as above, at its own position) the \f$ n - 1 \f$ that point
+ * farthest into the domain are kept; each separatrix goes from X straight to the point at half the patch radius
+ * from the singularity along its direction, then along the field. A separatrix ends at X (kind `SINGULARITY`) only
+ * when it comes along one of them (within \f$ \min(25^\circ, \alpha / 4n) \f$, seen from the singularity's
+ * position), as at a corner. `singularity_boundary_blocks` gives n, `singularity_node` X; such a singularity is not
+ * `singularity_interior` (its quad-mesh vertex is an irregular boundary vertex). If fewer than n - 1 directions point
+ * into the domain (by more than 0.2 in cosine from the inward direction), it stays as it was, with a warning.
+ *
  * <b>Tracing.</b> Heun's scheme (equations 13–15): from \f$ P_i \f$, \f$ u_i \f$ is the branch at \f$ P_i \f$ closest to the
  * previous direction, \f$ P' = P_i + h u_i \f$, \f$ u_j \f$ the branch at \f$ P' \f$ closest to \f$ u_i \f$, and
  * \f$ P_{i+1} = P_i + h (u_i + u_j)/|u_i + u_j| \f$. Points are located by walking across edges from the face of
@@ -669,6 +781,12 @@ namespace Cross_field_quad_meshing {
  *     \cgalParamType{double}
  *     \cgalParamDefault{1.5 times the mean edge length of the face holding the singularity, at most half its distance to the boundary}
  *   \cgalParamNEnd
+ *   \cgalParamNBegin{boundary_node_distance}
+ *     \cgalParamDescription{planar domains: singularities of negative index closer to the boundary than this many
+ *       times their face's mean edge length become boundary nodes (see above); `retry_with_boundary_nodes()` uses 1}
+ *     \cgalParamType{double}
+ *     \cgalParamDefault{0 (none)}
+ *   \cgalParamNEnd
  *   \cgalParamNBegin{max_separatrix_length}
  *     \cgalParamDescription{the length bound beyond which a separatrix is a limit cycle}
  *     \cgalParamType{double}
@@ -729,9 +847,10 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
 
   const double fixed_step = choose_parameter(get_parameter(np, internal_np::tracing_step), 0.);
   const double fixed_patch = choose_parameter(get_parameter(np, internal_np::patch_radius), 0.);
+  const double boundary_node_distance = choose_parameter(get_parameter(np, internal_np::boundary_node_distance), 0.);
   const double length_bound = choose_parameter(get_parameter(np, internal_np::max_separatrix_length), 3. * tr.boundary_length);
-  if(!(fixed_step >= 0.) || !(fixed_patch >= 0.) || !(length_bound > 0.))
-    throw Invalid_input("separatrices: tracing_step, patch_radius and max_separatrix_length must be positive");
+  if(!(fixed_step >= 0.) || !(fixed_patch >= 0.) || !(length_bound > 0.) || !(boundary_node_distance >= 0.))
+    throw Invalid_input("separatrices: tracing_step, patch_radius, max_separatrix_length and boundary_node_distance must be positive");
 
   Separatrix_set<TriangleMesh> out;
   out.step = fixed_step;
@@ -758,14 +877,29 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   const std::vector<int> merged = merge_singularities_with_corners(singularities, corners, spos, cpos, capture, active,
                                                                    out.corner_valence);
   out.singularity_corner = merged;
-  out.singularity_interior = active;
   ctx->D.merged_corner = merged;
   ctx->D.fixed_step = fixed_step;
   ctx->D.length_bound = length_bound;
-  ctx->D.spos = spos;
   ctx->D.cpos = cpos;
   ctx->D.capture = capture;
-  ctx->D.active = active;
+
+  // ---- singularities of negative index next to a smooth part of the boundary: boundary nodes (see Wall_node)
+  const std::size_t nsing = singularities.size();
+  std::vector<char> wall(nsing, 0);
+  std::vector<Wall_node> wnode(nsing);
+  for(std::size_t k = 0; k < nsing; ++k)
+  {
+    const auto& S = singularities[k];
+    if(S.index_quarters >= 0 || merged[k] >= 0) continue;
+    const double f = tr.face_size(S.face);
+    if(!(tr.distance_to_boundary(spos[k]) < boundary_node_distance * f)) continue;
+    bool near_corner = false;
+    for(const V2& c : cpos) if(norm(c - spos[k]) < capture[k]) near_corner = true;
+    if(near_corner) continue;
+    if(!wall_node_at(tr, tm, spos[k], 0.25 * f, wnode[k])) continue;
+    wnode[k].blocks = (std::max)(1, int(std::lround(wnode[k].alpha / 90.))) - S.index_quarters;
+    wall[k] = 1;
+  }
 
   // ---- start directions at the corners of valence n > 1 (traced below, after the singularities' separatrices)
   std::vector<std::vector<V2> > corner_dirs(corners.size());
@@ -816,7 +950,7 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   for(std::size_t k = 0; k < singularities.size(); ++k)
   {
     const auto& S = singularities[k];
-    if(!active[k]) continue;
+    if(!active[k] && !wall[k]) continue;
     const int expected = 4 - S.index_quarters;
     std::vector<double> zeros = radial_branches(tr, spos[k], radius[k], expected);
     if(int(zeros.size()) != expected)
@@ -828,7 +962,7 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
         if(int(tz.size()) == expected) { zeros.swap(tz); ++out.starts_on_tile; }
       }
     }
-    if(int(zeros.size()) != expected)
+    if(int(zeros.size()) != expected && !wall[k]) // (a boundary node needs only its n - 1 inward ones, see below)
     {
       ++out.start_anomalies;
       out.warnings.push_back("singularity " + std::to_string(k) + " of index " + std::to_string(S.index_quarters) +
@@ -837,6 +971,85 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
     }
     sing_zeros[k] = zeros;
   }
+
+  // ---- boundary nodes: the n - 1 start directions that point farthest into the domain, each started from the point
+  // at half the patch radius from the singularity (inside the domain, seen from the boundary node without crossing
+  // the boundary); otherwise the singularity stays as it was
+  std::vector<V2> node_pos = spos;
+  std::vector<std::vector<V2> > wall_start(nsing), wall_dir(nsing);
+  std::vector<double> wall_tolerance(nsing, 0.);
+  for(std::size_t k = 0; k < nsing; ++k)
+  {
+    if(!wall[k]) continue;
+    const Wall_node& w = wnode[k];
+    std::vector<std::pair<double, V2> > cand;
+    for(double phi : sing_zeros[k])
+    {
+      const V2 u(std::cos(phi), std::sin(phi));
+      cand.push_back(std::make_pair(-dot(u, w.inward), u));
+    }
+    std::sort(cand.begin(), cand.end(), [](const std::pair<double, V2>& a, const std::pair<double, V2>& b) { return a.first < b.first; });
+    const int want = w.blocks - 1;
+    bool ok = want >= 1 && int(cand.size()) >= want;
+    for(int j = 0; ok && j < want; ++j)
+    {
+      const V2 u = cand[std::size_t(j)].second;
+      if(!(dot(u, w.inward) > 0.2)) { ok = false; break; }
+      bool placed = false;
+      double R = 0.5 * capture[k];
+      for(int it = 0; it < 4 && !placed; ++it, R *= 0.5)
+      {
+        const V2 P0 = spos[k] + u * R;
+        double tb, sb; std::size_t sg;
+        if(tr.distance_to_domain(P0) == 0. && !tr.first_boundary_hit(w.position, P0, 1e-6, tb, sg, sb))
+        {
+          placed = true;
+          wall_start[k].push_back(P0);
+          wall_dir[k].push_back(u);
+        }
+      }
+      ok = placed;
+    }
+    if(!ok)
+    {
+      wall[k] = 0;
+      wall_start[k].clear(); wall_dir[k].clear();
+      out.warnings.push_back("singularity " + std::to_string(k) + " next to the boundary: not " + std::to_string(want) +
+                             " start directions into the domain, left as it was");
+      if(active[k] && int(sing_zeros[k].size()) != 4 - singularities[k].index_quarters) ++out.start_anomalies;
+      continue;
+    }
+    node_pos[k] = w.position;
+    wall_tolerance[k] = (std::min)(25. * CGAL_PI / 180., 0.25 * (w.alpha * CGAL_PI / 180.) / w.blocks);
+    active[k] = 0; // not an interior node
+  }
+  out.singularity_interior = active;
+  out.singularity_boundary_blocks.assign(nsing, 0);
+  for(std::size_t k = 0; k < nsing; ++k)
+  {
+    if(wall[k]) out.singularity_boundary_blocks[k] = wnode[k].blocks;
+    out.singularity_node.push_back(tr.point3(node_pos[k]));
+  }
+  std::vector<char> capturing = active; // a boundary node takes ends, along its start directions
+  for(std::size_t k = 0; k < nsing; ++k) if(wall[k]) capturing[k] = 1;
+  ctx->D.spos = node_pos;
+  ctx->D.active = capturing;
+  ctx->D.wall_dirs = wall_dir;
+  ctx->D.wall_origin = spos;
+  ctx->D.wall_tolerance = wall_tolerance;
+
+  // ---- starts at boundary nodes: from the boundary point to the start point, then along the field
+  for(std::size_t k = 0; k < nsing; ++k)
+    for(std::size_t j = 0; j < wall_start[k].size(); ++j)
+    {
+      Trace T;
+      T.pts.push_back(node_pos[k]);
+      T.pts.push_back(wall_start[k][j]);
+      T.start_kind = Separatrix_end_kind::SINGULARITY;
+      T.start_index = k;
+      trace(T, wall_start[k][j], wall_dir[k][j], int(k));
+      traces.push_back(T);
+    }
 
   // ---- starts at singularities
   for(std::size_t k = 0; k < singularities.size(); ++k)

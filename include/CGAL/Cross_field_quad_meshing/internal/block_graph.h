@@ -64,6 +64,7 @@ void build_block_graph(const Tracer& tr,
                        const std::vector<std::size_t>& ids,          // their ids
                        const std::vector<V2>& spos, const std::vector<char>& s_interior,
                        const std::vector<int>& s_quarters,            // index of each singularity, in quarters
+                       const std::vector<int>& s_wall,                // blocks meeting at a boundary node singularity, else 0
                        const std::vector<V2>& cpos,
                        BD& bd,
                        std::vector<std::vector<std::size_t> >& triangular)
@@ -285,7 +286,8 @@ void build_block_graph(const Tracer& tr,
     if(edge_loop.count(bg_key(a, b))) on_boundary[a] = on_boundary[b] = 1;
   }
   std::map<std::pair<double, double>, int> sing_at, corner_at;
-  for(std::size_t k = 0; k < spos.size(); ++k) if(s_interior[k]) sing_at[std::make_pair(spos[k].x, spos[k].y)] = int(k);
+  for(std::size_t k = 0; k < spos.size(); ++k)
+    if(s_interior[k] || (k < s_wall.size() && s_wall[k] > 0)) sing_at[std::make_pair(spos[k].x, spos[k].y)] = int(k);
   for(std::size_t k = 0; k < cpos.size(); ++k) corner_at[std::make_pair(cpos[k].x, cpos[k].y)] = int(k);
   std::vector<int> node_of(vh.size(), -1);
   auto make_node = [&](int v, Block_node_kind kind) {
@@ -534,20 +536,26 @@ void build_block_graph(const Tracer& tr,
       }
       bd.valid = false;
     }
+  auto wall_blocks = [&](std::size_t k) { return k < s_wall.size() ? s_wall[k] : 0; };
   for(std::size_t k = 0; k < spos.size(); ++k)
   {
-    if(!s_interior[k]) continue;
+    if(!s_interior[k] && wall_blocks(k) == 0) continue;
     bool found = false;
     for(const auto& n : bd.nodes) if(n.singularity == int(k)) found = true;
-    if(!found) { bd.valid = false; ++bd.stats.singularities_misplaced; bd.message += "singularity " + std::to_string(k) + " is strictly inside a block; "; }
+    if(!found)
+    {
+      bd.valid = false;
+      ++bd.stats.singularities_misplaced;
+      bd.message += "singularity " + std::to_string(k) + (s_interior[k] ? " is strictly inside a block; " : " (a boundary node) is no node; ");
+    }
   }
   // a singular node must be a corner of every block it touches, and an interior singularity of index k/4 must
-  // touch exactly 4 - k blocks (3 for +1/4, 5 for -1/4): otherwise it lies on a block side, or an extra curve
-  // ends at it, and the quad mesh cannot have its irregular vertex there
+  // touch exactly 4 - k blocks (3 for +1/4, 5 for -1/4), a boundary node the n it was given: otherwise it lies on a
+  // block side, or an extra curve ends at it, and the quad mesh cannot have its irregular vertex there
   for(std::size_t n = 0; n < bd.nodes.size(); ++n)
   {
     const int k = bd.nodes[n].singularity;
-    if(k < 0 || !s_interior[std::size_t(k)]) continue;
+    if(k < 0 || (!s_interior[std::size_t(k)] && wall_blocks(std::size_t(k)) == 0)) continue;
     std::size_t touching = 0;
     bool on_side = false;
     for(std::size_t b = 0; b < bd.blocks.size(); ++b)
@@ -562,11 +570,13 @@ void build_block_graph(const Tracer& tr,
         bd.message += "singularity " + std::to_string(k) + " is on a side of block " + std::to_string(b) + ", not at a corner; ";
       }
     }
-    const int expected = k < int(s_quarters.size()) ? 4 - s_quarters[std::size_t(k)] : -1;
+    const int expected = wall_blocks(std::size_t(k)) > 0 ? wall_blocks(std::size_t(k))
+                       : k < int(s_quarters.size()) ? 4 - s_quarters[std::size_t(k)] : -1;
     if(on_side || (expected > 0 && int(touching) != expected)) { bd.valid = false; ++bd.stats.singularities_misplaced; }
     if(expected > 0 && int(touching) != expected)
     {
-      bd.message += "singularity " + std::to_string(k) + " of index " + std::to_string(s_quarters[std::size_t(k)]) + "/4 touches " +
+      bd.message += "singularity " + std::to_string(k) + " of index " + std::to_string(s_quarters[std::size_t(k)]) + "/4" +
+                    (wall_blocks(std::size_t(k)) > 0 ? " (a boundary node)" : "") + " touches " +
                     std::to_string(touching) + " blocks, expected " + std::to_string(expected) + "; ";
     }
   }
