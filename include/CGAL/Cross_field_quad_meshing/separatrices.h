@@ -226,6 +226,7 @@ struct Tracing_data
   std::vector<std::vector<V2> > wall_dirs;
   std::vector<V2> wall_origin;
   std::vector<double> wall_tolerance;
+  std::vector<double> corner_capture; // per corner with start directions: radius of its capture patch (empty: none)
 };
 
 // P comes to the node X along one of the directions `dirs` its own curves leave along (within `tol` radians)
@@ -239,6 +240,24 @@ inline bool along_start_direction(const V2& X, const std::vector<V2>& dirs, doub
 }
 
 inline bool is_wall_node(const Tracing_data& D, std::size_t k) { return k < D.wall_dirs.size() && !D.wall_dirs[k].empty(); }
+
+// A separatrix that comes within the capture patch of a corner of valence n > 1 heading for the corner against one
+// of the corner's start directions (within its tolerance, and from the side that direction points to) is the copy of
+// the corner's own separatrix along that direction: it ends at the corner. Without this, a field line through a
+// concave corner never meets the boundary there (the domain is on both sides of it) and runs on next to the corner's
+// own curve, cutting slivers (woody.obj: the armpit line of one corner passes through the other armpit corner).
+inline bool corner_captures(const Tracing_data& D, std::size_t c, const V2& P, const V2& Pn)
+{
+  if(D.corner_capture.size() != D.cpos.size() || D.corner_dirs.size() != D.cpos.size()) return false;
+  const V2 travel = Pn - P;
+  if(!(norm(travel) > 0.) || point_segment_distance(D.cpos[c], P, Pn) >= D.corner_capture[c]) return false;
+  for(const V2& d : D.corner_dirs[c])
+  {
+    if(dot(P - D.cpos[c], d) <= 0.) continue;
+    if(std::acos((std::max)(-1., (std::min)(1., -dot(unit(travel), d)))) < D.corner_tolerance[c]) return true;
+  }
+  return false;
+}
 
 // A separatrix may end exactly at a domain corner of valence n > 1 only as a copy of one of the corner's own
 // separatrices: it comes from P along one of their start directions (within a quarter of their angular spacing, at
@@ -321,6 +340,25 @@ void trace_streamline(const Tracer& tr, const Tracing_data& D, Trace& T, V2 P, V
       double tb, sb; std::size_t segb;
       if(tr.first_boundary_hit(P, target, 1e-9, tb, segb, sb) && !((mc >= 0 || wall) && tb > 1. - 1e-6)) continue;
       best = dk; hit = int(k);
+    }
+    // concave corners: a line coming in along one of their start directions ends there (corner_captures())
+    int corner_hit = -1;
+    for(std::size_t c = 0; c < D.corner_capture.size(); ++c)
+    {
+      if(own_singularity < 0 && norm(Pn - origin) < 2. * D.corner_capture[c]) continue;
+      if(!corner_captures(D, c, P, Pn)) continue;
+      const double dc = point_segment_distance(D.cpos[c], P, Pn);
+      if(!(dc < best)) continue;
+      double tb, sb; std::size_t segb;
+      if(tr.first_boundary_hit(P, D.cpos[c], 1e-9, tb, segb, sb) && tb < 1. - 1e-6) continue;
+      best = dc; corner_hit = int(c);
+    }
+    if(corner_hit >= 0)
+    {
+      T.pts.push_back(D.cpos[std::size_t(corner_hit)]);
+      T.end_kind = Separatrix_end_kind::CORNER;
+      T.end_index = std::size_t(corner_hit);
+      return;
     }
     if(hit >= 0)
     {
@@ -694,7 +732,9 @@ namespace Cross_field_quad_meshing {
  * fitted to the samples, each replaced by a found zero within a quarter of their spacing). At each corner of valence \f$ n > 1 \f$
  * (`corner_valence`: its ideal valence, interior angle about \f$ 90 n \f$ degrees, changed by the merged
  * singularities, see below), \f$ n - 1 \f$ separatrices start along the branches closest to
- * the directions that split the corner angle in \f$ n \f$ equal parts.
+ * the directions that split the corner angle in \f$ n \f$ equal parts; two of them on the same cross branch (within 45
+ * degrees) would trace one line twice, so the corner keeps one start there and its `corner_valence` drops (a warning
+ * says so; woody.obj's 214-degree crotch corner, whose valence a merged -1/4 singularity raised to 3).
  *
  * <b>Singularities merged with a corner.</b> A corner whose angle lies between two multiples of 90 degrees often
  * gets a singularity right next to it. A singularity of index \f$ k/4 \f$ closer to a corner of valence \f$ n \f$
@@ -726,6 +766,13 @@ namespace Cross_field_quad_meshing {
  *   spacing and at most 25 degrees: a corner of valence \f$ n \f$ is shared by \f$ n \f$ blocks, and any other end
  *   there would cut an extra sliver off it; a convex corner, of valence 1, takes a separatrix only when it splits the
  *   corner's angle into two parts of at least a quarter of it each);
+ * - when a step passes closer than half the local edge length to a corner of valence \f$ n > 1 \f$ (from a corner,
+ *   none before it went farther than an edge length from it), heading for it against one of the corner's start directions (within
+ *   their tolerance, from the side that direction points to): it is the copy of the corner's own separatrix there and
+ *   ends exactly at the corner. A line through a concave corner does not meet the boundary there (the domain lies on
+ *   both sides), so the boundary snapping alone misses it (woody.obj's armpit line passes through the other armpit);
+ *   half an edge, not the singularities' patch radius: lines passing a 333-degree corner of face.poly at about an edge
+ *   are not its copies;
  * - when a step passes closer than \f$ r \f$ to a singularity (its own one only after it went farther than \f$ 2r \f$;
  *   from a corner, none before it went farther than \f$ 2r \f$ from the corner):
  *   it then ends exactly at that singularity's position, or at the corner the singularity is merged with (only
@@ -905,6 +952,7 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   std::vector<std::vector<V2> > corner_dirs(corners.size());
   std::vector<double> corner_tolerance(corners.size(), 0.);
   std::vector<double> corner_start(corners.size(), 0.), corner_alpha(corners.size(), 0.);
+  std::vector<double> corner_capture(corners.size(), 0.);
   for(std::size_t ci = 0; ci < corners.size(); ++ci)
   {
     const auto& C = corners[ci];
@@ -931,14 +979,27 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
     {
       const double a = start + alpha * j / n;
       const V2 ideal(std::cos(a), std::sin(a));
-      corner_dirs[ci].push_back(tr.closest_branch(v + ideal * (0.3 * hl), ideal));
+      const V2 b = tr.closest_branch(v + ideal * (0.3 * hl), ideal);
+      // two splitting directions on the same branch would trace the same line twice (a corner whose valence a merged
+      // -1/4 singularity raised past what the field turns there, woody.obj's 214-degree crotch corner): one start
+      bool same = false;
+      for(const V2& d : corner_dirs[ci]) if(dot(d, b) > std::cos(CGAL_PI / 4.)) same = true;
+      if(!same) corner_dirs[ci].push_back(b);
+    }
+    if(int(corner_dirs[ci].size()) != n - 1)
+    {
+      out.warnings.push_back("corner " + std::to_string(ci) + " of valence " + std::to_string(n) + ": " +
+                             std::to_string(n - 1 - int(corner_dirs[ci].size())) + " start direction(s) on the same branch as another, dropped");
+      out.corner_valence[ci] = int(corner_dirs[ci].size()) + 1;
     }
     corner_tolerance[ci] = (std::min)(25. * CGAL_PI / 180., 0.25 * alpha / n);
+    corner_capture[ci] = 0.5 * hl;
   }
   ctx->D.corner_dirs = corner_dirs;
   ctx->D.corner_tolerance = corner_tolerance;
   ctx->D.corner_start = corner_start;
   ctx->D.corner_alpha = corner_alpha;
+  ctx->D.corner_capture = corner_capture;
 
   std::vector<Trace> traces;
 
