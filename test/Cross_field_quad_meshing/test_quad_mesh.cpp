@@ -355,6 +355,58 @@ static Result run(const std::string& name, const Mesh& tm, double h, const Expec
   return r;
 }
 
+// The shortcuts of the smoothers must not change what they compute. Winslow: the Picard systems after the first
+// are solved by BiCGSTAB preconditioned by the first LU. On a perturbed 16 x 16 grid of a quarter annulus (a
+// fixed point that is not the TFI grid) it must reach the same mesh as plain Picard iterations with a direct
+// solve each (winslow_smoothing() called for one iteration at a time factorises every time).
+// optimize_corner_angles(): the second sweep only revisits the vertices around a move; without sliding vertices
+// that is exact, so 2 sweeps must give the same points, bit for bit, as 1 sweep twice (every vertex revisited).
+static void check_smoothing_shortcuts()
+{
+  const int N = 16;
+  const double h = 1. / N;
+  CFQM::Planar_quad_mesh m;
+  for(int j = 0; j <= N; ++j)
+    for(int i = 0; i <= N; ++i)
+    {
+      const bool inside = i > 0 && i < N && j > 0 && j < N;
+      const double u = i * h + (inside ? 0.3 * h * std::sin(12.9898 * i + 78.233 * j) : 0.);
+      const double v = j * h + (inside ? 0.3 * h * std::cos(4.1414 * i + 17.17 * j) : 0.);
+      const double r = 1. + v, t = 0.5 * CGAL_PI * u;
+      m.points.push_back({{r * std::cos(t), r * std::sin(t)}});
+    }
+  for(int j = 0; j < N; ++j)
+    for(int i = 0; i < N; ++i)
+    {
+      const std::size_t a = std::size_t(j * (N + 1) + i);
+      m.quads.push_back({{a, a + N + 1, a + N + 2, a + 1}}); // counterclockwise: (u, v) -> polar reverses the orientation
+    }
+  const CFQM::Planar_quad_mesh perturbed = m;
+  const CFQM::Winslow_result w = CFQM::winslow_smoothing(m, CFQM::parameters::smoothing_iterations(60).smoothing_tolerance(1e-8));
+  CFQM::Planar_quad_mesh plain = perturbed;
+  int plain_iterations = 0;
+  for(; plain_iterations < 60; ++plain_iterations)
+    if(CFQM::winslow_smoothing(plain, CFQM::parameters::smoothing_iterations(1).smoothing_tolerance(1e-8)).converged) break;
+  double off = 0.;
+  for(std::size_t k = 0; k < m.points.size(); ++k)
+    off = std::max(off, std::hypot(m.points[k][0] - plain.points[k][0], m.points[k][1] - plain.points[k][1]));
+  std::cout << "== smoothing shortcuts: Winslow " << w.iterations << " iterations, " << w.factorizations
+            << " factorisation(s), " << w.krylov_iterations << " BiCGSTAB iterations; plain Picard " << plain_iterations
+            << " iterations; largest difference " << num(off / h) << " h" << std::endl;
+  check(w.converged && w.invalid_after == 0 && w.iterations >= 3 && w.factorizations < w.iterations && w.krylov_iterations > 0,
+        "Winslow on a perturbed annulus grid: converged, valid, the first LU reused as preconditioner");
+  check(off <= 1e-6 * h, "Winslow on a perturbed annulus grid: same mesh as plain Picard iterations (" + num(off / h) + " h apart)");
+
+  CFQM::Planar_quad_mesh a = perturbed, b = perturbed;
+  const CFQM::Angle_optimization_result ra = CFQM::optimize_corner_angles(a, 2);
+  CFQM::Angle_optimization_result rb = CFQM::optimize_corner_angles(b, 1);
+  const CFQM::Angle_optimization_result rb2 = CFQM::optimize_corner_angles(b, 1);
+  rb.moves += rb2.moves;
+  check(ra.moves > 0 && ra.moves == rb.moves && a.points == b.points,
+        "optimize_corner_angles: 2 sweeps (the second around the moves only) = 1 sweep twice, bit for bit (" +
+        std::to_string(ra.moves) + " / " + std::to_string(rb.moves) + " moves)");
+}
+
 // smooth_corner_angles() alone on a perturbed 8 x 8 grid of the unit square: interior vertices moved by up to 0.3 h,
 // boundary vertices slid along their side by up to 0.3 h. The optimum of its energy is the uniform grid; it must
 // come back close to right angles, keep every quad valid, the corners where they are and every boundary vertex on
@@ -1053,6 +1105,7 @@ int main()
   }
 
   check_smooth_corner_angles();
+  check_smoothing_shortcuts();
 
   quadcheck("disk", disk, 0.06);
   quadcheck("plate4holes", plate, 0.05);

@@ -19,6 +19,7 @@
 
 #include <Eigen/Sparse>
 #include <Eigen/SparseLU>
+#include <Eigen/IterativeLinearSolvers>
 
 #include <algorithm>
 #include <array>
@@ -41,6 +42,8 @@ struct Winslow_result
   double last_displacement = 0.; ///< largest vertex move of the last accepted step, relative to `h`
   std::size_t invalid_before = 0, invalid_after = 0; ///< quads with a non-positive corner, before and after
   std::size_t free_vertices = 0; ///< unknowns of the linear systems
+  int factorizations = 0;        ///< sparse LU factorisations (the others were solved by BiCGSTAB, preconditioned by the last LU)
+  int krylov_iterations = 0;     ///< BiCGSTAB iterations, x and y systems together
 };
 
 namespace internal {
@@ -75,6 +78,26 @@ inline bool quad_is_valid(const std::vector<std::array<double, 2> >& x, const st
   }
   return true;
 }
+
+// Preconditioner (Eigen's IterativeSolver interface) that applies the LU factors of an earlier Picard
+// matrix: the metric terms change little between iterations, so BiCGSTAB on the new matrix converges in a
+// few iterations, each far cheaper than a new factorisation.
+class Earlier_lu_preconditioner
+{
+public:
+  typedef Eigen::SparseMatrix<double> Matrix;
+  Earlier_lu_preconditioner() {}
+  template <class M> explicit Earlier_lu_preconditioner(const M&) {}
+  void set_factors(const Eigen::SparseLU<Matrix>* lu) { m_lu = lu; }
+  template <class M> Earlier_lu_preconditioner& analyzePattern(const M&) { return *this; }
+  template <class M> Earlier_lu_preconditioner& factorize(const M&) { return *this; }
+  template <class M> Earlier_lu_preconditioner& compute(const M&) { return *this; }
+  template <class R> Eigen::VectorXd solve(const R& b) const { return m_lu->solve(b); }
+  Eigen::ComputationInfo info() { return m_lu ? Eigen::Success : Eigen::InvalidInput; }
+
+private:
+  const Eigen::SparseLU<Matrix>* m_lu = nullptr;
+};
 
 inline double mean_edge_length(const Planar_quad_mesh& m)
 {
@@ -163,7 +186,13 @@ Winslow_result winslow_smoothing(Planar_quad_mesh& m, const NamedParameters& np 
 
   typedef Eigen::SparseMatrix<double> SpMat;
   Eigen::SparseLU<SpMat> solver;
-  bool analyzed = false;
+  bool analyzed = false, factored = false;
+  Eigen::BiCGSTAB<SpMat, W::Earlier_lu_preconditioner> iterative;
+  iterative.preconditioner().set_factors(&solver);
+  // relative residual: 1e-8 at the default displacement tolerance (the meshes then agree with direct solves to
+  // about 1e-8 h), tighter with a tighter tolerance so that convergence is never declared on solver noise
+  iterative.setTolerance((std::min)(1e-8, 1e-4 * tol));
+  iterative.setMaxIterations(20);
   for(int it = 0; it < max_iterations; ++it)
   {
     std::vector<Eigen::Triplet<double> > trip;
@@ -205,11 +234,36 @@ Winslow_result winslow_smoothing(Planar_quad_mesh& m, const NamedParameters& np 
     SpMat A(n, n);
     A.setFromTriplets(trip.begin(), trip.end());
     A.makeCompressed();
-    if(!analyzed) { solver.analyzePattern(A); analyzed = true; }
-    solver.factorize(A);
-    if(solver.info() != Eigen::Success) break;
-    const Eigen::VectorXd X = solver.solve(bx), Y = solver.solve(by);
-    if(solver.info() != Eigen::Success || !X.allFinite() || !Y.allFinite()) break;
+    // the solution is near the current positions: BiCGSTAB from there, preconditioned by the last LU;
+    // a new factorisation when it does not converge
+    Eigen::VectorXd X(n), Y(n);
+    for(long i = 0; i < n; ++i) { X[i] = m.points[free_list[std::size_t(i)]][0]; Y[i] = m.points[free_list[std::size_t(i)]][1]; }
+    bool solved = false;
+    if(factored)
+    {
+      iterative.compute(A);
+      X = iterative.solveWithGuess(bx, X);
+      solved = iterative.info() == Eigen::Success;
+      res.krylov_iterations += int(iterative.iterations());
+      if(solved)
+      {
+        Y = iterative.solveWithGuess(by, Y);
+        solved = iterative.info() == Eigen::Success;
+        res.krylov_iterations += int(iterative.iterations());
+      }
+    }
+    if(!solved)
+    {
+      if(!analyzed) { solver.analyzePattern(A); analyzed = true; }
+      solver.factorize(A);
+      if(solver.info() != Eigen::Success) break;
+      ++res.factorizations;
+      factored = true;
+      X = solver.solve(bx);
+      Y = solver.solve(by);
+      if(solver.info() != Eigen::Success) break;
+    }
+    if(!X.allFinite() || !Y.allFinite()) break;
 
     const std::size_t bad_before = W::count_invalid(m.points, m.quads);
     std::vector<std::array<double, 2> > trial = m.points;
@@ -463,6 +517,10 @@ optimize_corner_angles(Planar_quad_mesh& m, int sweeps = 10,
                                         internal::angle_smoothing::quads_area(m.points, m.quads) - slivers_total);
   const double dirs[8][2] = {{1, 0}, {0.7071067811865476, 0.7071067811865476}, {0, 1}, {-0.7071067811865476, 0.7071067811865476},
                              {-1, 0}, {-0.7071067811865476, -0.7071067811865476}, {0, -1}, {0.7071067811865476, -0.7071067811865476}};
+  // A vertex whose incident quads have not changed since it was last visited without moving would find no
+  // move again (same inputs, same search): only the vertices around a move are visited again. Sliding vertices
+  // are always visited (their moves also depend on the shared sliver budget).
+  std::vector<char> dirty(nv, 1);
   for(int sw = 0; sw < sweeps; ++sw)
   {
     std::size_t moves = 0;
@@ -470,6 +528,8 @@ optimize_corner_angles(Planar_quad_mesh& m, int sweeps = 10,
     {
       const bool sliding = slide_loop[v] >= 0;
       if((m.fixed[v] && !sliding) || inc[v].empty()) continue;
+      if(!dirty[v] && !sliding) continue;
+      dirty[v] = 0;
       std::pair<double, double> cur = W::local_quality(m.points, m.quads, inc[v]);
       if(cur.first < 0.) continue;
       double r = 0.;
@@ -512,7 +572,11 @@ optimize_corner_angles(Planar_quad_mesh& m, int sweeps = 10,
         }
       }
       if(sliding) sliver_budget -= boundary_chords(v, slide_s[v]).area - before.area;
-      if(m.points[v] != start) ++moves;
+      if(m.points[v] != start)
+      {
+        ++moves;
+        for(std::size_t q : inc[v]) for(std::size_t w : m.quads[q]) dirty[w] = 1;
+      }
     }
     ++res.sweeps;
     res.moves += moves;

@@ -476,6 +476,8 @@ inline Result smooth(std::vector<P2>& x, const std::vector<Quad>& quads, const s
   for(std::size_t qi = 0; qi < nq; ++qi) valid[qi] = quad_is_valid(x, quads[qi]);
 
   Sparse_spd_solver solver;
+  // nested dissection pays on large meshes only (its analysis costs more than AMD's)
+  solver.set_nested_dissection(n > 30000);
   solver.analyze(H);
   double lambda = 1e-3;
   Eigen::VectorXd g(n), d(n);

@@ -35,6 +35,8 @@ namespace internal {
 class Cholmod_llt : public Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower>
 {
 public:
+  bool analysed() const { return m_cholmodFactor != nullptr; }
+
   bool to_simplicial()
   {
     if(m_cholmodFactor == nullptr) return false;
@@ -72,11 +74,32 @@ public:
   // both backends read the lower triangle).
   void analyze(const Matrix& A)
   {
+#ifdef CGAL_CFQM_USE_CHOLMOD
+    if(m_nested_dissection)
+    { // METIS's nested dissection (trying AMD as well would cost a second analysis: 0.4 s at 100k unknowns)
+      m_solver.cholmod().nmethods = 1;
+      m_solver.cholmod().method[0].ordering = CHOLMOD_METIS;
+    }
+#endif
     m_solver.analyzePattern(A);
+#ifdef CGAL_CFQM_USE_CHOLMOD
+    if(m_nested_dissection && (m_solver.cholmod().status < CHOLMOD_OK || !m_solver.analysed()))
+    { // a CHOLMOD built without METIS: its default ordering
+      m_solver.cholmod().nmethods = 0;
+      m_solver.cholmod().method[0].ordering = CHOLMOD_GIVEN;
+      m_solver.analyzePattern(A);
+    }
+#endif
     m_analyzed = true;
   }
 
   bool is_analyzed() const { return m_analyzed; }
+
+  // Orderings: CHOLMOD's default is AMD (METIS only when AMD's fill is extreme). For matrices of wide stencils
+  // on large 2D meshes (the corner-angle normal equations: 13 vertices x 2 unknowns per row) nested dissection
+  // gives a smaller factor: on a 51k-quad mesh 14.0M instead of 16.9M entries, 4.4 instead of 6.7 GFlop per
+  // factorisation. Call before analyze(); no effect with the Eigen backend.
+  void set_nested_dissection(bool b) { m_nested_dissection = b; }
 
   // for a factor that serves many solves (preconditioners): see Cholmod_llt::to_simplicial();
   // the following factorisations with this analysis are simplicial as well
@@ -131,6 +154,7 @@ private:
 #endif
   bool m_analyzed = false;
   bool m_many_solves = false;
+  bool m_nested_dissection = false;
 };
 
 } // namespace internal
