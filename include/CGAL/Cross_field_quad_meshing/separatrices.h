@@ -229,13 +229,17 @@ struct Tracing_data
   std::vector<double> corner_capture; // per corner with start directions: radius of its capture patch (empty: none)
 };
 
+// the unit vector u is within `tol` radians of the unit vector d
+inline bool within_angle(const V2& u, const V2& d, double tol)
+{ return std::acos((std::max)(-1., (std::min)(1., dot(u, d)))) < tol; }
+
 // P comes to the node X along one of the directions `dirs` its own curves leave along (within `tol` radians)
 inline bool along_start_direction(const V2& X, const std::vector<V2>& dirs, double tol, const V2& P)
 {
   const V2 r = P - X;
   if(!(norm(r) > 0.)) return false;
   for(const V2& d : dirs)
-    if(std::acos((std::max)(-1., (std::min)(1., dot(unit(r), d)))) < tol) return true;
+    if(within_angle(unit(r), d, tol)) return true;
   return false;
 }
 
@@ -253,8 +257,7 @@ inline bool corner_captures(const Tracing_data& D, std::size_t c, const V2& P, c
   if(!(norm(travel) > 0.) || point_segment_distance(D.cpos[c], P, Pn) >= D.corner_capture[c]) return false;
   for(const V2& d : D.corner_dirs[c])
   {
-    if(dot(P - D.cpos[c], d) <= 0.) continue;
-    if(std::acos((std::max)(-1., (std::min)(1., -dot(unit(travel), d)))) < D.corner_tolerance[c]) return true;
+    if(dot(P - D.cpos[c], d) > 0. && within_angle(unit(travel) * -1., d, D.corner_tolerance[c])) return true;
   }
   return false;
 }

@@ -186,7 +186,7 @@ Winslow_result winslow_smoothing(Planar_quad_mesh& m, const NamedParameters& np 
 
   typedef Eigen::SparseMatrix<double> SpMat;
   Eigen::SparseLU<SpMat> solver;
-  bool analyzed = false, factored = false;
+  bool factored = false; // solver holds the analysis and the LU of an earlier iteration's matrix
   Eigen::BiCGSTAB<SpMat, W::Earlier_lu_preconditioner> iterative;
   iterative.preconditioner().set_factors(&solver);
   // relative residual: 1e-8 at the default displacement tolerance (the meshes then agree with direct solves to
@@ -254,7 +254,7 @@ Winslow_result winslow_smoothing(Planar_quad_mesh& m, const NamedParameters& np 
     }
     if(!solved)
     {
-      if(!analyzed) { solver.analyzePattern(A); analyzed = true; }
+      if(!factored) solver.analyzePattern(A); // the pattern never changes
       solver.factorize(A);
       if(solver.info() != Eigen::Success) break;
       ++res.factorizations;
