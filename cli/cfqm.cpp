@@ -888,6 +888,13 @@ int run(const Options& o, json& report, Written_outputs& written)
                         {"four_sided", four_sided},
                         {"valid", bd.valid},
                         {"euler_relation_holds", bd.euler_relation_holds()}};
+    if(bd.valid)
+    {
+      // chords and T-junction relations (internal/chords.h): curves forced to 0 segments mean `mesh` cannot succeed
+      const auto chords = CFQM::internal::analyze_chords(bd);
+      report["blocks"]["chords"] = {{"count", chords.chord_curves.size()}, {"t_junction_relations", chords.relations.size()},
+                                    {"curves_forced_to_zero", chords.forced_zero_curves}};
+    }
     if(!bd.valid) {
       if(!o.allow_invalid_blocks)
         throw std::runtime_error(o.input + ": invalid block decomposition: " + bd.message +

@@ -350,6 +350,15 @@ for surf in hemisphere sphere cylinder; do
   fi
 done
 
+# --- eight.off (genus 2): a valid decomposition whose T-junctions (cut limit cycles) force chords to 0 segments
+# (issue 6): `blocks` reports the forced curves, `mesh` fails naming the chord, its relations and T-junctions
+expect_success "blocks eight.off" blocks "$data/public/eight.off" -o "$work/b_eight.vtk" --report "$work/b_eight.json" --quiet
+if [ "$(json_get "$work/b_eight.json" "r['blocks']['valid'] and r['blocks']['chords']['curves_forced_to_zero'] > 0 and r['blocks']['chords']['t_junction_relations'] > 0")" = "True" ]; then
+  ok "blocks eight.off: valid, the report counts the curves its T-junctions force to 0"; else fail "blocks eight.off: $(json_get "$work/b_eight.json" "r.get('blocks')")"; fi
+expect_error "mesh eight.off: the error names the forced chord and its T-junctions" \
+  "chord K[0-9]+ .*forces it to 0 segments.*T-junction at node [0-9]+: end of separatrix [0-9]+" "$work/q_eight.msh" \
+  mesh "$data/public/eight.off" -o "$work/q_eight.msh" --quiet
+
 # --- a planar mesh in an oblique plane is processed as planar and written back in its plane ---------
 python3 - "$data/bench/planar/disk/small.msh" "$work/oblique.off" <<'EOF'
 import math, sys

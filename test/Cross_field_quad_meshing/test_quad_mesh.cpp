@@ -985,6 +985,56 @@ static void surface_tests()
   }
 }
 
+// compute_subdivision() on hand-made decompositions with one T-junction: block 0 has sides c0 | c1 + c2 (a
+// T-junction on its side, the end of separatrix 7, curve c3), block 1 sides c1 | c0, so c0 = c1 = c1 + c2: chord
+// K(c2) is 0 in every solution and the error must say so (which chord, which relation, which T-junction), not only
+// "curve 2 would get 0 segments". With block 1's side c4 instead of c0 the relation c0 = c1 + c2 has positive
+// solutions: no chord is forced and the subdivision succeeds.
+static void check_forced_chords()
+{
+  auto make = [](bool closed) {
+    Decomposition bd;
+    bd.nodes.resize(10);
+    for(std::size_t c = 0; c < 9; ++c)
+    {
+      Decomposition::Curve cv;
+      cv.points = { Point_3(double(c), 0, 0), Point_3(double(c), 1, 0) };
+      cv.source = c; cv.target = c + 1;
+      cv.separatrix = c == 3 ? 7 : -1;
+      bd.curves.push_back(cv);
+    }
+    bd.curves[3].source = 9;
+    auto side = [](std::initializer_list<std::size_t> cs) {
+      std::vector<Decomposition::Side_curve> v;
+      for(std::size_t c : cs) { Decomposition::Side_curve sc; sc.curve = c; v.push_back(sc); }
+      return v;
+    };
+    Decomposition::Block a, b;
+    a.sides = {{ side({ 0 }), side({ 5 }), side({ 1, 2 }), side({ 6 }) }};
+    a.t_junctions = { 9 };
+    b.sides = {{ side({ 1 }), side({ 7 }), side({ closed ? std::size_t(0) : std::size_t(4) }), side({ 8 }) }};
+    for(Decomposition::Block* B : { &a, &b }) { B->corners = { 0, 1, 2, 3 }; B->is_disk = true; B->boundary_cycles = 1; }
+    bd.blocks = { a, b };
+    bd.valid = true;
+    return bd;
+  };
+  const Decomposition forced = make(true), open = make(false);
+  const auto A = CFQM::internal::analyze_chords(forced), B = CFQM::internal::analyze_chords(open);
+  const int k2 = A.chord_of_curve[2];
+  check(A.relations.size() == 1 && A.forced_zero[std::size_t(k2)] && A.forced_zero_curves == 1 && A.chord_of_curve[0] == A.chord_of_curve[1],
+        "chords: c0 = c1 = c1 + c2 forces c2's chord (and only it) to 0");
+  check(B.relations.size() == 1 && B.consistent(), "chords: c0 = c1 + c2 alone forces nothing");
+  std::string what;
+  try { CFQM::compute_subdivision(forced, 0.5); } catch(const std::runtime_error& e) { what = e.what(); }
+  const std::string K = "K" + std::to_string(k2);
+  check(what.find("curve 2 is in chord " + K) != std::string::npos && what.find("forces it to 0") != std::string::npos &&
+        what.find("(block 0, T-junction at node 9: end of separatrix 7)") != std::string::npos,
+        "compute_subdivision names the forced chord, its relation and T-junction: " + what.substr(0, 300));
+  bool solved = false;
+  try { solved = CFQM::compute_subdivision(open, 0.5).segments[2] >= 1; } catch(const std::exception&) {}
+  check(solved, "compute_subdivision solves the consistent one");
+}
+
 int main()
 {
   std::cout << std::boolalpha;
@@ -1103,6 +1153,7 @@ int main()
     try { CFQM::compute_subdivision(d1.decomposition, -1.); } catch(const CFQM::Invalid_input&) { ok = true; }
     check(ok, "compute_subdivision with h < 0: Invalid_input");
   }
+  check_forced_chords();
 
   check_smooth_corner_angles();
   check_smoothing_shortcuts();

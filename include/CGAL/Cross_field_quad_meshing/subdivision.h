@@ -12,6 +12,7 @@
 
 #include <CGAL/Cross_field_quad_meshing/errors.h>
 #include <CGAL/Cross_field_quad_meshing/block_decomposition.h>
+#include <CGAL/Cross_field_quad_meshing/internal/chords.h>
 
 #include <Eigen/Dense>
 
@@ -130,7 +131,10 @@ Chord_error chord_error(const std::vector<Point>& P, int n)
  * \param minimum_segments optional lower bounds per curve, e.g. from `boundary_minimum_segments()`
  * \throws Invalid_input if `h` is not a positive finite number, or if `minimum_segments` is neither empty nor
  *         one bound per curve
- * \throws std::runtime_error if a block is not four-sided or if no positive integer solution was found
+ * \throws std::runtime_error if a block is not four-sided or if no positive integer solution was found; when the
+ *         decomposition itself forces a count to 0 (its T-junctions close a chord, a strip of blocks, onto itself
+ *         narrower, see `internal/chords.h`), the message names that chord, the chords forced with it, and the
+ *         T-junction relations forcing them with the separatrices ending at their T-junctions
  */
 template <class TriangleMesh>
 Subdivision compute_subdivision(const Block_decomposition<TriangleMesh>& bd, double h,
@@ -344,8 +348,13 @@ Subdivision compute_subdivision(const Block_decomposition<TriangleMesh>& bd, dou
     long v = 0;
     for(const auto& a : Bc[c]) v += a.second * z[a.first];
     if(v < 1)
+    {
+      // name the cause when the decomposition forces the count (not the rounding): its chord and T-junctions
+      const std::string why = internal::forced_zero_explanation(bd, internal::analyze_chords(bd), c);
       throw std::runtime_error("subdivision: no positive integer solution of the opposite-side equations (curve " +
-                               std::to_string(c) + " would get " + std::to_string(v) + " segments)");
+                               std::to_string(c) + " would get " + std::to_string(v) + " segments)" +
+                               (why.empty() ? std::string() : ": " + why));
+    }
     sub.segments[c] = int(v);
   }
   for(const Row& r : rows)
