@@ -81,10 +81,10 @@ struct Cr_mesh_data
   Vec3 plane_normal = Vec3::Zero();
   std::vector<std::array<std::size_t, 3> > face_edges;   // e0, e1, e2
   std::vector<std::array<double, 3> > face_cot;          // cot of the corner angle at v0, v1, v2
-  std::vector<std::array<double, 3> > face_corner;       // corner angle at v0, v1, v2
-  std::vector<std::array<std::complex<double>, 3> > face_connection; // exp(4 i angle of gauge dir of e_k in the face frame)
+  // exp(4 i angle of the gauge direction of e_k in the face frame); empty on a planar mesh, where every
+  // face and edge share one frame and the connection is 1 (the field's peak memory counts every array here)
+  std::vector<std::array<std::complex<double>, 3> > face_connection;
   std::vector<double> face_area;
-  std::vector<Vec3> face_normal;
   std::vector<double> edge_length, edge_mass;            // m_e = sum of |f|/3 over the faces of e
   std::vector<double> edge_gauge_angle;                  // psi_e
   std::vector<char> edge_on_border;
@@ -119,10 +119,7 @@ Cr_mesh_data build_cr_mesh_data(const TM& tm, const VPM& vpm,
   d.n_faces = faces_v.size();
   d.face_edges.resize(d.n_faces);
   d.face_cot.resize(d.n_faces);
-  d.face_corner.resize(d.n_faces);
-  d.face_connection.resize(d.n_faces);
   d.face_area.resize(d.n_faces);
-  d.face_normal.resize(d.n_faces);
   d.edge_length.assign(d.n_edges, 0.);
   d.edge_mass.assign(d.n_edges, 0.);
   d.edge_gauge_angle.assign(d.n_edges, 0.);
@@ -141,7 +138,8 @@ Cr_mesh_data build_cr_mesh_data(const TM& tm, const VPM& vpm,
   }
   d.mean_edge_length = d.n_edges > 0 ? sum_len / double(d.n_edges) : 0.;
 
-  std::vector<Frame3> frames(d.n_faces);
+  // planar: one normal for all faces (up to rounding), that of the first face
+  d.planar = d.n_faces > 0;
   for(std::size_t i = 0; i < d.n_faces; ++i)
   {
     const auto f = faces_v[i];
@@ -155,28 +153,17 @@ Cr_mesh_data build_cr_mesh_data(const TM& tm, const VPM& vpm,
     const double two_area = c.norm();
     d.face_area[i] = 0.5 * two_area;
     d.total_area += d.face_area[i];
-    d.face_normal[i] = two_area > 0. ? Vec3(c / two_area) : Vec3::Zero();
+    const Vec3 normal = two_area > 0. ? Vec3(c / two_area) : Vec3::Zero();
+    if(i == 0) d.plane_normal = normal;
+    if(d.planar && !(normal.dot(d.plane_normal) > 1. - 1e-10)) d.planar = false;
     for(int k = 0; k < 3; ++k)
     {
       const Vec3 a = p[(k + 1) % 3] - p[k], b = p[(k + 2) % 3] - p[k];
       // cot = cos/sin = a.b / |a x b|; a degenerate face contributes nothing
       d.face_cot[i][k] = two_area > 0. ? a.dot(b) / two_area : 0.;
-      d.face_corner[i][k] = std::atan2(a.cross(b).norm(), a.dot(b));
     }
     for(int k = 0; k < 3; ++k)
       d.edge_mass[d.face_edges[i][k]] += d.face_area[i] / 3.;
-    frames[i] = face_frame_3(tm, f, vpm);
-  }
-
-  // planar: one normal for all faces (up to rounding)
-  d.planar = d.n_faces > 0;
-  if(d.planar)
-  {
-    const Vec3 n0 = d.face_normal[0];
-    for(std::size_t i = 0; i < d.n_faces && d.planar; ++i)
-      if(!(d.face_normal[i].dot(n0) > 1. - 1e-10))
-        d.planar = false;
-    d.plane_normal = n0;
   }
 
   if(d.planar)
@@ -191,14 +178,16 @@ Cr_mesh_data build_cr_mesh_data(const TM& tm, const VPM& vpm,
     g.y = n.cross(g.x);
     for(std::size_t i = 0; i < d.n_edges; ++i)
       d.edge_gauge_angle[i] = g.angle(edge_dir[i]);
-    for(std::size_t i = 0; i < d.n_faces; ++i)
-      d.face_connection[i] = { 1., 1., 1. };
   }
   else
   {
+    d.face_connection.resize(d.n_faces);
     for(std::size_t i = 0; i < d.n_faces; ++i)
+    {
+      const Frame3 frame = face_frame_3(tm, faces_v[i], vpm);
       for(int k = 0; k < 3; ++k)
-        d.face_connection[i][k] = std::polar(1., 4. * frames[i].angle(edge_dir[d.face_edges[i][k]]));
+        d.face_connection[i][k] = std::polar(1., 4. * frame.angle(edge_dir[d.face_edges[i][k]]));
+    }
   }
   return d;
 }

@@ -76,7 +76,8 @@ inline Sp_matrix real_connection_laplacian(const Cr_mesh_data& d)
       for(int b = 0; b < 3; ++b)
       {
         const int i = int(d.face_edges[f][a]), j = int(d.face_edges[f][b]);
-        const std::complex<double> z = std::conj(d.face_connection[f][a]) * K(a, b) * d.face_connection[f][b];
+        const std::complex<double> z = d.planar ? std::complex<double>(K(a, b))
+                                                : std::conj(d.face_connection[f][a]) * K(a, b) * d.face_connection[f][b];
         t.emplace_back(2 * i, 2 * j, z.real());
         t.emplace_back(2 * i + 1, 2 * j + 1, z.real());
         if(!d.planar) // on planar meshes the connection is trivial: Im A = 0 exactly

@@ -28,21 +28,11 @@ namespace Cross_field_quad_meshing {
 namespace internal {
 
 #ifdef CGAL_CFQM_USE_CHOLMOD
-// CHOLMOD's supernodal LL^T with one more operation: the conversion of the numeric factor to the
-// simplicial form, whose triangular solves with one right-hand side are about twice as fast (the
-// supernodal ones go through dense kernels sized for many right-hand sides). Later factorisations
-// with the same analysis are then simplicial too.
+// CHOLMOD's LL^T; analysed() tells whether the last symbolic analysis succeeded.
 class Cholmod_llt : public Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower>
 {
 public:
   bool analysed() const { return m_cholmodFactor != nullptr; }
-
-  bool to_simplicial()
-  {
-    if(m_cholmodFactor == nullptr) return false;
-    if(!m_cholmodFactor->is_super) return true;
-    return cholmod_change_factor(CHOLMOD_REAL, 1, 0, 1, 1, m_cholmodFactor, &cholmod()) != 0;
-  }
 };
 #endif
 
@@ -81,6 +71,14 @@ public:
       m_solver.cholmod().method[0].ordering = CHOLMOD_METIS;
     }
 #endif
+#ifdef CGAL_CFQM_USE_CHOLMOD
+    if(m_many_solves)
+    { // a simplicial LL^T (see set_many_solves())
+      m_solver.cholmod().supernodal = CHOLMOD_SIMPLICIAL;
+      m_solver.cholmod().final_asis = 0;
+      m_solver.cholmod().final_ll = 1;
+    }
+#endif
     m_solver.analyzePattern(A);
 #ifdef CGAL_CFQM_USE_CHOLMOD
     if(m_nested_dissection && (m_solver.cholmod().status < CHOLMOD_OK || !m_solver.analysed()))
@@ -101,8 +99,13 @@ public:
   // factorisation. Call before analyze(); no effect with the Eigen backend.
   void set_nested_dissection(bool b) { m_nested_dissection = b; }
 
-  // for a factor that serves many solves (preconditioners): see Cholmod_llt::to_simplicial();
-  // the following factorisations with this analysis are simplicial as well
+  // For a factor that serves many solves (the preconditioners of the Ginzburg-Landau CG): CHOLMOD
+  // factorises simplicially (no supernodes). Its triangular solves with one right-hand side are about
+  // twice as fast as the supernodal ones (which go through dense kernels sized for many right-hand
+  // sides). The factor used to be computed supernodally and converted, which kept both forms in
+  // memory for a while and left the freed supernodal one in the heap: the 10k-triangle disk's field
+  // peaked at 1.39 KiB per triangle and took 0.69 s CPU, now 1.05 KiB and 0.57 s (2026-12-17).
+  // Call before analyze(); no effect with the Eigen backend (always simplicial).
   void set_many_solves(bool b) { m_many_solves = b; }
 
   // Numeric factorisation with the pattern of the last analyze(); returns false when the matrix is
@@ -114,10 +117,6 @@ public:
     m_solver.factorize(A);
     if(m_solver.info() != Eigen::Success)
       return false;
-#ifdef CGAL_CFQM_USE_CHOLMOD
-    if(m_many_solves && !m_solver.to_simplicial())
-      return false;
-#endif
 #ifndef CGAL_CFQM_USE_CHOLMOD
     // LDLT succeeds on indefinite matrices: positive definiteness is the sign of D.
     const Vector& d = m_solver.vectorD();
