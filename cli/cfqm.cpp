@@ -519,9 +519,24 @@ json quality_json(const CFQM::Quality_summary& q)
 
 // The report's `on_boundary` once separatrices are traced: whether the singularity's quad-mesh vertex is a boundary
 // vertex, i.e. it is not one the separatrices start from (on the boundary, or merged with a corner).
+// A cancelled singularity (a dipole at the boundary, Separatrix_set::cancelled_pairs) has no quad-mesh vertex: its
+// `on_boundary` is the detection's, and `cancelled` is true.
+bool cancelled(const CFQM::Separatrix_set<Mesh>& seps, std::size_t i)
+{
+  for(const auto& pr : seps.cancelled_pairs) if(pr.first == i || pr.second == i) return true;
+  return false;
+}
 bool on_boundary(const CFQM::Separatrix_set<Mesh>& seps, std::size_t i, const CFQM::Singularity<Mesh>& s)
 {
+  if(cancelled(seps, i)) return s.on_boundary;
   return i < seps.singularity_interior.size() ? !seps.singularity_interior[i] : s.on_boundary;
+}
+
+json cancelled_pairs_json(const CFQM::Separatrix_set<Mesh>& seps)
+{
+  json a = json::array();
+  for(const auto& pr : seps.cancelled_pairs) a.push_back({pr.first, pr.second});
+  return a;
 }
 
 // A singularity made a boundary node (next to a smooth part of the boundary, see trace_separatrices()): the report
@@ -531,6 +546,7 @@ void add_boundary_node(json& sing, const CFQM::Separatrix_set<Mesh>& seps, std::
 {
   const bool node = i < seps.singularity_boundary_blocks.size() && seps.singularity_boundary_blocks[i] > 0;
   sing["boundary_node"] = node;
+  sing["cancelled"] = cancelled(seps, i);
   if(!node) return;
   const Point_3 p = frame ? frame->from_plane(seps.singularity_node[i]) : seps.singularity_node[i];
   sing["boundary_node_position"] = point_json(p);
@@ -688,7 +704,8 @@ void run_quad_meshing(const Options& o, Domain& d, const CFQM::Domain_analysis<M
                              {"expected", r.poincare_hopf.expected}, {"holds", r.poincare_hopf.holds}};
   const auto& bd = r.decomposition;
   report["separatrices"] = {{"traced", bd.stats.traced}, {"kept", bd.stats.kept},
-                            {"redundant_removed", bd.stats.redundant_removed}, {"limit_cycles", bd.stats.limit_cycles}};
+                            {"redundant_removed", bd.stats.redundant_removed}, {"limit_cycles", bd.stats.limit_cycles},
+                            {"cancelled_pairs", cancelled_pairs_json(r.separatrices)}};
   report["blocks"] = {{"count", bd.blocks.size()}, {"nodes", bd.nodes.size()}, {"t_junctions", bd.stats.t_junctions},
                       {"triangular_blocks_repaired", bd.stats.triangular_blocks_repaired},
                       {"non_disk_cuts", bd.stats.non_disk_cuts}, {"boundary_node_retry", bd.stats.boundary_node_retry},
@@ -876,6 +893,7 @@ int run(const Options& o, json& report, Written_outputs& written)
                               {"continued_for_repair", bd.stats.separatrices_continued},
                               {"connections_blended", blocks->separatrices.connections_blended},
                               {"captures_refused", blocks->separatrices.captures_refused},
+                              {"cancelled_pairs", cancelled_pairs_json(blocks->separatrices)},
                               {"list", separatrix_list_json(blocks->separatrices)}};
     std::size_t four_sided = 0;
     for(const auto& b : bd.blocks) four_sided += b.is_valid() ? 1 : 0;

@@ -45,7 +45,7 @@ try: r = json.load(open(rep))
 except Exception: r = {}
 msg = (r.get("error") or {}).get("message", "") or open(err).read().strip().replace("\n", " ")
 b = r.get("blocks", {}); q = r.get("quad_mesh", {})
-ns = sum(1 for s in r.get("singularities", []) if not s.get("on_boundary"))
+ns = sum(1 for s in r.get("singularities", []) if not s.get("on_boundary") and not s.get("cancelled"))  # a cancelled dipole has no vertex
 valid = b.get("valid", "-")
 ok = rc == "0" and valid is True and q.get("irregular_interior_vertices", -1) == q.get("interior_singularities", -2) == ns
 qv = "qc:-"

@@ -519,10 +519,41 @@ static Mesh moved(const Mesh& m)
   return r;
 }
 
+// cancel_boundary_dipoles() on hand-made singularities: a +1/4 / -1/4 pair whose patches overlap with the -1/4 on
+// the boundary (inactive) is cancelled; the same pair with both inside, a pair of equal indices, a pair too far
+// apart and a pair with a merged singularity are not; each singularity is in one pair at most (closest first)
+static void dipole_cancellation()
+{
+  std::cout << "== dipoles at the boundary (hand-made singularities)" << std::endl;
+  typedef CFQM::Singularity<Mesh> S;
+  std::vector<S> s(9);
+  const int q[9] = { 1, -1, 1, -1, 1, 1, -1, 1, -1 };
+  for(int i = 0; i < 9; ++i) s[std::size_t(i)].index_quarters = q[i];
+  const std::vector<CFQM::internal::V2> pos = {
+    { 0., 0. }, { 1., 0. },      // 0, 1: +1/4 inside, -1/4 on the boundary, 1 apart: cancelled
+    { 5., 0. }, { 5.5, 0. },     // 2, 3: both inside: kept
+    { 10., 0. }, { 10.5, 0. },   // 4, 5: +1/4 and +1/4 (5 on the boundary): kept
+    { 20., 0. },                 // 6: -1/4 on the boundary, 4 away from 7: kept
+    { 24., 0. },                 // 7: +1/4 inside
+    { -0.8, 0. } };              // 8: -1/4 on the boundary, 0.8 from 0 (closer than 1): 0 pairs with 8, 1 is left
+  const std::vector<double> capture(9, 0.6);
+  std::vector<int> merged(9, -1);
+  std::vector<char> active = { 1, 0, 1, 1, 1, 0, 0, 1, 0 };
+  const auto pairs = CFQM::internal::cancel_boundary_dipoles(s, pos, capture, merged, active);
+  check(pairs.size() == 1 && pairs[0] == std::make_pair(std::size_t(0), std::size_t(8)),
+        "dipoles: only the closest +1/4 / boundary -1/4 pair with overlapping patches is cancelled");
+  check(!active[0] && !active[8] && active[2] && active[3] && active[4] && active[7], "dipoles: the cancelled pair is inactive, the others as they were");
+  merged[8] = 0; // merged with a corner: not a candidate, 0 pairs with 1 instead
+  active = { 1, 0, 1, 1, 1, 0, 0, 1, 0 };
+  const auto pairs2 = CFQM::internal::cancel_boundary_dipoles(s, pos, capture, merged, active);
+  check(pairs2.size() == 1 && pairs2[0] == std::make_pair(std::size_t(0), std::size_t(1)), "dipoles: a singularity merged with a corner is not cancelled");
+}
+
 int main()
 {
   std::cout << std::boolalpha;
   const auto t_start = std::chrono::steady_clock::now();
+  dipole_cancellation();
 
   // ---------------------------------------------------------------- basic domains
   std::cout << "== unit square" << std::endl;
@@ -1065,6 +1096,27 @@ int main()
               std::to_string(before) + " -> " + std::to_string(badness(bd)) + "), " + std::to_string(placed) + " of " +
               std::to_string(nodes) + " boundary nodes correctly placed");
         check_structure("public " + in.first + " after the boundary-node retry", m, bd, false);
+        // flatmesh.off: a -1/4 singularity on a hole's border and a +1/4 one 1.5 edges from it (a dipole of the
+        // discrete field) made a two-cornered block between them; they are cancelled (opposite indices, one of
+        // them on the boundary, neither a node). A corner's separatrix captured by the +1/4 singularity 14 along
+        // the slot of its own curve made it touch 4 blocks; the slot resolution refuses that capture. Then the
+        // blocks are valid
+        if(in.first == "flatmesh.off")
+        {
+          bool pairs_ok = !seps.cancelled_pairs.empty();
+          for(const auto& pr : seps.cancelled_pairs)
+          {
+            pairs_ok = pairs_ok && sings[pr.first].index_quarters == 1 && sings[pr.second].index_quarters == -1 &&
+                       !seps.singularity_interior[pr.first] && !seps.singularity_interior[pr.second] &&
+                       seps.singularity_boundary_blocks[pr.first] == 0 && seps.singularity_boundary_blocks[pr.second] == 0;
+            for(const auto& n : bd.nodes) if(n.singularity == int(pr.first) || n.singularity == int(pr.second)) pairs_ok = false;
+          }
+          std::cout << "    " << seps.cancelled_pairs.size() << " dipole(s) cancelled, " << seps.captures_refused
+                    << " capture(s) refused" << std::endl;
+          check(pairs_ok, "flatmesh: a +1/4 / -1/4 dipole at a hole is cancelled (no node, not interior)");
+          check(seps.captures_refused > 0, "flatmesh: the slot resolution refuses a capture");
+          check(bd.valid, "flatmesh: valid blocks after the boundary-node retry (" + bd.message + ")");
+        }
       }
     }
   }

@@ -97,12 +97,16 @@ struct Separatrix_set
   std::size_t start_anomalies = 0;    ///< singularities whose number of radial branches is not 4 - k
   std::size_t starts_on_tile = 0;     ///< singularities whose start directions were found on their tile contour, not the circle
   std::size_t connections_blended = 0; ///< connections traced from both ends kept as the blend of the two (see `trace_separatrices()`)
-  std::size_t captures_refused = 0;    ///< surfaces: captures into a slot another separatrix holds, refused (the tracing went on)
+  std::size_t captures_refused = 0;    ///< captures into a slot another separatrix holds, refused (the tracing went on)
   std::vector<double> patch_radius;   ///< critical patch radius used for each singularity
   /// per singularity: 1 if it is strictly inside the domain and separatrices start from it (it must be a corner of
   /// 4 - k blocks and is an interior irregular vertex of the quad mesh), 0 if it is on the boundary or merged with a corner
   std::vector<char> singularity_interior;
   std::vector<int> singularity_corner; ///< per singularity: the domain corner it was merged with, or -1
+  /// planar domains: pairs (i, j) of singularities of index +1/4 (i) and -1/4 (j), one of them on the boundary,
+  /// whose critical patches overlap: a dipole of the discrete field, cancelled (neither starts nor captures
+  /// separatrices, neither is `singularity_interior` nor a node; see `trace_separatrices()`)
+  std::vector<std::pair<std::size_t, std::size_t> > cancelled_pairs;
   std::vector<int> corner_valence;     ///< per corner: the number of blocks meeting there (ideal valence minus the merged singularities' indices)
   /// planar domains, per singularity: the number of blocks meeting at it when it was made a boundary node (a negative
   /// index next to a smooth part of the boundary, moved onto it, see `trace_separatrices()`), 0 otherwise. Such a
@@ -205,6 +209,10 @@ struct Trace
   std::vector<std::size_t> face_ids; // unused placeholder for symmetry
   Separatrix_end_kind start_kind = Separatrix_end_kind::SINGULARITY, end_kind = Separatrix_end_kind::LENGTH_BOUND;
   std::size_t start_index = 0, end_index = 0;
+  int start_zero = -1, end_zero = -1; // the start direction (slot) of the start / end singularity it leaves / arrives along
+  // a capture by a singularity: the number of points before it, and the point and direction to resume from
+  std::size_t resume_points = 0;
+  V2 resume_P, resume_dir;
 };
 
 // what the tracer needs besides the mesh and the field
@@ -227,6 +235,22 @@ struct Tracing_data
   std::vector<V2> wall_origin;
   std::vector<double> wall_tolerance;
   std::vector<double> corner_capture; // per corner with start directions: radius of its capture patch (empty: none)
+  // per singularity: its start directions (slots; empty for one that starts nothing), and, during the slot
+  // resolution of trace_separatrices(), the slots no capture may arrive along (empty: all open)
+  std::vector<std::vector<V2> > slot_dirs;
+  std::vector<std::vector<char> > slot_closed;
+  // the slot of singularity k that the point P lies along (the start direction closest to P - spos[k]), or -1
+  int slot_of(std::size_t k, const V2& P) const
+  {
+    if(k >= slot_dirs.size() || slot_dirs[k].empty() || !(norm(P - spos[k]) > 0.)) return -1;
+    const V2 r = unit(P - spos[k]);
+    int best = -1; double bd = -2.;
+    for(std::size_t j = 0; j < slot_dirs[k].size(); ++j)
+      if(dot(r, slot_dirs[k][j]) > bd) { bd = dot(r, slot_dirs[k][j]); best = int(j); }
+    return best;
+  }
+  bool slot_open(std::size_t k, int j) const
+  { return slot_closed.empty() || j < 0 || k >= slot_closed.size() || std::size_t(j) >= slot_closed[k].size() || !slot_closed[k][std::size_t(j)]; }
 };
 
 // the unit vector u is within `tol` radians of the unit vector d
@@ -325,7 +349,7 @@ void trace_streamline(const Tracer& tr, const Tracing_data& D, Trace& T, V2 P, V
     }
     // singularities: a step that passes through the critical patch ends at the singularity, or at the corner
     // the singularity is merged with (a straight end from P, which must not cross the boundary before it)
-    int hit = -1; double best = std::numeric_limits<double>::infinity();
+    int hit = -1, hit_zero = -1; double best = std::numeric_limits<double>::infinity();
     for(std::size_t k = 0; k < D.spos.size(); ++k)
     {
       const int mc = D.merged_corner.empty() ? -1 : D.merged_corner[k];
@@ -339,10 +363,12 @@ void trace_streamline(const Tracer& tr, const Tracing_data& D, Trace& T, V2 P, V
       if(own_singularity < 0 && norm(Pn - origin) < 2. * D.capture[k]) continue;
       const double dk = point_segment_distance(D.spos[k], P, Pn);
       if(!(dk < D.capture[k] && dk < best)) continue;
+      const int z = (mc >= 0 || wall) ? -1 : D.slot_of(k, P);
+      if(!D.slot_open(k, z)) continue; // the slot resolution refused this capture: pass by
       const V2 target = mc >= 0 ? D.cpos[std::size_t(mc)] : D.spos[k];
       double tb, sb; std::size_t segb;
       if(tr.first_boundary_hit(P, target, 1e-9, tb, segb, sb) && !((mc >= 0 || wall) && tb > 1. - 1e-6)) continue;
-      best = dk; hit = int(k);
+      best = dk; hit = int(k); hit_zero = z;
     }
     // concave corners: a line coming in along one of their start directions ends there (corner_captures())
     int corner_hit = -1;
@@ -373,9 +399,11 @@ void trace_streamline(const Tracer& tr, const Tracing_data& D, Trace& T, V2 P, V
         T.end_index = std::size_t(mc);
         return;
       }
+      T.resume_points = T.pts.size(); T.resume_P = P; T.resume_dir = dir;
       T.pts.push_back(D.spos[hit]);
       T.end_kind = Separatrix_end_kind::SINGULARITY;
       T.end_index = std::size_t(hit);
+      T.end_zero = hit_zero;
       return;
     }
     T.pts.push_back(Pn);
@@ -385,6 +413,53 @@ void trace_streamline(const Tracer& tr, const Tracing_data& D, Trace& T, V2 P, V
     dir = d;
     P = Pn;
   }
+}
+
+// The planar slot resolution of trace_separatrices() (see there): a trace from node X captured by singularity k along
+// its start direction j (a slot) that k's own separatrix leaves along, when no separatrix of k ends at X (then the
+// trace would be k's curve to X traced from the other end, maybe arriving off its slot: connections often come into
+// the patch from the side), only passed by k through a hyperbolic sector: the capture is refused and the trace resumes
+// where it was captured, with every slot that a separatrix leaves along closed, so that it ends at the boundary, at a
+// corner, or at the length bound (a limit cycle, cut later at a crossing). The decisions are taken on the ends as
+// traced, before any resumption (a refusal does not cascade to the other end of a connection). Returns the number of
+// refused captures.
+template <class Tracer>
+std::size_t resolve_planar_slots(const Tracer& tr, Tracing_data& D, std::vector<Trace>& traces)
+{
+  std::map<std::pair<std::size_t, int>, std::size_t> own; // the trace that leaves along each slot
+  D.slot_closed.assign(D.slot_dirs.size(), std::vector<char>());
+  for(std::size_t k = 0; k < D.slot_dirs.size(); ++k) D.slot_closed[k].assign(D.slot_dirs[k].size(), 0);
+  for(std::size_t i = 0; i < traces.size(); ++i)
+  {
+    const Trace& T = traces[i];
+    if(T.start_kind != Separatrix_end_kind::SINGULARITY || T.start_zero < 0) continue;
+    own[std::make_pair(T.start_index, T.start_zero)] = i;
+    D.slot_closed[T.start_index][std::size_t(T.start_zero)] = 1;
+  }
+  // the nodes each singularity's own separatrices end at, as traced
+  std::set<std::pair<std::size_t, std::pair<int, std::size_t> > > reaches;
+  for(const Trace& T : traces)
+    if(T.start_kind == Separatrix_end_kind::SINGULARITY && T.start_zero >= 0)
+      reaches.insert(std::make_pair(T.start_index, std::make_pair(int(T.end_kind), T.end_index)));
+  std::vector<std::size_t> refuse;
+  for(std::size_t i = 0; i < traces.size(); ++i)
+  {
+    const Trace& T = traces[i];
+    if(T.end_kind != Separatrix_end_kind::SINGULARITY || T.end_zero < 0 || T.resume_points == 0) continue;
+    const auto it = own.find(std::make_pair(T.end_index, T.end_zero));
+    if(it == own.end() || it->second == i) continue;
+    if(reaches.count(std::make_pair(T.end_index, std::make_pair(int(T.start_kind), T.start_index)))) continue; // a connection
+    refuse.push_back(i);
+  }
+  for(std::size_t i : refuse)
+  {
+    Trace& T = traces[i];
+    T.pts.resize(T.resume_points);
+    T.end_kind = Separatrix_end_kind::LENGTH_BOUND; T.end_zero = -1; T.resume_points = 0;
+    trace_streamline(tr, D, T, T.resume_P, T.resume_dir, -1);
+  }
+  D.slot_closed.clear(); // the repair's continuations and the cut rule capture as before
+  return refuse.size();
 }
 
 template <class Tracer>
@@ -427,6 +502,50 @@ std::vector<int> merge_singularities_with_corners(const std::vector<Sing>& singu
     active[k] = 0;
   }
   return merged;
+}
+
+// Dipoles at the boundary. The discrete field sometimes puts a +1/4 and a -1/4 singularity side by side where the
+// boundary bends, one of them on the boundary itself (measured on a border vertex star, or closer to the wall than
+// 1e-3 of an edge): Directional's flatmesh.off has a -1/4 on a hole's border and a +1/4 1.5 edge lengths from it. Such a
+// pair is no feature of the domain, it is the field hesitating between two ways of turning there: a singularity on
+// the boundary starts no separatrix, so its partner's curves make a two-cornered lens between them, or the partner
+// touches 4 blocks instead of 3. The pair is cancelled: neither starts separatrices nor captures them (field lines
+// pass through where they are), neither must be a block corner, and the quad mesh has no irregular vertex there.
+// Removing both keeps Poincare-Hopf, their indices sum to 0. A pair is a boundary singularity `b` (inactive, not
+// merged with a corner) and an unmerged singularity `a` of opposite index whose critical patches overlap
+// (|a - b| < capture_a + capture_b); the closest pairs are taken first, each singularity in one pair at most.
+// Returns the pairs (positive index first); their `active` flags are cleared.
+template <class Sing>
+std::vector<std::pair<std::size_t, std::size_t> >
+cancel_boundary_dipoles(const std::vector<Sing>& singularities, const std::vector<V2>& spos, const std::vector<double>& capture,
+                        const std::vector<int>& merged, std::vector<char>& active)
+{
+  const std::size_t n = singularities.size();
+  std::vector<std::pair<double, std::pair<std::size_t, std::size_t> > > cand;
+  for(std::size_t b = 0; b < n; ++b)
+  {
+    if(active[b] || merged[b] >= 0) continue; // b: on the boundary
+    for(std::size_t a = 0; a < n; ++a)
+    {
+      if(a == b || merged[a] >= 0 || singularities[a].index_quarters + singularities[b].index_quarters != 0) continue;
+      if(singularities[a].index_quarters == 0) continue;
+      const double d = norm(spos[a] - spos[b]);
+      if(d < capture[a] + capture[b]) cand.push_back(std::make_pair(d, std::make_pair(a, b)));
+    }
+  }
+  std::sort(cand.begin(), cand.end());
+  std::vector<char> used(n, 0);
+  std::vector<std::pair<std::size_t, std::size_t> > pairs;
+  for(const auto& c : cand)
+  {
+    const std::size_t a = c.second.first, b = c.second.second;
+    if(used[a] || used[b]) continue;
+    used[a] = used[b] = 1;
+    active[a] = active[b] = 0;
+    pairs.push_back(singularities[a].index_quarters > 0 ? std::make_pair(a, b) : std::make_pair(b, a));
+  }
+  std::sort(pairs.begin(), pairs.end());
+  return pairs;
 }
 
 // Singularities next to a smooth part of the boundary. The field puts a singularity of negative index where the
@@ -746,6 +865,13 @@ namespace Cross_field_quad_meshing {
  * no separatrix starts from the singularity, and a separatrix that enters its patch ends at the corner
  * (`singularity_corner`, `singularity_interior`).
  *
+ * <b>Dipoles at the boundary</b> (planar domains). A singularity on the boundary (not started from, not merged
+ * with a corner) and one of opposite index whose critical patches overlap are a dipole of the discrete field
+ * (Directional's flatmesh.off: a -1/4 on a hole's border, its +1/4 partner 1.5 edge lengths away, whose curves made a
+ * two-cornered block between them): both are cancelled (`cancelled_pairs`, closest pairs first). Neither starts nor
+ * captures separatrices, neither is `singularity_interior` nor a boundary node, and field lines pass where they
+ * were; Poincaré–Hopf still holds, their indices sum to 0.
+ *
  * <b>Boundary nodes</b> (planar domains, named parameter `boundary_node_distance` d, default 0: none). A singularity
  * of index \f$ k/4 < 0 \f$ closer to the boundary than d times its face's mean edge length, not merged with a corner
  * and farther than its patch radius from every corner, moves to the closest boundary point X: a boundary vertex of
@@ -780,6 +906,15 @@ namespace Cross_field_quad_meshing {
  *   from a corner, none before it went farther than \f$ 2r \f$ from the corner):
  *   it then ends exactly at that singularity's position, or at the corner the singularity is merged with (only
  *   when it comes in along one of that corner's start directions, as above; otherwise it goes on);
+ * - <b>slot resolution</b> (planar domains with `boundary_node_distance` > 0, i.e. the pipeline's second try; surfaces have their own, see `captures_refused`): each start direction
+ *   (slot) of a singularity keeps exactly one curve. Once all are traced, a separatrix from a node X captured by a
+ *   singularity along a slot (the start direction closest to its last point before the capture) when none of that
+ *   singularity's separatrices ends at X (else the two are one connection traced from both ends, which the cleaning
+ *   below merges) only passed by it through a hyperbolic sector: the capture is refused (`captures_refused`) and its
+ *   tracing resumes there with every slot closed, so it ends at the boundary, at a corner or at the length bound.
+ *   The decisions are taken on the ends as first traced. Without it, flatmesh.off's
+ *   corner separatrix was captured by a +1/4 singularity along the slot of that singularity's own curve, which then
+ *   touched 4 blocks;
  * - at the length bound: the separatrix is a limit cycle. It is cut at its first crossing, after a length of
  *   10 steps, with a separatrix that is not a limit cycle or with an already cut one (or with itself), and ends
  *   there at a T-junction (the crossing point is inserted into the other polyline). If it crosses none, it is `removed`.
@@ -901,6 +1036,10 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   const double length_bound = choose_parameter(get_parameter(np, internal_np::max_separatrix_length), 3. * tr.boundary_length);
   if(!(fixed_step >= 0.) || !(fixed_patch >= 0.) || !(length_bound > 0.) || !(boundary_node_distance >= 0.))
     throw Invalid_input("separatrices: tracing_step, patch_radius, max_separatrix_length and boundary_node_distance must be positive");
+  // the planar slot resolution (see below) is used with boundary nodes only, i.e. in the pipeline's second try
+  // (retry_with_boundary_nodes()): on a first try that was valid it changed the decomposition for the worse (the
+  // bench plate7holes at its default size: 81 -> 80 % of quads above eta 0.9)
+  const bool second_try = boundary_node_distance > 0.;
 
   Separatrix_set<TriangleMesh> out;
   out.step = fixed_step;
@@ -927,6 +1066,9 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   const std::vector<int> merged = merge_singularities_with_corners(singularities, corners, spos, cpos, capture, active,
                                                                    out.corner_valence);
   out.singularity_corner = merged;
+  out.cancelled_pairs = cancel_boundary_dipoles(singularities, spos, capture, merged, active);
+  std::vector<char> cancelled(singularities.size(), 0);
+  for(const auto& pr : out.cancelled_pairs) cancelled[pr.first] = cancelled[pr.second] = 1;
   ctx->D.merged_corner = merged;
   ctx->D.fixed_step = fixed_step;
   ctx->D.length_bound = length_bound;
@@ -940,7 +1082,7 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   for(std::size_t k = 0; k < nsing; ++k)
   {
     const auto& S = singularities[k];
-    if(S.index_quarters >= 0 || merged[k] >= 0) continue;
+    if(S.index_quarters >= 0 || merged[k] >= 0 || cancelled[k]) continue;
     const double f = tr.face_size(S.face);
     if(!(tr.distance_to_boundary(spos[k]) < boundary_node_distance * f)) continue;
     bool near_corner = false;
@@ -1101,6 +1243,9 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   ctx->D.wall_dirs = wall_dir;
   ctx->D.wall_origin = spos;
   ctx->D.wall_tolerance = wall_tolerance;
+  ctx->D.slot_dirs.assign(nsing, std::vector<V2>());
+  for(std::size_t k = 0; k < nsing; ++k)
+    if(active[k]) for(double phi : sing_zeros[k]) ctx->D.slot_dirs[k].push_back(V2(std::cos(phi), std::sin(phi)));
 
   // ---- starts at boundary nodes: from the boundary point to the start point, then along the field
   for(std::size_t k = 0; k < nsing; ++k)
@@ -1120,9 +1265,11 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   {
     if(!active[k]) continue;
     const V2 c = spos[k];
-    for(double phi : sing_zeros[k])
+    for(std::size_t z = 0; z < sing_zeros[k].size(); ++z)
     {
+      const double phi = sing_zeros[k][z];
       Trace T;
+      T.start_zero = int(z);
       const V2 dir(std::cos(phi), std::sin(phi));
       const double r = radius[k];
       T.pts.push_back(c);
@@ -1145,6 +1292,9 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
       trace(T, cpos[ci], dir, -1);
       traces.push_back(T);
     }
+
+  // ---- slot resolution: each start direction of a singularity keeps one curve (resolve_planar_slots())
+  if(second_try) out.captures_refused = resolve_planar_slots(tr, ctx->D, traces);
 
   // ---- limit cycles: cut at the first crossing
   const double tol = 1e-9 * (std::max)(1e-300, tr.diagonal);
