@@ -1098,9 +1098,10 @@ int main()
         check_structure("public " + in.first + " after the boundary-node retry", m, bd, false);
         // flatmesh.off: a -1/4 singularity on a hole's border and a +1/4 one 1.5 edges from it (a dipole of the
         // discrete field) made a two-cornered block between them; they are cancelled (opposite indices, one of
-        // them on the boundary, neither a node). A corner's separatrix captured by the +1/4 singularity 14 along
-        // the slot of its own curve made it touch 4 blocks; the slot resolution refuses that capture. Then the
-        // blocks are valid
+        // them on the boundary, neither a node). The 210-degree corner's separatrix, captured by the +1/4
+        // singularity 14 along the slot of its own curve, made it touch 4 blocks; it now starts from the -1/4
+        // singularity merged with the corner and passes 14 (before that, the slot resolution refused the
+        // capture). Then the blocks are valid
         if(in.first == "flatmesh.off")
         {
           bool pairs_ok = !seps.cancelled_pairs.empty();
@@ -1114,9 +1115,14 @@ int main()
           std::cout << "    " << seps.cancelled_pairs.size() << " dipole(s) cancelled, " << seps.captures_refused
                     << " capture(s) refused" << std::endl;
           check(pairs_ok, "flatmesh: a +1/4 / -1/4 dipole at a hole is cancelled (no node, not interior)");
-          check(seps.captures_refused > 0, "flatmesh: the slot resolution refuses a capture");
           check(bd.valid, "flatmesh: valid blocks after the boundary-node retry (" + bd.message + ")");
         }
+        // A.poly: its 114-degree apex corner, merged with a -1/4 singularity an edge from it (valence 2), started
+        // down along its own edge (the field turns fast there), cutting a triangle whose repair removed the line and
+        // left a five-cornered apex block; it now starts along the singularity's radial direction. Then the blocks
+        // are valid
+        if(in.first == "A.poly")
+          check(bd.valid, "A.poly: valid blocks after the boundary-node retry (" + bd.message + ")");
       }
     }
   }

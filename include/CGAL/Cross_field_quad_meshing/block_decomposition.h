@@ -386,7 +386,8 @@ build_block_decomposition(const TriangleMesh& tm, const Separatrix_set<TriangleM
  * \brief the second try of the planar pipeline when `decomposition` (built from `separatrices`) is not valid: traces
  * the separatrices again with the named parameter `boundary_node_distance` set to 1, so that a singularity of
  * negative index closer to a smooth part of the boundary than its face's mean edge length becomes a node on the
- * boundary (see `trace_separatrices()`), builds the blocks again, and keeps the new pair when it has fewer invalid
+ * boundary (see `trace_separatrices()`; the tracing then also resolves the
+ * singularities' slots and starts corners merged with a -1/4 singularity from that singularity), builds the blocks again, and keeps the new pair when it has fewer invalid
  * blocks plus misplaced singularities (`stats.boundary_node_retry` is then set). Such singularities' separatrices
  * that point to the wall reach it at once or run along it and cut sliver blocks (Triangle's A.poly, whose serifs are
  * one edge thick; Directional's flatmesh.off, whose holes have their four -1/4 singularities a third of an edge from

@@ -863,7 +863,14 @@ namespace Cross_field_quad_meshing {
  * than its critical patch radius \f$ r \f$ is merged with it when \f$ n - k \geq 1 \f$ and
  * \f$ |\alpha/90^\circ - (n - k)| < 1 \f$ (\f$ \alpha \f$ the corner angle): the corner gets valence \f$ n - k \f$,
  * no separatrix starts from the singularity, and a separatrix that enters its patch ends at the corner
- * (`singularity_corner`, `singularity_interior`).
+ * (`singularity_corner`, `singularity_interior`). With `boundary_node_distance` > 0 (the pipeline's second try), when
+ * the singularity's index is negative (it raised the corner's valence), the corner's separatrices are the singularity's: for each splitting direction, the singularity's radial
+ * direction u closest to it (within half the corner's block angle; all of them found, else the corner starts as
+ * above), the separatrix going from the corner straight to the point at half the patch radius from the singularity
+ * along u, then along the field. The branch sampled next to the corner lies where the field turns fast around the
+ * singularity and may run along one of the corner's own edges (Triangle's A.poly: the 114-degree apex corner started
+ * down along the right leg's outer side, cutting a triangle that the repair removed with the line, which left a
+ * five-cornered apex block).
  *
  * <b>Dipoles at the boundary</b> (planar domains). A singularity on the boundary (not started from, not merged
  * with a corner) and one of opposite index whose critical patches overlap are a dipole of the discrete field
@@ -1036,9 +1043,10 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   const double length_bound = choose_parameter(get_parameter(np, internal_np::max_separatrix_length), 3. * tr.boundary_length);
   if(!(fixed_step >= 0.) || !(fixed_patch >= 0.) || !(length_bound > 0.) || !(boundary_node_distance >= 0.))
     throw Invalid_input("separatrices: tracing_step, patch_radius, max_separatrix_length and boundary_node_distance must be positive");
-  // the planar slot resolution (see below) is used with boundary nodes only, i.e. in the pipeline's second try
-  // (retry_with_boundary_nodes()): on a first try that was valid it changed the decomposition for the worse (the
-  // bench plate7holes at its default size: 81 -> 80 % of quads above eta 0.9)
+  // the planar slot resolution and the merged corners' starts from their singularity (see below) are used with
+  // boundary nodes only, i.e. in the pipeline's second try (retry_with_boundary_nodes()): on first tries that were
+  // valid they changed decompositions for the worse (the bench plate7holes at its default size: 81 -> 80 % of quads
+  // above eta 0.9; Triangle's face.poly: a five-cornered block)
   const bool second_try = boundary_node_distance > 0.;
 
   Separatrix_set<TriangleMesh> out;
@@ -1098,6 +1106,7 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   std::vector<double> corner_tolerance(corners.size(), 0.);
   std::vector<double> corner_start(corners.size(), 0.), corner_alpha(corners.size(), 0.);
   std::vector<double> corner_capture(corners.size(), 0.);
+  std::vector<char> valence_dropped(corners.size(), 0);
   for(std::size_t ci = 0; ci < corners.size(); ++ci)
   {
     const auto& C = corners[ci];
@@ -1133,6 +1142,7 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
     }
     if(int(corner_dirs[ci].size()) != n - 1)
     {
+      valence_dropped[ci] = 1;
       out.warnings.push_back("corner " + std::to_string(ci) + " of valence " + std::to_string(n) + ": " +
                              std::to_string(n - 1 - int(corner_dirs[ci].size())) + " start direction(s) on the same branch as another, dropped");
       out.corner_valence[ci] = int(corner_dirs[ci].size()) + 1;
@@ -1177,6 +1187,63 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
     }
     sing_zeros[k] = zeros;
   }
+
+  // ---- corners whose valence a merged singularity of negative index raised: their separatrices are the
+  // singularity's. The corner's ideal splitting directions point at the singularity next to it, where the field
+  // turns fast: the branch sampled there may run along one of the corner's own edges (Triangle's A.poly: the
+  // 114-degree apex corner, with a -1/4 singularity an edge from it, started down along the right leg's outer side,
+  // cutting a triangle there that the repair removed with the line, leaving a five-cornered apex block). For each
+  // ideal direction the closest radial direction u of the singularity (within half the corner's block angle) is
+  // taken, and the separatrix goes from the corner straight to the point at half the patch radius from the
+  // singularity along u, then along the field, as from a boundary node. Otherwise the corner starts as above
+  std::vector<std::vector<V2> > corner_start_pts(corners.size()), corner_start_dirs(corners.size());
+  std::vector<int> corner_sing(corners.size(), -1);
+  for(std::size_t k = 0; k < nsing && second_try; ++k)
+  {
+    if(merged[k] < 0 || singularities[k].index_quarters >= 0) continue;
+    const std::size_t ci = std::size_t(merged[k]);
+    if(valence_dropped[ci] || corner_sing[ci] >= 0 || corner_dirs[ci].empty()) continue;
+    const int n = out.corner_valence[ci];
+    const int expected = 4 - singularities[k].index_quarters;
+    std::vector<double> zeros = radial_branches(tr, spos[k], radius[k], expected);
+    if(int(zeros.size()) != expected)
+    {
+      const Tile_contour tile = critical_tile_contour(tm, vpm, singularities[k]);
+      if(!tile.segments.empty()) zeros = tile_radial_branches(tr, spos[k], tile, expected);
+    }
+    if(int(zeros.size()) != expected) continue;
+    std::vector<V2> pts, dirs;
+    std::vector<char> used(zeros.size(), 0);
+    for(int j = 1; j < n; ++j)
+    {
+      const double a = corner_start[ci] + corner_alpha[ci] * j / n;
+      const V2 ideal(std::cos(a), std::sin(a));
+      long best = -1; double bc = std::cos(0.5 * corner_alpha[ci] / n);
+      for(std::size_t z = 0; z < zeros.size(); ++z)
+      {
+        const V2 u(std::cos(zeros[z]), std::sin(zeros[z]));
+        if(!used[z] && dot(u, ideal) > bc) { bc = dot(u, ideal); best = long(z); }
+      }
+      if(best < 0) break;
+      used[std::size_t(best)] = 1;
+      const V2 u(std::cos(zeros[std::size_t(best)]), std::sin(zeros[std::size_t(best)]));
+      double R = 0.5 * capture[k];
+      for(int it = 0; it < 4; ++it, R *= 0.5)
+      {
+        const V2 P0 = spos[k] + u * R;
+        double tb, sb; std::size_t sg;
+        if(tr.distance_to_domain(P0) == 0. && !tr.first_boundary_hit(cpos[ci], P0, 1e-6, tb, sg, sb) && norm(P0 - cpos[ci]) > 0.)
+        { pts.push_back(P0); dirs.push_back(u); break; }
+      }
+    }
+    if(int(pts.size()) != n - 1) continue;
+    corner_sing[ci] = int(k);
+    corner_start_pts[ci] = pts;
+    corner_start_dirs[ci] = dirs;
+    corner_dirs[ci].clear();
+    for(const V2& P0 : pts) corner_dirs[ci].push_back(unit(P0 - cpos[ci]));
+  }
+  ctx->D.corner_dirs = corner_dirs;
 
   // ---- boundary nodes: the n - 1 start directions that point farthest into the domain, each started from the point
   // at half the patch radius from the singularity (inside the domain, seen from the boundary node without crossing
@@ -1283,7 +1350,18 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
 
   // ---- starts at concave corners
   for(std::size_t ci = 0; ci < corners.size(); ++ci)
-    for(const V2& dir : corner_dirs[ci])
+    for(std::size_t j = 0; j < corner_start_pts[ci].size(); ++j)
+    {
+      Trace T; // from the merged singularity's side (see above)
+      T.pts.push_back(cpos[ci]);
+      T.pts.push_back(corner_start_pts[ci][j]);
+      T.start_kind = Separatrix_end_kind::CORNER;
+      T.start_index = ci;
+      trace(T, corner_start_pts[ci][j], corner_start_dirs[ci][j], corner_sing[ci]);
+      traces.push_back(T);
+    }
+  for(std::size_t ci = 0; ci < corners.size(); ++ci)
+    for(const V2& dir : corner_start_pts[ci].empty() ? corner_dirs[ci] : std::vector<V2>())
     {
       Trace T;
       T.pts.push_back(cpos[ci]);
