@@ -752,6 +752,59 @@ int main()
     check(sq.valid && sq.blocks.size() == 1 && sq.blocks[0].reflex_nodes.empty(), "reflex turn: the unit square alone is one valid block");
   }
 
+  // ---------------------------------------------------------------- two corners one edge apart
+  // The L-shape [0,2]^2 minus [1,2]^2 with its concave corner cut by a chamfer of one edge, from (1 + e, 1) to
+  // (1, 1 + e): two 225-degree corners that together turn like the 270-degree one. Hand-made separatrices leave them
+  // as the concave corner's two would, down from (1 + e, 1) and left from (1, 1 + e). The middle block has 135
+  // degrees at each end of the chamfer: counted apart, 5 corners (woody.obj's crotch, 270 + 214 degrees one edge
+  // apart, made such a block); as one, 4, with the chamfer on a side (merge_corner_pairs() in internal/block_graph.h).
+  std::cout << "== two corners one edge apart (chamfered L-shape, hand-made separatrices)" << std::endl;
+  {
+    const double e = 0.07;
+    const Mesh cl = make_mesh(Loops{ { Point_2(0, 0), Point_2(2, 0), Point_2(2, 1), Point_2(1 + e, 1), Point_2(1, 1 + e),
+                                       Point_2(1, 2), Point_2(0, 2) } }, 0.1);
+    const auto dom = CFQM::analyze_domain(cl);
+    int c_low = -1, c_high = -1;
+    for(std::size_t c = 0; c < dom.corners.size(); ++c)
+    {
+      const Point_3& q = dom.corners[c].position;
+      if(std::abs(q.x() - (1 + e)) < 1e-12 && std::abs(q.y() - 1) < 1e-12) c_low = int(c);
+      if(std::abs(q.x() - 1) < 1e-12 && std::abs(q.y() - (1 + e)) < 1e-12) c_high = int(c);
+    }
+    check(c_low >= 0 && c_high >= 0, "corner pair: both chamfer ends are domain corners");
+    CFQM::Separatrix_set<Mesh> set;
+    for(int k = 0; k < 2; ++k)
+    {
+      CFQM::Separatrix<Mesh> s;
+      s.id = std::size_t(k);
+      for(int i = 0; i <= 10; ++i)
+        s.points.push_back(k == 0 ? Point_3(1 + e, 1. - 0.1 * i, 0.) : Point_3(1. - 0.1 * i, 1 + e, 0.));
+      s.start_kind = CFQM::Separatrix_end_kind::CORNER;
+      s.start_index = std::size_t(k == 0 ? c_low : c_high);
+      s.end_kind = CFQM::Separatrix_end_kind::BOUNDARY;
+      set.separatrices.push_back(s);
+    }
+    set.traced = 2;
+    set.update_counts();
+    const std::vector<CFQM::Singularity<Mesh> > none;
+    BD bd = CFQM::build_block_decomposition(cl, set, none, dom.corners, CFQM::parameters::repair_triangular_blocks(false));
+    std::size_t middle = bd.blocks.size();
+    for(std::size_t b = 0; b < bd.blocks.size(); ++b)
+      for(std::size_t n : bd.blocks[b].boundary_nodes)
+        if(bd.nodes[n].corner == c_low) for(std::size_t n2 : bd.blocks[b].boundary_nodes) if(bd.nodes[n2].corner == c_high) middle = b;
+    std::cout << "corner pair fixture: " << bd.blocks.size() << " blocks" << (bd.valid ? "" : "; " + bd.message) << std::endl;
+    check(bd.blocks.size() == 3 && middle < bd.blocks.size(), "corner pair: 3 blocks, one of them holds the chamfer");
+    if(middle < bd.blocks.size())
+    {
+      const auto& B = bd.blocks[middle];
+      std::size_t ends_as_corners = 0;
+      for(std::size_t n : B.corners) if(bd.nodes[n].corner == c_low || bd.nodes[n].corner == c_high) ++ends_as_corners;
+      check(B.corners.size() == 4 && ends_as_corners == 1, "corner pair: the middle block has 4 corners, one at the chamfer (" +
+            std::to_string(B.corners.size()) + ", " + std::to_string(ends_as_corners) + ")");
+    }
+    check_structure("corner pair", cl, bd, true);
+  }
+
   // ---------------------------------------------------------------- bench domains
   // The small meshes of the team's bench (copied into data/bench/planar; the team folder CFQM_SHARED_DIR is used
   // when the copy is absent): every decomposition valid. plate7holes is also the natural triangular-block case:

@@ -58,6 +58,61 @@ inline double ccw_angle(const V2& a, const V2& b)
   return t;
 }
 
+// Two domain corners one boundary edge apart turn a block's boundary like one corner: woody.obj's crotch has a
+// 270- and a 214-degree corner 11 units apart (h = 11.7), together a 304-degree corner, which with the -1/4
+// singularity beside it holds 4 blocks. The field treats them as one (the crotch starts 3 separatrices, one dropped
+// as a copy), so the block that owns the short boundary edge between them gets a corner at each end of it: 5
+// corners. When a block has more than 4 corners, two consecutive ones that are domain corners joined only by a
+// boundary piece shorter than 1.5 chords (`chord`, the mean edge length), whose angles a and b add up to one block
+// corner (a + b - 180 below the 150 degrees of the corner test), count as one: the one with the larger angle (the
+// flatter) becomes a node of the side, where the side bends by 180 - its angle. Two right angles one edge apart (the
+// tip of a one-edge-thick serif: a + b - 180 = 0) are a side of their own and are left alone by the 30-degree floor.
+template <class Block, class Node>
+void merge_corner_pairs(Block& B, const std::vector<int>& cycle, std::vector<std::size_t>& corner_pos,
+                        const std::vector<int>& node_of, const std::vector<V2>& vpos,
+                        const std::map<std::pair<int, int>, int>& edge_loop, double chord,
+                        const std::vector<Node>& nodes, std::set<std::size_t>& tj_nodes)
+{
+  const std::size_t m = cycle.size();
+  auto angle_at = [&](std::size_t k) {
+    const std::size_t n = std::size_t(node_of[cycle[k]]);
+    const auto it = std::find(B.boundary_nodes.begin(), B.boundary_nodes.end(), n);
+    return B.node_angles_degrees[std::size_t(it - B.boundary_nodes.begin())];
+  };
+  // the cycle from position k0 to k1 is one boundary piece without another node, shorter than 1.5 chords
+  auto short_boundary_piece = [&](std::size_t k0, std::size_t k1) {
+    double len = 0.;
+    for(std::size_t k = k0; k != k1; k = (k + 1) % m)
+    {
+      const std::size_t kn = (k + 1) % m;
+      if(kn != k1 && node_of[cycle[kn]] >= 0) return false;
+      if(!edge_loop.count(bg_key(cycle[k], cycle[kn]))) return false;
+      len += norm(vpos[cycle[kn]] - vpos[cycle[k]]);
+    }
+    return len < 1.5 * chord;
+  };
+  bool merged = true;
+  while(merged && B.corners.size() > 4)
+  {
+    merged = false;
+    const std::size_t nc = B.corners.size();
+    for(std::size_t i = 0; i < nc && !merged; ++i)
+    {
+      const std::size_t j = (i + 1) % nc;
+      if(nodes[B.corners[i]].corner < 0 || nodes[B.corners[j]].corner < 0) continue;
+      if(!short_boundary_piece(corner_pos[i], corner_pos[j])) continue;
+      const double a = angle_at(corner_pos[i]), b = angle_at(corner_pos[j]);
+      if(!(a + b - 180. < 150. && a + b - 180. > 30.)) continue;
+      const std::size_t drop = a > b ? i : j;
+      B.t_junctions.push_back(B.corners[drop]);
+      tj_nodes.insert(B.corners[drop]);
+      B.corners.erase(B.corners.begin() + long(drop));
+      corner_pos.erase(corner_pos.begin() + long(drop));
+      merged = true;
+    }
+  }
+}
+
 template <class Tracer, class BD>
 void build_block_graph(const Tracer& tr,
                        std::vector<std::vector<V2> > polylines,      // kept separatrices
@@ -479,6 +534,7 @@ void build_block_graph(const Tracer& tr,
       // point of a side: the block cannot be a structured grid
       if(ang > BD::reflex_angle_degrees) B.reflex_nodes.push_back(std::size_t(node_of[cycle[k]]));
     }
+    merge_corner_pairs(B, cycle, corner_pos, node_of, vpos, edge_loop, chord, bd.nodes, tj_nodes);
     if(B.corners.size() == 4)
     {
       for(int s = 0; s < 4; ++s)
