@@ -479,15 +479,24 @@ struct Tracing_context
 // merged with the nearest one when n - k stays at least 1 and within 1 of angle / 90 degrees: it becomes
 // inactive (no start, and a step that enters its patch ends at the corner). Returns the corner of each
 // singularity (-1: not merged); `valence` gets the corners' valences after the merges.
+// A merge that would leave a corner of ideal valence 2 (135 to 225 degrees) with valence 1 is not made: the
+// singularity is anchored to the corner instead (`anchored`: its corner, else -1). A +1/4 singularity beside a
+// flat corner is a rounded end of the domain, like the disk's, seen from one side: its three curves go to the
+// boundary, along the domain and across it to the next singularity, and the block between its curve to the boundary
+// and the next singularity's has four corners. Merged, that curve would have no length and the block would be a
+// triangle (woody.obj's hands: a 146-degree corner 0.6 edges from a +1/4 singularity). Anchored, the singularity
+// stays an interior node and its curve to the boundary goes straight to the corner, which starts none of its own.
 template <class Sing, class Corner>
 std::vector<int> merge_singularities_with_corners(const std::vector<Sing>& singularities, const std::vector<Corner>& corners,
                                                   const std::vector<V2>& spos, const std::vector<V2>& cpos,
                                                   const std::vector<double>& radius, std::vector<char>& active,
-                                                  std::vector<int>& valence)
+                                                  std::vector<int>& valence, std::vector<int>& anchored)
 {
   valence.clear();
   for(const auto& c : corners) valence.push_back(c.ideal_valence);
   std::vector<int> merged(singularities.size(), -1);
+  anchored.assign(singularities.size(), -1);
+  std::vector<char> corner_anchored(corners.size(), 0);
   for(std::size_t k = 0; k < singularities.size(); ++k)
   {
     int best = -1; // inactive ones too: a singularity detected at the corner vertex itself changes its valence as well
@@ -497,6 +506,12 @@ std::vector<int> merge_singularities_with_corners(const std::vector<Sing>& singu
     if(best < 0) continue;
     const int n = valence[std::size_t(best)] - singularities[k].index_quarters;
     if(n < 1 || std::abs(corners[std::size_t(best)].angle_degrees / 90. - n) >= 1.) continue;
+    if(n == 1 && valence[std::size_t(best)] == 2 && active[k] && !corner_anchored[std::size_t(best)])
+    {
+      anchored[k] = best;
+      corner_anchored[std::size_t(best)] = 1;
+      continue;
+    }
     valence[std::size_t(best)] = n;
     merged[k] = best;
     active[k] = 0;
@@ -863,7 +878,13 @@ namespace Cross_field_quad_meshing {
  * than its critical patch radius \f$ r \f$ is merged with it when \f$ n - k \geq 1 \f$ and
  * \f$ |\alpha/90^\circ - (n - k)| < 1 \f$ (\f$ \alpha \f$ the corner angle): the corner gets valence \f$ n - k \f$,
  * no separatrix starts from the singularity, and a separatrix that enters its patch ends at the corner
- * (`singularity_corner`, `singularity_interior`). With `boundary_node_distance` > 0 (the pipeline's second try), when
+ * (`singularity_corner`, `singularity_interior`). A merge that would turn a corner of ideal valence 2 into one of
+ * valence 1 (a +1/4 singularity beside a flat corner: a rounded end of the domain, like the disk's, seen from one
+ * side) is not made; the singularity is anchored to the corner instead: it stays an interior node, its start
+ * direction closest to the corner (within 60 degrees) becomes a separatrix to the corner (along that direction for
+ * half the way, then straight), and the corner starts none of its own and takes ends only along the direction of
+ * the singularity (woody.obj's hands).
+ * With `boundary_node_distance` > 0 (the pipeline's second try), when
  * the singularity's index is negative (it raised the corner's valence), the corner's separatrices are the singularity's: for each splitting direction, the singularity's radial
  * direction u closest to it (within half the corner's block angle; all of them found, else the corner starts as
  * above), the separatrix going from the corner straight to the point at half the patch radius from the singularity
@@ -934,10 +955,11 @@ namespace Cross_field_quad_meshing {
  * are redundant copies: the one with the lowest id is kept, the others get `redundant`. A connection between
  * two nodes is usually traced from both ends, and each field line, leaving its node along a start direction, misses
  * the other node by a little and is captured by its patch from whichever side it passes, possibly tangentially on
- * the wrong side of that node's own separatrix. When both copies of a connection between singularities X and Y
- * (from X to Y and from Y to X) arrive further off the other's start direction than \f$ 150^\circ - 360^\circ/(4-k) \f$
- * (30 degrees for index +1/4: one of the three 120-degree block angles there would open past the 150 degrees of the
- * block-corner test, and the singularity would lie on a block side), the kept polyline becomes the blend of the two,
+ * the wrong side of that node's own separatrix. When of the two copies of a connection between singularities X and Y
+ * (from X to Y and from Y to X) the kept one (from X) arrives further off the other's start direction than
+ * \f$ 150^\circ - 360^\circ/(4-k) \f$ (30 degrees for index +1/4: one of the three 120-degree block angles there would
+ * open past the 150 degrees of the block-corner test, and the singularity would lie on a block side), the kept polyline
+ * becomes the blend of the two,
  * weighted by the arc-length fraction \f$ s \f$ with \f$ w(s) = 3s^2 - 2s^3 \f$, which leaves X as the first does and
  * arrives at Y as the second leaves it (`connections_blended`).
  *
@@ -1071,8 +1093,9 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   out.patch_radius = capture;
   std::vector<V2> cpos;
   for(const auto& c : corners) cpos.push_back(to_v2(c.position));
+  std::vector<int> anchored;
   const std::vector<int> merged = merge_singularities_with_corners(singularities, corners, spos, cpos, capture, active,
-                                                                   out.corner_valence);
+                                                                   out.corner_valence, anchored);
   out.singularity_corner = merged;
   out.cancelled_pairs = cancel_boundary_dipoles(singularities, spos, capture, merged, active);
   std::vector<char> cancelled(singularities.size(), 0);
@@ -1149,6 +1172,17 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
     }
     corner_tolerance[ci] = (std::min)(25. * CGAL_PI / 180., 0.25 * alpha / n);
     corner_capture[ci] = 0.5 * hl;
+  }
+  // a corner with an anchored singularity starts nothing: its one curve is the singularity's straight one (below),
+  // and an end there must come along it
+  std::vector<char> corner_traced(corners.size(), 1);
+  for(std::size_t k = 0; k < anchored.size(); ++k)
+  {
+    if(anchored[k] < 0) continue;
+    const std::size_t ci = std::size_t(anchored[k]);
+    if(corner_dirs[ci].size() != 1) { anchored[k] = -1; continue; } // (not on a single boundary fan)
+    corner_dirs[ci][0] = unit(spos[k] - cpos[ci]);
+    corner_traced[ci] = 0;
   }
   ctx->D.corner_dirs = corner_dirs;
   ctx->D.corner_tolerance = corner_tolerance;
@@ -1332,17 +1366,57 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   {
     if(!active[k]) continue;
     const V2 c = spos[k];
+    // an anchored singularity: its start direction closest to its corner (within 60 degrees) is the curve to the
+    // corner, along that direction for half the way, then straight to the corner (so that the blocks on either
+    // side see the singularity's angles between its start directions, about 120 degrees, and not the angle of
+    // the straight line), if that does not cross the boundary before the corner; else straight
+    std::size_t straight = sing_zeros[k].size();
+    std::vector<V2> anchor_curve;
+    if(anchored[k] >= 0)
+    {
+      const V2 X = cpos[std::size_t(anchored[k])];
+      double best = 60. * CGAL_PI / 180.;
+      for(std::size_t z = 0; z < sing_zeros[k].size(); ++z)
+      {
+        const double phi = sing_zeros[k][z];
+        const double a = std::acos((std::max)(-1., (std::min)(1., dot(V2(std::cos(phi), std::sin(phi)), unit(X - c)))));
+        if(a < best) { best = a; straight = z; }
+      }
+      auto clear = [&](const V2& A, const V2& B) { // the segment meets the boundary at most at its end B
+        double tb, sb; std::size_t segb;
+        return !(tr.first_boundary_hit(A, B, 1e-9, tb, segb, sb) && tb < 1. - 1e-6);
+      };
+      if(straight < sing_zeros[k].size())
+      {
+        const double phi = sing_zeros[k][straight];
+        const V2 M = c + V2(std::cos(phi), std::sin(phi)) * (0.5 * norm(X - c));
+        if(clear(c, M) && clear(M, X)) anchor_curve = { c, M, X };
+        else if(clear(c, X)) anchor_curve = { c, X };
+        else straight = sing_zeros[k].size();
+      }
+      if(straight == sing_zeros[k].size())
+        out.warnings.push_back("singularity " + std::to_string(k) + " anchored to corner " + std::to_string(anchored[k]) +
+                               ": no start direction towards it");
+    }
     for(std::size_t z = 0; z < sing_zeros[k].size(); ++z)
     {
       const double phi = sing_zeros[k][z];
       Trace T;
       T.start_zero = int(z);
+      T.start_kind = Separatrix_end_kind::SINGULARITY;
+      T.start_index = k;
+      if(z == straight)
+      {
+        T.pts = anchor_curve;
+        T.end_kind = Separatrix_end_kind::CORNER;
+        T.end_index = std::size_t(anchored[k]);
+        traces.push_back(T);
+        continue;
+      }
       const V2 dir(std::cos(phi), std::sin(phi));
       const double r = radius[k];
       T.pts.push_back(c);
       T.pts.push_back(c + dir * r);
-      T.start_kind = Separatrix_end_kind::SINGULARITY;
-      T.start_index = k;
       trace(T, c + dir * r, dir, int(k));
       traces.push_back(T);
     }
@@ -1363,6 +1437,7 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   for(std::size_t ci = 0; ci < corners.size(); ++ci)
     for(const V2& dir : corner_start_pts[ci].empty() ? corner_dirs[ci] : std::vector<V2>())
     {
+      if(!corner_traced[ci]) continue;
       Trace T;
       T.pts.push_back(cpos[ci]);
       T.start_kind = Separatrix_end_kind::CORNER;
@@ -1504,9 +1579,11 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
       }
     }
   }
-  // a connection traced from both ends whose two copies each arrive at the other end's singularity further off its
-  // start direction than that singularity takes (arrival_slack()): the kept polyline becomes their blend
-  // (blend_connection()), which leaves and arrives along the start directions
+  // a connection traced from both ends whose kept copy arrives at the other end's singularity further off its start
+  // direction than that singularity takes (arrival_slack()): the kept polyline becomes the blend of the two copies
+  // (blend_connection()), which leaves and arrives along the start directions. The kept copy leaves its own
+  // singularity along a start direction anyway, so how the other copy arrives there does not matter (woody.obj's
+  // head: the kept copy arrives 40-odd degrees off and left singularity 9 on a block side, the other arrives well)
   auto too_far_off = [&](const Trace& a, const Trace& b) {
     return a.end_kind == Separatrix_end_kind::SINGULARITY && a.pts.size() >= 3 && b.pts.size() >= 2 &&
            arrival_deviation(a, b) > arrival_slack(singularities[a.end_index].index_quarters);
@@ -1515,7 +1592,7 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   {
     if(reverse_copy[i] < 0) continue;
     const std::size_t j = std::size_t(reverse_copy[i]);
-    if(!too_far_off(traces[i], traces[j]) || !too_far_off(traces[j], traces[i])) continue;
+    if(!too_far_off(traces[i], traces[j])) continue;
     traces[i].pts = blend_connection(traces[i].pts, traces[j].pts);
     fill_separatrix_geometry(tr, out.separatrices[i], traces[i].pts);
     ++out.connections_blended;
