@@ -1583,7 +1583,7 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   // direction than that singularity takes (arrival_slack()): the kept polyline becomes the blend of the two copies
   // (blend_connection()), which leaves and arrives along the start directions. The kept copy leaves its own
   // singularity along a start direction anyway, so how the other copy arrives there does not matter (woody.obj's
-  // head: the kept copy arrives 40-odd degrees off and left singularity 9 on a block side, the other arrives well)
+  // head: the kept copy arrived more than 30 degrees off and left singularity 9 on a block side, the other arrives well)
   auto too_far_off = [&](const Trace& a, const Trace& b) {
     return a.end_kind == Separatrix_end_kind::SINGULARITY && a.pts.size() >= 3 && b.pts.size() >= 2 &&
            arrival_deviation(a, b) > arrival_slack(singularities[a.end_index].index_quarters);
