@@ -1196,22 +1196,32 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   auto trace = [&](Trace& T, V2 P, V2 dir, int own_singularity) { trace_streamline(tr, ctx->D, T, P, dir, own_singularity); };
 
   // ---- start directions at singularities
+  // the radial branches of singularity k on the circle of its patch radius, or, when the circle crossed edges where
+  // the field jumps and found another number than `expected`, on its detection tile's contour, along which the field
+  // is continuous (`on_tile` then)
+  auto start_branches = [&](std::size_t k, int expected, bool& on_tile) {
+    on_tile = false;
+    std::vector<double> zeros = radial_branches(tr, spos[k], radius[k], expected);
+    if(int(zeros.size()) != expected)
+    {
+      const Tile_contour tile = critical_tile_contour(tm, vpm, singularities[k]);
+      if(!tile.segments.empty())
+      {
+        std::vector<double> tz = tile_radial_branches(tr, spos[k], tile, expected);
+        if(int(tz.size()) == expected) { zeros.swap(tz); on_tile = true; }
+      }
+    }
+    return zeros;
+  };
   std::vector<std::vector<double> > sing_zeros(singularities.size());
   for(std::size_t k = 0; k < singularities.size(); ++k)
   {
     const auto& S = singularities[k];
     if(!active[k] && !wall[k]) continue;
     const int expected = 4 - S.index_quarters;
-    std::vector<double> zeros = radial_branches(tr, spos[k], radius[k], expected);
-    if(int(zeros.size()) != expected)
-    { // the circle crossed edges where the field jumps: the tile contour, along which it is continuous
-      const Tile_contour tile = critical_tile_contour(tm, vpm, S);
-      if(!tile.segments.empty())
-      {
-        std::vector<double> tz = tile_radial_branches(tr, spos[k], tile, expected);
-        if(int(tz.size()) == expected) { zeros.swap(tz); ++out.starts_on_tile; }
-      }
-    }
+    bool on_tile = false;
+    std::vector<double> zeros = start_branches(k, expected, on_tile);
+    if(on_tile) ++out.starts_on_tile;
     if(int(zeros.size()) != expected && !wall[k]) // (a boundary node needs only its n - 1 inward ones, see below)
     {
       ++out.start_anomalies;
@@ -1239,12 +1249,8 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
     if(valence_dropped[ci] || corner_sing[ci] >= 0 || corner_dirs[ci].empty()) continue;
     const int n = out.corner_valence[ci];
     const int expected = 4 - singularities[k].index_quarters;
-    std::vector<double> zeros = radial_branches(tr, spos[k], radius[k], expected);
-    if(int(zeros.size()) != expected)
-    {
-      const Tile_contour tile = critical_tile_contour(tm, vpm, singularities[k]);
-      if(!tile.segments.empty()) zeros = tile_radial_branches(tr, spos[k], tile, expected);
-    }
+    bool on_tile = false;
+    const std::vector<double> zeros = start_branches(k, expected, on_tile);
     if(int(zeros.size()) != expected) continue;
     std::vector<V2> pts, dirs;
     std::vector<char> used(zeros.size(), 0);
