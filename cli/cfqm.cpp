@@ -2,8 +2,8 @@
 //
 //   cfqm triangulate INPUT -o OUTPUT [options]   planar input -> triangle mesh
 //   cfqm field       INPUT -o OUTPUT [options]   + cross field and singularities
-//   cfqm blocks      INPUT -o OUTPUT [options]   + separatrices and blocks     (stage not built yet)
-//   cfqm mesh        INPUT -o OUTPUT [options]   + all-quad mesh               (stage not built yet)
+//   cfqm blocks      INPUT -o OUTPUT [options]   + separatrices and blocks
+//   cfqm mesh        INPUT -o OUTPUT [options]   + all-quad mesh
 //
 // The interface and the JSON report follow the team's report contract (README.md, "Command line").
 // Every output is written to a temporary file and renamed; on any error, outputs already renamed in
@@ -559,6 +559,135 @@ json cross_field_json(const CFQM::Cross_field_result& r)
           {"converged", r.converged}};
 }
 
+// The report sections below are written by `blocks` and by `mesh` (planar and surface) alike, so that a script
+// reads the same keys whichever command produced the report.
+
+// `singularities`: position (moved back into the input's plane), index, and where the singularity's quad-mesh vertex
+// is: once separatrices are traced (`seps` given), `on_boundary` follows them, and boundary nodes and cancelled
+// dipoles are marked (see add_boundary_node()).
+json singularities_json(const std::vector<CFQM::Singularity<Mesh> >& sings, const CFQM::Separatrix_set<Mesh>* seps,
+                        const std::optional<CFQM::Plane_frame<K> >& frame)
+{
+  json list = json::array();
+  for(std::size_t i = 0; i < sings.size(); ++i) {
+    const CFQM::Singularity<Mesh>& s = sings[i];
+    const Point_3 p = frame ? frame->from_plane(s.position) : s.position;
+    list.push_back({{"position", point_json(p)}, {"index", s.index()},
+                    {"on_boundary", seps ? on_boundary(*seps, i, s) : s.on_boundary}});
+    if(seps) add_boundary_node(list.back(), *seps, i, frame);
+  }
+  return list;
+}
+
+json poincare_hopf_json(const CFQM::Poincare_hopf_check& ph)
+{
+  return {{"sum_of_indices", ph.sum_of_indices}, {"expected", ph.expected}, {"holds", ph.holds}};
+}
+
+// A Poincare-Hopf mismatch is never hidden, even with --quiet.
+void warn_if_poincare_hopf_fails(const Options& o, const CFQM::Poincare_hopf_check& ph)
+{
+  if(!ph.holds)
+    std::cerr << "cfqm: WARNING: Poincare-Hopf does not hold on " << o.input << ": the indices sum to "
+              << ph.sum_of_indices << ", expected " << ph.expected << "\n";
+}
+
+// `separatrices`: what tracing and cleaning did; `with_list` adds one entry per traced separatrix (`blocks` only:
+// it is long, and it is what one reads to find a lost separatrix).
+json separatrices_json(const CFQM::Separatrix_set<Mesh>& seps, const CFQM::Block_decomposition<Mesh>& bd, bool with_list)
+{
+  json j = {{"traced", bd.stats.traced},
+            {"kept", bd.stats.kept},
+            {"redundant_removed", bd.stats.redundant_removed},
+            {"limit_cycles", bd.stats.limit_cycles},
+            {"removed_for_repair", bd.removed_for_repair},
+            {"continued_for_repair", bd.stats.separatrices_continued},
+            {"connections_blended", seps.connections_blended},
+            {"captures_refused", seps.captures_refused},
+            {"cancelled_pairs", cancelled_pairs_json(seps)}};
+  if(with_list) j["list"] = separatrix_list_json(seps);
+  return j;
+}
+
+// `blocks`: counts and validity of the decomposition.
+json blocks_json(const CFQM::Block_decomposition<Mesh>& bd)
+{
+  std::size_t four_sided = 0;
+  for(const auto& b : bd.blocks) four_sided += b.is_valid() ? 1 : 0;
+  return {{"count", bd.blocks.size()},
+          {"nodes", bd.nodes.size()},
+          {"t_junctions", bd.stats.t_junctions},
+          {"triangular_blocks_repaired", bd.stats.triangular_blocks_repaired},
+          {"non_disk_cuts", bd.stats.non_disk_cuts},
+          {"boundary_node_retry", bd.stats.boundary_node_retry},
+          {"four_sided", four_sided},
+          {"valid", bd.valid},
+          {"euler_relation_holds", bd.euler_relation_holds()}};
+}
+
+// `quad_mesh`: the keys both quad-mesh results have; each path adds its own.
+template <class QuadMeshResult>
+json quad_mesh_json(const Mesh& quads, const QuadMeshResult& r)
+{
+  return {{"vertices", quads.number_of_vertices()},
+          {"quads", quads.number_of_faces()},
+          {"irregular_interior_vertices", r.irregular_interior_vertices},
+          {"irregular_boundary_vertices", r.irregular_boundary_vertices},
+          {"interior_singularities", r.interior_singularities},
+          {"quality", quality_json(r.summary)},
+          {"quality_before_smoothing", quality_json(r.summary_tfi)},
+          {"quality_after_winslow", quality_json(r.summary_winslow)}};
+}
+
+// The per-stage timings of a one-call pipeline (quad_mesh_planar_domain(), quad_mesh_surface()), into the report
+// and onto stderr. `smoothing` is Winslow plus the corner-angle finishing.
+template <class QuadMeshResult>
+void report_pipeline_stages(const QuadMeshResult& r, const Mesh& quads, const std::string& quads_note, json& timings,
+                            const Progress& progress)
+{
+  const double smoothing = r.timings.smoothing + r.timings.finishing;
+  timings["cross_field"] = r.timings.cross_field;
+  timings["singularities"] = r.timings.singularities;
+  timings["separatrices"] = r.timings.separatrices;
+  timings["blocks"] = r.timings.blocks;
+  timings["meshing"] = r.timings.meshing;
+  timings["smoothing"] = smoothing;
+  progress("cross field (" + std::to_string(r.cross_field.newton_iterations) + " Newton steps)", r.timings.cross_field);
+  progress("singularities (" + std::to_string(r.singularities.size()) + ")", r.timings.singularities);
+  progress("separatrices (" + std::to_string(r.decomposition.stats.kept) + " kept)", r.timings.separatrices);
+  progress("blocks (" + std::to_string(r.decomposition.blocks.size()) + ")", r.timings.blocks);
+  progress("quads (" + std::to_string(quads.number_of_faces()) + quads_note + ")", r.timings.meshing);
+  progress("smoothing (eta min " + std::to_string(r.summary.min).substr(0, 5) + ", mean " +
+           std::to_string(r.summary.mean).substr(0, 5) + ")", smoothing);
+}
+
+// What the quad-mesh output carries: each quad's block and its quality after each step, each vertex's valence, and
+// the singularities (moved back into the input's plane) as points.
+CFQM::IO::Mesh_attachments quad_mesh_attachments(const Mesh& quads, const std::vector<int>& quad_block,
+                                                 const std::vector<double>& quality, const std::vector<double>& quality_tfi,
+                                                 const std::vector<double>& quality_winslow,
+                                                 const std::vector<CFQM::Singularity<Mesh> >& sings,
+                                                 const std::optional<CFQM::Plane_frame<K> >& frame)
+{
+  CFQM::IO::Mesh_attachments att;
+  att.face_entity = quad_block;
+  att.face_entity_name = "block";
+  att.face_scalars.push_back({"quality", quality});
+  att.face_scalars.push_back({"quality_tfi", quality_tfi});
+  att.face_scalars.push_back({"quality_winslow", quality_winslow});
+  std::vector<double> valence(quads.number_of_vertices(), 0.);
+  for(Face f : quads.faces())
+    for(Vertex v : CGAL::vertices_around_face(quads.halfedge(f), quads)) valence[v.idx()] += 1;
+  att.vertex_scalars.push_back({"valence", valence});
+  att.point_value_name = "singularity_index";
+  for(const auto& s : sings) {
+    const Point_3 p = frame ? frame->from_plane(s.position) : s.position;
+    att.points.push_back({p.x(), p.y(), p.z()});
+    att.point_values.push_back(s.index());
+  }
+  return att;
+}
+
 // The cross-field settings shared by `field`, `blocks` and `mesh`, recorded in the report.
 struct Field_settings
 {
@@ -598,64 +727,21 @@ void run_surface_quad_meshing(const Options& o, Domain& d, json& report, json& t
     : CFQM::quad_mesh_surface(d.mesh, quads, np);
 
   report["cross_field"] = cross_field_json(r.cross_field);
-  json sings = json::array();
-  for(const auto& s : r.singularities)
-    sings.push_back({{"position", point_json(s.position)}, {"index", s.index()}, {"on_boundary", s.on_boundary}});
-  report["singularities"] = sings;
-  report["poincare_hopf"] = {{"sum_of_indices", r.poincare_hopf.sum_of_indices},
-                             {"expected", r.poincare_hopf.expected}, {"holds", r.poincare_hopf.holds}};
-  const auto& bd = r.decomposition;
-  report["separatrices"] = {{"traced", bd.stats.traced}, {"kept", bd.stats.kept},
-                            {"redundant_removed", bd.stats.redundant_removed}, {"limit_cycles", bd.stats.limit_cycles}};
-  report["blocks"] = {{"count", bd.blocks.size()}, {"nodes", bd.nodes.size()}, {"t_junctions", bd.stats.t_junctions},
-                      {"triangular_blocks_repaired", bd.stats.triangular_blocks_repaired},
-                      {"non_disk_cuts", bd.stats.non_disk_cuts}, {"boundary_node_retry", bd.stats.boundary_node_retry},
-                      {"valid", bd.valid}};
-  std::size_t refined = r.blocks.blocks_refined, tutte = r.blocks.blocks_barycentric;
-  report["quad_mesh"] = {{"vertices", quads.number_of_vertices()},
-                         {"quads", quads.number_of_faces()},
-                         {"irregular_interior_vertices", r.irregular_interior_vertices},
-                         {"irregular_boundary_vertices", r.irregular_boundary_vertices},
-                         {"interior_singularities", r.interior_singularities},
-                         {"quality", quality_json(r.summary)},
-                         {"quality_before_smoothing", quality_json(r.summary_tfi)},
-                         {"quality_after_winslow", quality_json(r.summary_winslow)},
-                         {"charts", {{"blocks_refined", refined}, {"blocks_tutte", tutte}}}};
-  timings["cross_field"] = r.timings.cross_field;
-  timings["singularities"] = r.timings.singularities;
-  timings["separatrices"] = r.timings.separatrices;
-  timings["blocks"] = r.timings.blocks;
-  timings["meshing"] = r.timings.meshing;
-  timings["smoothing"] = r.timings.smoothing;
-  progress("cross field (" + std::to_string(r.cross_field.newton_iterations) + " Newton steps)", r.timings.cross_field);
-  progress("singularities (" + std::to_string(r.singularities.size()) + ")", r.timings.singularities);
-  progress("separatrices (" + std::to_string(bd.stats.kept) + " kept)", r.timings.separatrices);
-  progress("blocks (" + std::to_string(bd.blocks.size()) + ")", r.timings.blocks);
-  progress("quads (" + std::to_string(quads.number_of_faces()) + ", one chart per block)", r.timings.meshing);
-  progress("smoothing (eta min " + std::to_string(r.summary.min).substr(0, 5) + ", mean " +
-           std::to_string(r.summary.mean).substr(0, 5) + ")", r.timings.smoothing);
-  if(!r.poincare_hopf.holds)
-    std::cerr << "cfqm: WARNING: Poincare-Hopf does not hold on " << o.input << ": the indices sum to "
-              << r.poincare_hopf.sum_of_indices << ", expected " << r.poincare_hopf.expected << "\n";
+  report["singularities"] = singularities_json(r.singularities, &r.separatrices, d.frame);
+  report["poincare_hopf"] = poincare_hopf_json(r.poincare_hopf);
+  report["separatrices"] = separatrices_json(r.separatrices, r.decomposition, false);
+  report["blocks"] = blocks_json(r.decomposition);
+  report["quad_mesh"] = quad_mesh_json(quads, r);
+  report["quad_mesh"]["charts"] = {{"blocks_refined", r.blocks.blocks_refined}, {"blocks_tutte", r.blocks.blocks_barycentric}};
+  report_pipeline_stages(r, quads, ", one chart per block", timings, progress);
+  warn_if_poincare_hopf_fails(o, r.poincare_hopf);
   if(!o.svg.empty())
     std::cerr << "cfqm: warning: --svg draws planar inputs only; no picture written for this surface\n";
 
   Stopwatch write_clock;
-  CFQM::IO::Mesh_attachments att;
-  att.face_entity = r.blocks.mesh.quad_block;
-  att.face_entity_name = "block";
-  att.face_scalars.push_back({"quality", r.blocks.quality});
-  att.face_scalars.push_back({"quality_tfi", r.blocks.quality_tfi});
-  att.face_scalars.push_back({"quality_winslow", r.blocks.quality_winslow_parameter});
-  std::vector<double> valence(quads.number_of_vertices(), 0.);
-  for(Face f : quads.faces())
-    for(Vertex v : CGAL::vertices_around_face(quads.halfedge(f), quads)) valence[v.idx()] += 1;
-  att.vertex_scalars.push_back({"valence", valence});
-  att.point_value_name = "singularity_index";
-  for(const auto& s : r.singularities) {
-    att.points.push_back({s.position.x(), s.position.y(), s.position.z()});
-    att.point_values.push_back(s.index());
-  }
+  const CFQM::IO::Mesh_attachments att =
+    quad_mesh_attachments(quads, r.blocks.mesh.quad_block, r.blocks.quality, r.blocks.quality_tfi,
+                          r.blocks.quality_winslow_parameter, r.singularities, d.frame);
   CFQM::IO::write_mesh(o.output, quads, att);
   written.files.push_back(o.output);
   timings["write"] = write_clock.seconds();
@@ -692,68 +778,19 @@ void run_quad_meshing(const Options& o, Domain& d, const CFQM::Domain_analysis<M
     : CFQM::quad_mesh_planar_domain(d.mesh, quads, np);
 
   report["cross_field"] = cross_field_json(r.cross_field);
-  json sings = json::array();
-  for(std::size_t i = 0; i < r.singularities.size(); ++i) {
-    const auto& s = r.singularities[i];
-    const Point_3 p = d.frame ? d.frame->from_plane(s.position) : s.position;
-    sings.push_back({{"position", point_json(p)}, {"index", s.index()}, {"on_boundary", on_boundary(r.separatrices, i, s)}});
-    add_boundary_node(sings.back(), r.separatrices, i, d.frame);
-  }
-  report["singularities"] = sings;
-  report["poincare_hopf"] = {{"sum_of_indices", r.poincare_hopf.sum_of_indices},
-                             {"expected", r.poincare_hopf.expected}, {"holds", r.poincare_hopf.holds}};
-  const auto& bd = r.decomposition;
-  report["separatrices"] = {{"traced", bd.stats.traced}, {"kept", bd.stats.kept},
-                            {"redundant_removed", bd.stats.redundant_removed}, {"limit_cycles", bd.stats.limit_cycles},
-                            {"cancelled_pairs", cancelled_pairs_json(r.separatrices)}};
-  report["blocks"] = {{"count", bd.blocks.size()}, {"nodes", bd.nodes.size()}, {"t_junctions", bd.stats.t_junctions},
-                      {"triangular_blocks_repaired", bd.stats.triangular_blocks_repaired},
-                      {"non_disk_cuts", bd.stats.non_disk_cuts}, {"boundary_node_retry", bd.stats.boundary_node_retry},
-                      {"valid", bd.valid}};
-  report["quad_mesh"] = {{"vertices", quads.number_of_vertices()},
-                         {"quads", quads.number_of_faces()},
-                         {"irregular_interior_vertices", r.irregular_interior_vertices},
-                         {"irregular_boundary_vertices", r.irregular_boundary_vertices},
-                         {"interior_singularities", r.interior_singularities},
-                         {"boundary_node_singularities", r.boundary_node_singularities},
-                         {"quality", quality_json(r.summary)},
-                         {"quality_before_smoothing", quality_json(r.summary_tfi)},
-                         {"quality_after_winslow", quality_json(r.summary_winslow)},
-                         {"boundary_curves_refined", r.subdivision.curves_refined}};
-  timings["cross_field"] = r.timings.cross_field;
-  timings["singularities"] = r.timings.singularities;
-  timings["separatrices"] = r.timings.separatrices;
-  timings["blocks"] = r.timings.blocks;
-  timings["meshing"] = r.timings.meshing;
-  timings["smoothing"] = r.timings.smoothing + r.timings.finishing;
-  progress("cross field (" + std::to_string(r.cross_field.newton_iterations) + " Newton steps)", r.timings.cross_field);
-  progress("singularities (" + std::to_string(r.singularities.size()) + ")", r.timings.singularities);
-  progress("separatrices (" + std::to_string(bd.stats.kept) + " kept)", r.timings.separatrices);
-  progress("blocks (" + std::to_string(bd.blocks.size()) + ")", r.timings.blocks);
-  progress("quads (" + std::to_string(quads.number_of_faces()) + ")", r.timings.meshing);
-  progress("smoothing (eta min " + std::to_string(r.summary.min).substr(0, 5) + ", mean " +
-           std::to_string(r.summary.mean).substr(0, 5) + ")", r.timings.smoothing + r.timings.finishing);
-  if(!r.poincare_hopf.holds)
-    std::cerr << "cfqm: WARNING: Poincare-Hopf does not hold on " << o.input << ": the indices sum to "
-              << r.poincare_hopf.sum_of_indices << ", expected " << r.poincare_hopf.expected << "\n";
+  report["singularities"] = singularities_json(r.singularities, &r.separatrices, d.frame);
+  report["poincare_hopf"] = poincare_hopf_json(r.poincare_hopf);
+  report["separatrices"] = separatrices_json(r.separatrices, r.decomposition, false);
+  report["blocks"] = blocks_json(r.decomposition);
+  report["quad_mesh"] = quad_mesh_json(quads, r);
+  report["quad_mesh"]["boundary_node_singularities"] = r.boundary_node_singularities;
+  report["quad_mesh"]["boundary_curves_refined"] = r.subdivision.curves_refined;
+  report_pipeline_stages(r, quads, "", timings, progress);
+  warn_if_poincare_hopf_fails(o, r.poincare_hopf);
 
   Stopwatch write_clock;
-  CFQM::IO::Mesh_attachments att;
-  att.face_entity = r.quad_block;
-  att.face_entity_name = "block";
-  att.face_scalars.push_back({"quality", r.quality});
-  att.face_scalars.push_back({"quality_tfi", r.quality_tfi});
-  att.face_scalars.push_back({"quality_winslow", r.quality_winslow});
-  std::vector<double> valence(quads.number_of_vertices(), 0.);
-  for(Face f : quads.faces())
-    for(Vertex v : CGAL::vertices_around_face(quads.halfedge(f), quads)) valence[v.idx()] += 1;
-  att.vertex_scalars.push_back({"valence", valence});
-  att.point_value_name = "singularity_index";
-  for(const auto& s : r.singularities) {
-    const Point_3 p = d.frame ? d.frame->from_plane(s.position) : s.position;
-    att.points.push_back({p.x(), p.y(), p.z()});
-    att.point_values.push_back(s.index());
-  }
+  const CFQM::IO::Mesh_attachments att =
+    quad_mesh_attachments(quads, r.quad_block, r.quality, r.quality_tfi, r.quality_winslow, r.singularities, d.frame);
   if(!o.svg.empty()) {
     CFQM::IO::Svg_picture svg;
     std::size_t i = 0;
@@ -831,11 +868,8 @@ int run(const Options& o, json& report, Written_outputs& written)
     const CFQM::Cross_field_result r = o.boundary_penalty > 0
       ? CFQM::compute_cross_field(d.mesh, field->cross, np.boundary_penalty(o.boundary_penalty))
       : CFQM::compute_cross_field(d.mesh, field->cross, np);
-      timings["cross_field"] = field_clock.seconds();
-    report["cross_field"] = {{"newton_iterations", r.newton_iterations},
-                             {"energy", r.energy},
-                             {"residual", r.residual},
-                             {"converged", r.converged}};
+    timings["cross_field"] = field_clock.seconds();
+    report["cross_field"] = cross_field_json(r);
     progress("cross field (" + std::to_string(r.newton_iterations) + " Newton steps)", field_clock.seconds());
     if(!r.converged)
       std::cerr << "cfqm: warning: the Newton iterations stopped at residual " << r.residual
@@ -844,20 +878,13 @@ int run(const Options& o, json& report, Written_outputs& written)
     Stopwatch sing_clock;
     field->singularities = CFQM::detect_singularities(d.mesh, field->cross, QMP::feature_angle(o.feature_angle));
     timings["singularities"] = sing_clock.seconds();
-    json sings = json::array();
-    for(const auto& s : field->singularities) {
-      const Point_3 p = d.frame ? d.frame->from_plane(s.position) : s.position;
-      sings.push_back({{"position", point_json(p)}, {"index", s.index()}, {"on_boundary", s.on_boundary}});
-    }
-    report["singularities"] = sings;
+    report["singularities"] = singularities_json(field->singularities, nullptr, d.frame);
     const CFQM::Poincare_hopf_check ph = CFQM::check_poincare_hopf(
       field->singularities, analysis.euler_characteristic, analysis.corner_index_quarters(),
       CFQM::boundary_turning_quarters(d.mesh, field->cross));
-    report["poincare_hopf"] = {{"sum_of_indices", ph.sum_of_indices}, {"expected", ph.expected}, {"holds", ph.holds}};
+    report["poincare_hopf"] = poincare_hopf_json(ph);
     progress("singularities (" + std::to_string(field->singularities.size()) + ")", sing_clock.seconds());
-    if(!ph.holds) // never hidden, even with --quiet
-      std::cerr << "cfqm: WARNING: Poincare-Hopf does not hold on " << o.input << ": the indices sum to "
-                << ph.sum_of_indices << ", expected " << ph.expected << "\n";
+    warn_if_poincare_hopf_fails(o, ph);
   }
 
   std::optional<Blocks_data> blocks;
@@ -877,35 +904,12 @@ int run(const Options& o, json& report, Written_outputs& written)
                                     blocks->decomposition, QMP::sharp_edge_angle(o.sharp_edge_angle).feature_angle(o.feature_angle)
                                                       .boundary_node_distance(o.boundary_node_distance));
     for(const std::string& w : blocks->separatrices.warnings) std::cerr << "cfqm: warning: " << w << "\n";
-    for(std::size_t i = 0; i < field->singularities.size(); ++i)
-    {
-      report["singularities"][i]["on_boundary"] = on_boundary(blocks->separatrices, i, field->singularities[i]);
-      add_boundary_node(report["singularities"][i], blocks->separatrices, i, d.frame);
-    }
+    report["singularities"] = singularities_json(field->singularities, &blocks->separatrices, d.frame);
     const auto& bd = blocks->decomposition;
     timings["blocks"] = block_clock.seconds();
     progress("blocks (" + std::to_string(bd.blocks.size()) + ")", block_clock.seconds());
-    report["separatrices"] = {{"traced", bd.stats.traced},
-                              {"kept", bd.stats.kept},
-                              {"redundant_removed", bd.stats.redundant_removed},
-                              {"limit_cycles", bd.stats.limit_cycles},
-                              {"removed_for_repair", bd.removed_for_repair},
-                              {"continued_for_repair", bd.stats.separatrices_continued},
-                              {"connections_blended", blocks->separatrices.connections_blended},
-                              {"captures_refused", blocks->separatrices.captures_refused},
-                              {"cancelled_pairs", cancelled_pairs_json(blocks->separatrices)},
-                              {"list", separatrix_list_json(blocks->separatrices)}};
-    std::size_t four_sided = 0;
-    for(const auto& b : bd.blocks) four_sided += b.is_valid() ? 1 : 0;
-    report["blocks"] = {{"count", bd.blocks.size()},
-                        {"nodes", bd.nodes.size()},
-                        {"t_junctions", bd.stats.t_junctions},
-                        {"triangular_blocks_repaired", bd.stats.triangular_blocks_repaired},
-                        {"non_disk_cuts", bd.stats.non_disk_cuts},
-                        {"boundary_node_retry", bd.stats.boundary_node_retry},
-                        {"four_sided", four_sided},
-                        {"valid", bd.valid},
-                        {"euler_relation_holds", bd.euler_relation_holds()}};
+    report["separatrices"] = separatrices_json(blocks->separatrices, bd, true);
+    report["blocks"] = blocks_json(bd);
     if(bd.valid)
     {
       // chords and T-junction relations (internal/chords.h): curves forced to 0 segments mean `mesh` cannot succeed
