@@ -336,29 +336,35 @@ fi
 # --- mesh on the public gingerbread man (woody.obj, from the team folder: no license to copy it): its crotch has a
 # 270- and a 214-degree corner one edge apart (one block corner), its hands +1/4 singularities beside flat corners
 # (anchored, not merged), its head a connection whose kept copy arrives far off (blended). Valid blocks, and
-# quadcheck.py against the input: all quads, one component, none inverted, boundary within h/10, area within 1e-3,
-# interior irregular vertices = the singularities, boundary ones at most the corners. Not yet the quality target
-# (its given triangulation is coarse, h = 11.7 for a 360-unit figure: eta 0.35 / 0.92 / 75 %)
+# quadcheck.py against the input meets every criterion of issue 5: all quads, one component, none inverted, boundary
+# within h/10, area within 1e-3, interior irregular vertices = the singularities, boundary ones at most the corners,
+# and the quality floor (eta 0.35 / 0.92 / 75 % while the global corner-angle smoother's steps were rejected whole
+# because one boundary edge overdrew the sliver budget or sat at its deviation limit; 0.66 / 0.95 / 88 % since)
 if [ -n "$shared" ] && [ -f "$shared/tools/quadcheck.py" ] && [ -f "$shared/data/public/planar/common-3d-test-models/woody.obj" ]; then
   in="$shared/data/public/planar/common-3d-test-models/woody.obj"
   expect_success "mesh woody.obj" mesh "$in" -o "$work/woody.msh" --report "$work/woody.json" --quiet
   python3 "$shared/tools/quadcheck.py" "$work/woody.msh" --domain "$in" --json "$work/qc_woody.json" >/dev/null 2>&1
-  if [ -f "$work/qc_woody.json" ] && [ "$(json_get "$work/woody.json" "r['blocks']['valid']")" = "True" ] &&
-     [ "$(python3 - "$work/qc_woody.json" "$work/woody.json" <<'WQ'
-import json, sys
-q, r = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
-ns = sum(1 for s in r["singularities"] if not s["on_boundary"])
-d, h = q["domain"], r["parameters"]["size"]
-print(q["counts"]["all_quad"] and q["topology"]["components"] == 1 and q["topology"]["orientation_consistent"] and
-      q["validity"]["inverted_faces"] == 0 and q["validity"]["bad_quads"] == 0 and q["counts"]["degenerate_faces"] == 0 and
-      d["boundary_hausdorff"] <= h / 10. and abs(d["area_rel_diff"]) <= 1e-3 and q["irregular"]["interior_irregular"] == ns and
-      q["irregular"]["boundary_irregular"] <= len(r["input"]["corners"]))
-WQ
-)" = "True" ]; then
-    ok "woody.obj: valid blocks; quadcheck.py: all quads, conforming, none inverted, boundary and area within bounds, irregular vertices = singularities"
-  else fail "woody.obj: $(json_get "$work/woody.json" "(r.get('blocks'), r.get('error'))" 2>&1 | head -c 400)"; fi
+  verdict=$( [ -f "$work/qc_woody.json" ] && planar_quadcheck_verdict "$work/qc_woody.json" "$work/woody.json" corners_and_tfi)
+  if [ "$(json_get "$work/woody.json" "r['blocks']['valid']")" = "True" ] && [ "$verdict" = "ok" ]; then
+    ok "woody.obj: valid blocks; quadcheck.py: every criterion of issue 5, quality floor included"
+  else fail "woody.obj: ${verdict:-no quadcheck report} $(json_get "$work/woody.json" "(r.get('blocks', {}).get('valid'), r.get('error'))" 2>&1 | head -c 300)"; fi
 else
   echo "skip - woody.obj judged by quadcheck.py (no team data folder)"
+fi
+# --- mesh on Triangle's A.poly (team folder, not copied: Triangle's own terms restrict its redistribution), judged
+# by quadcheck.py against its triangulation at the same size: every criterion of issue 5, quality floor included
+# (it had eta 0.63 / 0.932 / 76 %: no step of the global corner-angle smoother was accepted, one boundary edge at its
+# deviation limit exceeded it by round-off at any step; 0.63 / 0.97 / 92 % since)
+if [ -n "$shared" ] && [ -f "$shared/tools/quadcheck.py" ] && [ -f "$shared/data/public/planar/triangle/A.poly" ]; then
+  in="$shared/data/public/planar/triangle/A.poly"
+  expect_success "mesh A.poly" mesh "$in" -o "$work/q_A.msh" --report "$work/q_A.json" --quiet
+  "$cfqm" triangulate "$in" -o "$work/dom_A.off" --size "$(json_get "$work/q_A.json" "r['parameters']['size']")" --quiet
+  python3 "$shared/tools/quadcheck.py" "$work/q_A.msh" --domain "$work/dom_A.off" --json "$work/qc_A.json" >/dev/null 2>&1
+  verdict=$( [ -f "$work/qc_A.json" ] && planar_quadcheck_verdict "$work/qc_A.json" "$work/q_A.json" corners_and_tfi)
+  if [ "$verdict" = "ok" ]; then ok "quadcheck.py: A.poly quad mesh meets every criterion, quality floor included"
+  else fail "quadcheck.py on A.poly: ${verdict:-no quadcheck report}"; fi
+else
+  echo "skip - A.poly judged by quadcheck.py (no team data folder)"
 fi
 
 # --- mesh on surfaces: a chart per block; all quads, irregular vertices = singularities, judged by quadcheck.py

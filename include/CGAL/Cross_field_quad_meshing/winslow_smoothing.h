@@ -356,7 +356,7 @@ struct Angle_smoothing_result
 {
   int iterations = 0;           ///< accepted Levenberg–Marquardt steps
   int rejected = 0;             ///< rejected trial steps (energy not lower, or a quad would fold)
-  bool converged = false;       ///< stopped because a step lowered the energy by less than 0.3 %
+  bool converged = false;       ///< stopped because a step lowered the energy by less than 1 %
   double energy_before = 0., energy_after = 0.; ///< \f$ E \f$ at the start and the end
   std::size_t free_vertices = 0;    ///< interior vertices moved (2 unknowns each)
   std::size_t sliding_vertices = 0; ///< boundary vertices sliding on the input boundary (1 unknown each)
@@ -377,7 +377,12 @@ struct Angle_smoothing_result
  * a grid line of similar length. Each iteration assembles \f$ J^T J \f$ and \f$ J^T f \f$ of all the terms and solves
  * \f$ (J^T J + \lambda\,\mathrm{diag}) d = -J^T f \f$ (one sparse Cholesky factorisation, the pattern analysed once).
  * A step is kept only if it lowers \f$ E \f$ and leaves every valid quad valid (positive cross product at its four
- * corners); otherwise \f$ \lambda \f$ grows tenfold. The iterations stop when a step lowers \f$ E \f$ by less than 0.3 %.
+ * corners); otherwise \f$ \lambda \f$ grows tenfold (after a kept step it shrinks tenfold, if the step before was kept
+ * too). The vertices of a quad the step would fold, and the sliding ends of a boundary edge it would let stray from
+ * the input boundary by more than 5 % of the mean edge length (or than at the start), or whose sliver grows past its
+ * share of the area budget when the slivers overdraw it, are held at their current positions and the checks repeated:
+ * one such spot does not hold back the step of the whole mesh. The iterations stop when a step lowers \f$ E \f$ by
+ * less than 1 %.
  *
  * The interior vertices move freely; singular vertices (valence \f$ \ne 4 \f$) too. Boundary vertices stay fixed unless
  * `boundary_loops` is given: then every boundary vertex that lies on one of these closed polylines (within

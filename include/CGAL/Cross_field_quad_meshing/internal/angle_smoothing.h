@@ -288,7 +288,7 @@ inline std::vector<Term> ratio_terms(std::size_t nv, const std::vector<Quad>& qu
 struct Options
 {
   int max_iterations = 25;        // Levenberg-Marquardt iterations (accepted or not)
-  double tolerance = 3e-3;        // stop when an accepted step lowers E by less than this fraction
+  double tolerance = 1e-2;        // stop when an accepted step lowers E by less than this fraction
   double ratio_weight = 0.1;      // weight of the length-ratio terms inside (the corner terms have weight 1)
   double boundary_ratio_weight = 3.; // ... along the boundary: keeps the boundary edges evenly spread
   double irregular_slack = 0.5;   // fraction of the eta cap used as dead zone at irregular vertices, 0 for none
@@ -349,15 +349,19 @@ inline Result smooth(std::vector<P2>& x, const std::vector<Quad>& quads, const s
 
   // ---- boundary edges with a sliding end, and how far each may stray from the boundary: as far as at the start,
   // or 5 % of the mean edge length (so sliding cannot coarsen the boundary where it is curved); and how much their
-  // slivers may grow in all (sliding_area_cap)
+  // slivers may grow in all: up to sliding_area_cap of the area (sliver_limit), or as they were if larger. That
+  // budget is also shared among the edges by length (bedge_area_limit: initial sliver plus share): when a step
+  // overdraws it, the edges over their share hold back their ends, not the step of the whole mesh.
   std::vector<std::array<std::size_t, 2> > bedges;
-  std::vector<double> bedge_limit;
+  std::vector<double> bedge_limit, bedge_area_limit, bedge_area;
   double sliver_limit = 0.;
   {
     std::vector<std::array<std::size_t, 2> > e;
     for(const Quad& q : quads)
       for(int k = 0; k < 4; ++k) e.push_back({{(std::min)(q[k], q[(k + 1) % 4]), (std::max)(q[k], q[(k + 1) % 4])}});
     std::sort(e.begin(), e.end());
+    double slivers = 0., length = 0.;
+    std::vector<double> lengths;
     for(std::size_t i = 0; i < e.size(); ++i)
     {
       const bool single = (i == 0 || e[i - 1] != e[i]) && (i + 1 == e.size() || e[i + 1] != e[i]);
@@ -366,9 +370,15 @@ inline Result smooth(std::vector<P2>& x, const std::vector<Quad>& quads, const s
       bedges.push_back(e[i]);
       const Boundary_slider::Chord_error ce = slider.chord_error(loop[a], arc[a], arc[b], x[a], x[b]);
       bedge_limit.push_back((std::max)(ce.deviation, 0.05 * h));
-      sliver_limit += ce.area;
+      bedge_area_limit.push_back(ce.area);
+      slivers += ce.area;
+      lengths.push_back(std::hypot(x[a][0] - x[b][0], x[a][1] - x[b][1]));
+      length += lengths.back();
     }
-    sliver_limit = (std::max)(sliver_limit, sliding_area_cap * quads_area(x, quads));
+    sliver_limit = (std::max)(slivers, sliding_area_cap * quads_area(x, quads));
+    const double spare = sliver_limit - slivers;
+    bedge_area.resize(bedges.size());
+    for(std::size_t i = 0; i < bedges.size(); ++i) bedge_area_limit[i] += length > 0. ? spare * lengths[i] / length : 0.;
   }
 
   // ---- the terms of E, the pattern of H = J^T J (lower triangle), and for each term the slots of its 6 x 6 block
@@ -480,10 +490,16 @@ inline Result smooth(std::vector<P2>& x, const std::vector<Quad>& quads, const s
   solver.set_nested_dissection(n > 30000);
   solver.analyze(H);
   double lambda = 1e-3;
+  // The damping shrinks tenfold after a kept step only if the step before was kept too: after a step rejected at
+  // lambda / 10 it stays at lambda. Shrinking after every kept step made it swing between two values, every other
+  // factorisation wasted on a step that raised E (the cos^4 terms are far from quadratic).
+  bool last_kept = true;
   Eigen::VectorXd g(n), d(n);
   std::vector<P2> trial;
   std::vector<double> trial_arc;
   std::vector<P2> tangent(nv);
+  std::vector<std::size_t> held; // vertices held back from a trial step
+  const int max_hold_rounds = 20;
   for(int it = 0; it < opt.max_iterations; ++it)
   {
     if(E <= 1e-24 * double(nt)) { res.converged = true; break; } // already right angles to round-off
@@ -539,23 +555,41 @@ inline Result smooth(std::vector<P2>& x, const std::vector<Quad>& quads, const s
       }
       else { trial[v][0] += d[col[v]]; trial[v][1] += d[col[v] + 1]; }
     }
+    // A step that folds a quad or lets a boundary edge stray too far is not thrown away whole: the vertices of the
+    // offending quads and edges keep their current (valid) positions and the checks are repeated, since holding
+    // vertices back can fold a neighbour. Rejecting the whole step let one edge block the whole mesh: an edge that
+    // starts at its deviation limit exceeds it by round-off at any step however short, and on Triangle's A.poly and
+    // woody.obj no step was ever accepted.
     bool folds = false;
-    for(std::size_t qi = 0; qi < nq && !folds; ++qi)
-      if(valid[qi] && !quad_is_valid(trial, quads[qi])) folds = true;
-    double slivers = 0.;
-    for(std::size_t i = 0; i < bedges.size() && !folds; ++i)
+    for(int round = 0;; ++round)
     {
-      const std::size_t a = bedges[i][0], b = bedges[i][1];
-      const Boundary_slider::Chord_error ce = slider.chord_error(loop[a], trial_arc[a], trial_arc[b], trial[a], trial[b]);
-      if(ce.deviation > bedge_limit[i]) folds = true;
-      slivers += ce.area;
+      held.clear();
+      for(std::size_t qi = 0; qi < nq; ++qi)
+        if(valid[qi] && !quad_is_valid(trial, quads[qi])) held.insert(held.end(), quads[qi].begin(), quads[qi].end());
+      double slivers = 0.;
+      for(std::size_t i = 0; i < bedges.size(); ++i)
+      {
+        const std::size_t a = bedges[i][0], b = bedges[i][1];
+        const Boundary_slider::Chord_error ce = slider.chord_error(loop[a], trial_arc[a], trial_arc[b], trial[a], trial[b]);
+        if(ce.deviation > bedge_limit[i]) { held.push_back(a); held.push_back(b); }
+        bedge_area[i] = ce.area;
+        slivers += ce.area;
+      }
+      if(slivers > sliver_limit) // over the budget: the edges over their share hold back their ends
+        for(std::size_t i = 0; i < bedges.size(); ++i)
+          if(bedge_area[i] > bedge_area_limit[i]) { held.push_back(bedges[i][0]); held.push_back(bedges[i][1]); }
+      if(held.empty()) break;
+      bool changed = false;
+      for(std::size_t v : held)
+        if(trial[v] != x[v]) { trial[v] = x[v]; trial_arc[v] = arc[v]; changed = true; }
+      if(!changed || round == max_hold_rounds) { folds = true; break; }
     }
-    if(slivers > sliver_limit) folds = true;
     const double Et = folds ? E : energy(trial);
     if(folds || !(Et < E))
     {
       ++res.rejected;
       lambda *= 10.;
+      last_kept = false;
       if(lambda > 1e8) break;
       continue;
     }
@@ -564,7 +598,8 @@ inline Result smooth(std::vector<P2>& x, const std::vector<Quad>& quads, const s
     arc.swap(trial_arc);
     E = Et;
     ++res.iterations;
-    lambda = (std::max)(lambda * 0.1, 1e-9);
+    if(last_kept) lambda = (std::max)(lambda * 0.1, 1e-9);
+    last_kept = true;
     if(decrease < opt.tolerance) { res.converged = true; break; }
   }
   res.energy_after = E;
