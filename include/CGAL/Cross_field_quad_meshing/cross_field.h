@@ -398,8 +398,8 @@ Cross_field_result compute_cross_field(const TriangleMesh& tm, EdgeCrossMap cros
   }
 
   // planar: the real CR Laplacian K, the operator of each component (half the memory of the
-  // interleaved real form of A)
-  const internal::Sp_matrix A = d.planar ? internal::cr_laplacian(d) : internal::real_connection_laplacian(d);
+  // interleaved real form of A); the solver takes A over (on planar meshes it keeps only its free block)
+  internal::Sp_matrix A = d.planar ? internal::cr_laplacian(d) : internal::real_connection_laplacian(d);
   internal::Ginzburg_landau_solver solver(A, d.edge_mass, fixed, penalty, target, eps, d.planar);
   if(verbose) std::cerr << "[cross field] setup done at " << elapsed() << " s\n";
   Eigen::VectorXd x = solver.initial_guess(verbose);

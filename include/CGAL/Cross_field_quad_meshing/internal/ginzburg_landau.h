@@ -183,16 +183,18 @@ public:
   typedef Eigen::VectorXd Vector;
 
   // A: real form of the connection Laplacian (2n x 2n), or, with real_operator, possibly the real
-  // CR Laplacian K itself (n x n: the operator of each component, half the memory); mass: m_e; fixed: eliminated edges
-  // (strong alignment); penalty: p_e (weak alignment, 0 = none); target: t_e.
-  Ginzburg_landau_solver(const Sp_matrix& A, const std::vector<double>& mass,
+  // CR Laplacian K itself (n x n: the operator of each component, half the memory); the solver
+  // takes it over (A is left empty). mass: m_e; fixed: eliminated edges (strong alignment);
+  // penalty: p_e (weak alignment, 0 = none); target: t_e.
+  Ginzburg_landau_solver(Sp_matrix& A, const std::vector<double>& mass,
                          const std::vector<char>& fixed, const std::vector<double>& penalty,
                          const std::vector<std::complex<double> >& target, double epsilon,
                          bool real_operator = false)
-    : m_A(A), m_mass(mass), m_fixed(fixed), m_penalty(penalty), m_target(target),
+    : m_mass(mass), m_fixed(fixed), m_penalty(penalty), m_target(target),
       m_inv_eps2(1. / (epsilon * epsilon)), m_n(mass.size()), m_real(real_operator),
       m_scalar_A(real_operator && std::size_t(A.rows()) == mass.size())
   {
+    m_A.swap(A);
     m_free_of_edge.assign(m_n, -1);
     for(std::size_t e = 0; e < m_n; ++e)
       if(!m_fixed[e])
@@ -207,6 +209,7 @@ public:
       m_K = scalar_free_block();
       m_scalar_a.set_many_solves(true);
       m_scalar_b.set_many_solves(true);
+      keep_only_free_block();
     }
   }
 
@@ -220,8 +223,7 @@ public:
   // E(x)
   double energy(const Vector& x) const
   {
-    const Vector Ax = apply_A(x);
-    double E = 0.5 * x.dot(Ax);
+    double E = quadratic_energy(x);
     for(std::size_t e = 0; e < m_n; ++e)
     {
       const double a = x[2 * e], b = x[2 * e + 1];
@@ -239,15 +241,15 @@ public:
   // gradient with respect to the free variables (size 2 * number_of_free_edges())
   Vector gradient(const Vector& x) const
   {
-    const Vector Ax = apply_A(x);
+    const Vector Ax = free_rows_of_A_times(x);
     Vector g(2 * m_free_edges.size());
     for(std::size_t k = 0; k < m_free_edges.size(); ++k)
     {
       const std::size_t e = m_free_edges[k];
       const double a = x[2 * e], b = x[2 * e + 1];
       const double c = m_mass[e] * m_inv_eps2 * (a * a + b * b - 1.);
-      g[2 * k] = Ax[2 * e] + c * a;
-      g[2 * k + 1] = Ax[2 * e + 1] + c * b;
+      g[2 * k] = Ax[2 * k] + c * a;
+      g[2 * k + 1] = Ax[2 * k + 1] + c * b;
       if(m_penalty[e] > 0.)
       {
         g[2 * k] += m_penalty[e] * (a - m_target[e].real());
@@ -280,13 +282,13 @@ public:
     {
       // Q x_f = -(A x_c)_f + P t
       if(!m_real) add_penalty_to_diagonal(Q, 1.);
-      const Vector Axc = apply_A(x);
+      const Vector Axc = fixed_columns_of_A_times(x);
       Vector rhs(2 * m_free_edges.size());
       for(std::size_t k = 0; k < m_free_edges.size(); ++k)
       {
         const std::size_t e = m_free_edges[k];
-        rhs[2 * k] = -Axc[2 * e] + m_penalty[e] * m_target[e].real();
-        rhs[2 * k + 1] = -Axc[2 * e + 1] + m_penalty[e] * m_target[e].imag();
+        rhs[2 * k] = -Axc[2 * k] + m_penalty[e] * m_target[e].real();
+        rhs[2 * k + 1] = -Axc[2 * k + 1] + m_penalty[e] * m_target[e].imag();
       }
       if(m_real ? solver.factor_scalar(m_K) : solver.factor(Q, false))
         scatter(solver.solve(rhs), x);
@@ -367,15 +369,13 @@ public:
       if(!solver.factor(S, false)) return;
     }
     // constant part of the right-hand side: -tau (A x_c)_f + tau P t
-    Vector xc = x;
-    for(std::size_t e : m_free_edges) { xc[2 * e] = 0.; xc[2 * e + 1] = 0.; }
-    const Vector Axc = apply_A(xc);
+    const Vector Axc = fixed_columns_of_A_times(x);
     Vector c(2 * m_free_edges.size());
     for(std::size_t k = 0; k < m_free_edges.size(); ++k)
     {
       const std::size_t e = m_free_edges[k];
-      c[2 * k] = tau * (-Axc[2 * e] + m_penalty[e] * m_target[e].real());
-      c[2 * k + 1] = tau * (-Axc[2 * e + 1] + m_penalty[e] * m_target[e].imag());
+      c[2 * k] = tau * (-Axc[2 * k] + m_penalty[e] * m_target[e].real());
+      c[2 * k + 1] = tau * (-Axc[2 * k + 1] + m_penalty[e] * m_target[e].imag());
     }
     for(int it = 0; it < steps; ++it)
     {
@@ -798,9 +798,11 @@ private:
   double energy_change(const Vector& x, const Vector& y) const
   {
     const Vector v = y - x;
-    const Vector Av = apply_A(v);
-    const Vector Ax = apply_A(x);
-    double dE = v.dot(Ax) + 0.5 * v.dot(Av);
+    // v vanishes on the fixed edges: only the free rows of A x and A v count
+    const Vector vf = free_part(v);
+    const Vector Av = free_rows_of_A_times(v);
+    const Vector Ax = free_rows_of_A_times(x);
+    double dE = vf.dot(Ax) + 0.5 * vf.dot(Av);
     for(std::size_t e = 0; e < m_n; ++e)
     {
       const double a = x[2 * e], b = x[2 * e + 1], va = v[2 * e], vb = v[2 * e + 1];
@@ -814,6 +816,7 @@ private:
     return dE;
   }
 
+  // A x in the interleaved real form (all edges); only before keep_only_free_block()
   Vector apply_A(const Vector& x) const
   {
     if(!m_scalar_A) return m_A * x;
@@ -822,6 +825,78 @@ private:
     const Vector yr = m_A * Vector(re), yi = m_A * Vector(im);
     Vector y(2 * n);
     for(Eigen::Index k = 0; k < n; ++k) { y[2 * k] = yr[k]; y[2 * k + 1] = yi[k]; }
+    return y;
+  }
+
+  // the free values of x (interleaved, 2 per free edge)
+  Vector free_part(const Vector& x) const
+  {
+    Vector xf(2 * m_free_edges.size());
+    for(std::size_t k = 0; k < m_free_edges.size(); ++k)
+    {
+      xf[2 * k] = x[2 * m_free_edges[k]];
+      xf[2 * k + 1] = x[2 * m_free_edges[k] + 1];
+    }
+    return xf;
+  }
+
+  // Planar meshes: the fixed values x_c never change (they are the targets), so A enters the
+  // energy only through A_ff (= m_K - P), the constant vector A_fc x_c and the constant
+  // x_c^T A_cc x_c / 2: these replace A, which is freed (the field's peak memory held A and m_K,
+  // 9 MB each at 100k triangles).
+  void keep_only_free_block()
+  {
+    Vector xc = Vector::Zero(2 * m_n);
+    for(std::size_t e = 0; e < m_n; ++e)
+      if(m_fixed[e]) { xc[2 * e] = m_target[e].real(); xc[2 * e + 1] = m_target[e].imag(); }
+    const Vector Axc = apply_A(xc);
+    m_fixed_energy = 0.5 * xc.dot(Axc);
+    m_coupling = free_part(Axc);
+    Sp_matrix().swap(m_A);
+    m_free_block_only = true;
+  }
+
+  // rows of the free edges of A x (interleaved, 2 per free edge)
+  Vector free_rows_of_A_times(const Vector& x) const
+  {
+    if(!m_free_block_only) return free_part(apply_A(x));
+    Vector y = free_block_times(free_part(x));
+    for(std::size_t k = 0; k < m_free_edges.size(); ++k)
+    {
+      const double p = m_penalty[m_free_edges[k]];
+      y[2 * k] += m_coupling[2 * k] - p * x[2 * m_free_edges[k]];
+      y[2 * k + 1] += m_coupling[2 * k + 1] - p * x[2 * m_free_edges[k] + 1];
+    }
+    return y;
+  }
+
+  // (A x_c)_f for the fixed values of x (interleaved, 2 per free edge)
+  Vector fixed_columns_of_A_times(const Vector& x) const
+  {
+    if(m_free_block_only) return m_coupling;
+    Vector xc = x;
+    for(std::size_t e : m_free_edges) { xc[2 * e] = 0.; xc[2 * e + 1] = 0.; }
+    return free_part(apply_A(xc));
+  }
+
+  // x^T A x / 2
+  double quadratic_energy(const Vector& x) const
+  {
+    if(!m_free_block_only) return 0.5 * x.dot(apply_A(x));
+    // x_f^T A_ff x_f / 2 + x_f^T A_fc x_c + x_c^T A_cc x_c / 2
+    const Vector xf = free_part(x);
+    const Vector Ax = free_rows_of_A_times(x); // A_ff x_f + A_fc x_c
+    return 0.5 * xf.dot(Ax) + 0.5 * xf.dot(m_coupling) + m_fixed_energy;
+  }
+
+  // m_K applied to both components of an interleaved free vector
+  Vector free_block_times(const Vector& xf) const
+  {
+    const Eigen::Index nf = Eigen::Index(m_free_edges.size());
+    Eigen::Map<const Vector, 0, Eigen::InnerStride<2> > re(xf.data(), nf), im(xf.data() + 1, nf);
+    const Vector yr = m_K * Vector(re), yi = m_K * Vector(im);
+    Vector y(2 * nf);
+    for(Eigen::Index k = 0; k < nf; ++k) { y[2 * k] = yr[k]; y[2 * k + 1] = yi[k]; }
     return y;
   }
 
@@ -834,7 +909,18 @@ private:
   Sp_matrix free_block_of_A() const
   {
     std::vector<Sp_triplet> t;
-    if(m_scalar_A)
+    if(m_free_block_only)
+    { // m_K - P on both components
+      t.reserve(2 * m_K.nonZeros());
+      for(int c = 0; c < m_K.outerSize(); ++c)
+        for(Sp_matrix::InnerIterator itr(m_K, c); itr; ++itr)
+        {
+          const double v = itr.value() - (itr.row() == c ? m_penalty[m_free_edges[std::size_t(c)]] : 0.);
+          t.emplace_back(2 * int(itr.row()), 2 * c, v);
+          t.emplace_back(2 * int(itr.row()) + 1, 2 * c + 1, v);
+        }
+    }
+    else if(m_scalar_A)
     {
       t.reserve(2 * m_A.nonZeros());
       for(int c = 0; c < m_A.outerSize(); ++c)
@@ -969,7 +1055,7 @@ private:
     }
   }
 
-  const Sp_matrix& m_A;
+  Sp_matrix m_A; // empty once m_free_block_only
   const std::vector<double>& m_mass;
   const std::vector<char>& m_fixed;
   const std::vector<double>& m_penalty;
@@ -980,6 +1066,10 @@ private:
   bool m_scalar_A; // m_A is the n x n operator of each component
   Gl_planar_options m_planar_options;
   Sp_matrix m_K; // planar: scalar block of A_ff + P (n_free x n_free)
+  // planar: m_A is freed, the energy uses m_K, (A x_c)_f and x_c^T A_cc x_c / 2 (see keep_only_free_block())
+  bool m_free_block_only = false;
+  Vector m_coupling;
+  double m_fixed_energy = 0.;
   // planar: n x n solvers analysed once (pattern of m_K), refactorised for the start, the MBO
   // smoothing and the two preconditioner blocks
   mutable Sparse_spd_solver m_scalar_a, m_scalar_b;
