@@ -263,8 +263,9 @@ void compute_face_cross_directions(const TriangleMesh& tm, const EdgeCrossMap& c
  * except the amplitude one when \f$ \varepsilon \f$ is about the mesh size: its shift then makes it diagonally
  * dominant enough for two symmetric Gauss-Seidel sweeps (one factorisation less, cheaper CG iterations); the general
  * path takes over if that fails. All the real n x n factorisations of a planar solve (start, smoothing,
- * preconditioners) share one symbolic analysis, and with CHOLMOD their factors are made simplicial,
- * whose single right-hand-side solves are faster.
+ * preconditioners) share one symbolic analysis (approximate minimum degree ordering, the pattern of the factor)
+ * and store their values in single precision, computed in double (the start is refined back to double precision):
+ * the two factors held at once take 12 bytes per factor entry instead of 24.
  *
  * \tparam TriangleMesh a model of `FaceListGraph`, `EdgeListGraph` and `HalfedgeListGraph`
  * \tparam EdgeCrossMap a model of `ReadWritePropertyMap` with `boost::graph_traits<TriangleMesh>::%edge_descriptor`

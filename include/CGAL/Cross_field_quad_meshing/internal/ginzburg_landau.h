@@ -101,19 +101,23 @@ class Interleaved_spd_solver
 public:
   typedef Eigen::VectorXd Vector;
 
-  // shared: a solver whose symbolic analysis (of the scalar pattern) is reused, or null
-  explicit Interleaved_spd_solver(Sparse_spd_solver* shared = nullptr) : m_solver(shared ? *shared : m_own) {}
+  // scalar: the factor that factor_scalar() fills (planar meshes: its symbolic analysis, that of
+  // the scalar pattern, is shared), or null
+  explicit Interleaved_spd_solver(Compact_cholesky* scalar = nullptr) : m_scalar(scalar) {}
 
   // the scalar n x n matrix of both components (planar meshes), with the shared pattern
   bool factor_scalar(const Sp_matrix& S)
   {
+    CGAL_precondition(m_scalar != nullptr);
     m_split = true;
-    return m_solver.factorize(S);
+    m_use_scalar = true;
+    return m_scalar->factorize(S);
   }
 
   bool factor(const Sp_matrix& Q, bool split_components)
   {
     m_split = split_components;
+    m_use_scalar = false;
     if(!m_split)
       return m_solver.solve_once_factor(Q);
     std::vector<Sp_triplet> t;
@@ -133,16 +137,17 @@ public:
       return m_solver.solve(b);
     const Eigen::Index m = b.size() / 2;
     Eigen::Map<const Vector, 0, Eigen::InnerStride<2> > re(b.data(), m), im(b.data() + 1, m);
-    const Vector xr = m_solver.solve(Vector(re)), xi = m_solver.solve(Vector(im));
+    const Vector xr = m_use_scalar ? m_scalar->solve(Vector(re)) : m_solver.solve(Vector(re));
+    const Vector xi = m_use_scalar ? m_scalar->solve(Vector(im)) : m_solver.solve(Vector(im));
     Vector x(b.size());
     for(Eigen::Index k = 0; k < m; ++k) { x[2 * k] = xr[k]; x[2 * k + 1] = xi[k]; }
     return x;
   }
 
 private:
-  Sparse_spd_solver m_own;
-  Sparse_spd_solver& m_solver;
-  bool m_split = false;
+  Sparse_spd_solver m_solver;
+  Compact_cholesky* m_scalar;
+  bool m_split = false, m_use_scalar = false;
 };
 
 struct Gl_report
@@ -207,8 +212,7 @@ public:
     if(m_real)
     {
       m_K = scalar_free_block();
-      m_scalar_a.set_many_solves(true);
-      m_scalar_b.set_many_solves(true);
+      m_pattern.analyze(m_K);
       keep_only_free_block();
     }
   }
@@ -291,7 +295,14 @@ public:
         rhs[2 * k + 1] = -Axc[2 * k + 1] + m_penalty[e] * m_target[e].imag();
       }
       if(m_real ? solver.factor_scalar(m_K) : solver.factor(Q, false))
-        scatter(solver.solve(rhs), x);
+      {
+        Vector xf = solver.solve(rhs);
+        // the planar factor is stored in single precision: two steps of iterative refinement
+        // bring the start back to the double-precision solution of m_K x_f = rhs
+        for(int step = 0; m_real && step < 2; ++step)
+          xf += solver.solve(rhs - free_block_times(xf));
+        scatter(xf, x);
+      }
       else if(verbose)
         std::cerr << "[cross field] the constrained quadratic problem is singular\n";
     }
@@ -564,11 +575,12 @@ private:
     const Sp_matrix& K = m_K;
     Vector c(nf);
     for(Eigen::Index k = 0; k < nf; ++k) c[k] = m_mass[m_free_edges[std::size_t(k)]] * m_inv_eps2;
-    Sp_matrix S_rad;          // K + radial_shift m/eps^2, when swept instead of factorised
-    Vector rad_inv_diag, zr; // 1 / diagonal of S_rad; the amplitude part of a preconditioned residual
+    // when the amplitude block K + radial_shift m/eps^2 is swept instead of factorised: its
+    // diagonal shift and the inverse of its diagonal (the sweeps read K itself: no copy)
+    Vector rad_shift, rad_inv_diag, zr; // zr: the amplitude part of a preconditioned residual
     bool sweep_radial = false;
-    Sparse_spd_solver& radial = m_scalar_a;
-    Sparse_spd_solver& tangential = m_scalar_b;
+    Compact_cholesky& radial = m_scalar_a;
+    Compact_cholesky& tangential = m_scalar_b;
     {
       const auto tf = Clock::now();
       Sp_matrix S = K;
@@ -581,10 +593,10 @@ private:
       bool ok = true;
       if(sweep_radial)
       {
-        S_rad = S;
-        S_rad.makeCompressed();
+        rad_shift = o.radial_shift * c;
         rad_inv_diag.resize(nf);
-        for(Eigen::Index k = 0; k < nf; ++k) rad_inv_diag[k] = 1. / S_rad.coeff(int(k), int(k));
+        for(Eigen::Index k = 0; k < nf; ++k) rad_inv_diag[k] = 1. / S.coeff(int(k), int(k));
+        radial.release(); // it held the smoothing's factor, not needed any more
       }
       else
       {
@@ -624,7 +636,7 @@ private:
         vr[k] = ua[k] * r[2 * k] + ub[k] * r[2 * k + 1];
         vi[k] = -ub[k] * r[2 * k] + ua[k] * r[2 * k + 1];
       }
-      if(sweep_radial) symmetric_gauss_seidel(S_rad, rad_inv_diag, vr, o.radial_sweeps, zr);
+      if(sweep_radial) symmetric_gauss_seidel(K, rad_shift, rad_inv_diag, vr, o.radial_sweeps, zr);
       else zr = radial.solve(vr);
       const Vector yt = tangential.solve(vi);
       z.resize(2 * nf);
@@ -715,10 +727,12 @@ private:
   }
 
   // z = M^-1 r: `sweeps` steps of symmetric Gauss-Seidel (a forward then a backward sweep) on
-  // S z = r from z = 0, S symmetric with both triangles stored (compressed) and inv_diag = 1/S_ii.
-  // For a fixed number of sweeps this is a fixed symmetric positive definite linear operator, so
-  // it can serve as (part of) a CG preconditioner. Each update is z_i += (r_i - (S z)_i) / S_ii.
-  static void symmetric_gauss_seidel(const Sp_matrix& S, const Vector& inv_diag, const Vector& r, int sweeps, Vector& z)
+  // (S + diag(shift)) z = r from z = 0, S symmetric with both triangles stored (compressed) and
+  // inv_diag = 1/(S_ii + shift_i). For a fixed number of sweeps this is a fixed symmetric positive
+  // definite linear operator, so it can serve as (part of) a CG preconditioner. Each update is
+  // z_i += (r_i - ((S + diag(shift)) z)_i) / (S_ii + shift_i).
+  static void symmetric_gauss_seidel(const Sp_matrix& S, const Vector& shift, const Vector& inv_diag, const Vector& r,
+                                     int sweeps, Vector& z)
   {
     const Eigen::Index n = S.cols();
     const int* outer = S.outerIndexPtr();
@@ -726,7 +740,7 @@ private:
     const double* val = S.valuePtr();
     z.setZero(n);
     auto relax = [&](Eigen::Index i) {
-      double acc = r[i];
+      double acc = r[i] - shift[i] * z[i];
       for(int p = outer[i]; p < outer[i + 1]; ++p) acc -= val[p] * z[inner[p]];
       z[i] += acc * inv_diag[i];
     };
@@ -1070,9 +1084,10 @@ private:
   bool m_free_block_only = false;
   Vector m_coupling;
   double m_fixed_energy = 0.;
-  // planar: n x n solvers analysed once (pattern of m_K), refactorised for the start, the MBO
-  // smoothing and the two preconditioner blocks
-  mutable Sparse_spd_solver m_scalar_a, m_scalar_b;
+  // planar: n x n factors sharing one symbolic analysis (pattern of m_K), refactorised for the
+  // start, the MBO smoothing and the two preconditioner blocks
+  Cholesky_pattern m_pattern;
+  mutable Compact_cholesky m_scalar_a{m_pattern}, m_scalar_b{m_pattern};
   std::vector<int> m_free_of_edge;
   std::vector<std::size_t> m_free_edges;
 };

@@ -19,6 +19,11 @@
 
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
+#include <Eigen/OrderingMethods>
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
 #ifdef CGAL_CFQM_USE_CHOLMOD
 #include <Eigen/CholmodSupport>
 #endif
@@ -99,7 +104,7 @@ public:
   // factorisation. Call before analyze(); no effect with the Eigen backend.
   void set_nested_dissection(bool b) { m_nested_dissection = b; }
 
-  // For a factor that serves many solves (the preconditioners of the Ginzburg-Landau CG): CHOLMOD
+  // For a factor that serves many solves (the planar Ginzburg-Landau CG used it before its Compact_cholesky): CHOLMOD
   // factorises simplicially (no supernodes). Its triangular solves with one right-hand side are about
   // twice as fast as the supernodal ones (which go through dense kernels sized for many right-hand
   // sides). The factor used to be computed supernodally and converted, which kept both forms in
@@ -154,6 +159,184 @@ private:
   bool m_analyzed = false;
   bool m_many_solves = false;
   bool m_nested_dissection = false;
+};
+
+// Symbolic analysis shared by Compact_cholesky factors of one sparsity pattern: a fill-reducing
+// ordering (approximate minimum degree), the elimination tree of the reordered matrix and the row
+// indices of its Cholesky factor L, column by column (diagonal first, then increasing rows).
+// The planar Ginzburg-Landau solve keeps two factors of the CR Laplacian's pattern at once (the
+// preconditioner's amplitude and phase blocks): sharing their pattern (4 bytes per entry of L) and
+// storing their values in single precision (4 bytes per entry) takes half the 24 bytes per entry
+// of two double-precision factors with their own indices.
+class Cholesky_pattern
+{
+public:
+  typedef Eigen::SparseMatrix<double> Matrix;
+
+  // S: symmetric, both triangles stored, compressed column-major, diagonal present
+  void analyze(const Matrix& S)
+  {
+    m_n = int(S.cols());
+    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> P;
+    Eigen::AMDOrdering<int> amd;
+    amd(S, P);
+    // Eigen's ordering functors return the permutation that maps positions of the reordered
+    // matrix to the original indices
+    m_new_to_old.assign(P.indices().data(), P.indices().data() + m_n);
+    m_old_to_new.assign(m_n, 0);
+    for(int k = 0; k < m_n; ++k) m_old_to_new[m_new_to_old[k]] = k;
+    const std::vector<int> parent = elimination_tree(S);
+    // each row k of L is the union of the etree paths from the entries of row k of the reordered
+    // matrix (left of the diagonal) up to k: one pass counts them per column, a second fills them in
+    std::vector<int> count(m_n, 0), flag(m_n, -1);
+    for_each_row_entry(S, parent, flag, [&](int /*k*/, int j) { ++count[j]; });
+    m_col_start.assign(std::size_t(m_n) + 1, 0);
+    for(int j = 0; j < m_n; ++j) m_col_start[j + 1] = m_col_start[j] + 1 + count[j];
+    m_row.resize(std::size_t(m_col_start[m_n]));
+    std::vector<std::int64_t> next(m_col_start.begin(), m_col_start.end() - 1);
+    for(int j = 0; j < m_n; ++j) m_row[std::size_t(next[j]++)] = j;
+    flag.assign(m_n, -1);
+    for_each_row_entry(S, parent, flag, [&](int k, int j) { m_row[std::size_t(next[j]++)] = k; });
+  }
+
+  bool is_analyzed() const { return m_n >= 0; }
+  int size() const { return m_n; }
+  std::int64_t nonzeros() const { return m_n < 0 ? 0 : m_col_start[m_n]; }
+
+private:
+  friend class Compact_cholesky;
+
+  // parent of each column in the elimination tree of the reordered matrix (-1: a root); Liu's
+  // algorithm with path compression through `ancestor`
+  std::vector<int> elimination_tree(const Matrix& S) const
+  {
+    std::vector<int> parent(m_n, -1), ancestor(m_n, -1);
+    for(int k = 0; k < m_n; ++k)
+      for(Matrix::InnerIterator it(S, m_new_to_old[k]); it; ++it)
+        for(int i = m_old_to_new[it.row()]; i != -1 && i < k;)
+        {
+          const int up = ancestor[i];
+          ancestor[i] = k;
+          if(up == -1) parent[i] = k;
+          i = up;
+        }
+    return parent;
+  }
+
+  // calls f(k, j) for every off-diagonal entry L_kj, row by row (increasing k)
+  template <class F>
+  void for_each_row_entry(const Matrix& S, const std::vector<int>& parent, std::vector<int>& flag, F f) const
+  {
+    for(int k = 0; k < m_n; ++k)
+    {
+      flag[k] = k;
+      for(Matrix::InnerIterator it(S, m_new_to_old[k]); it; ++it)
+        for(int i = m_old_to_new[it.row()]; i < k && flag[i] != k; i = parent[i])
+        {
+          flag[i] = k;
+          f(k, i);
+        }
+    }
+  }
+
+  int m_n = -1;
+  std::vector<int> m_new_to_old, m_old_to_new;
+  std::vector<std::int64_t> m_col_start; // column j of L: m_row[m_col_start[j] .. m_col_start[j + 1])
+  std::vector<int> m_row;
+};
+
+// L L^T = P S P^T with the pattern of a Cholesky_pattern, values in single precision: a
+// preconditioner (or a smoother's solver) that is applied many times. Computed in double
+// precision (left-looking, column by column), each entry rounded once when stored: L L^T is then
+// exactly the Cholesky factorisation of a matrix within about 1e-7 relative of S, still symmetric
+// positive definite, so the solves are a fixed SPD operator as conjugate gradients require.
+class Compact_cholesky
+{
+public:
+  typedef Eigen::SparseMatrix<double> Matrix;
+  typedef Eigen::VectorXd Vector;
+
+  explicit Compact_cholesky(const Cholesky_pattern& pattern) : m_p(pattern) {}
+
+  // S must have the pattern analysed (or a sub-pattern); false when it is not positive definite
+  bool factorize(const Matrix& S)
+  {
+    const int n = m_p.m_n;
+    const std::int64_t* cs = m_p.m_col_start.data();
+    const int* row = m_p.m_row.data();
+    m_values.resize(std::size_t(cs[n]));
+    float* L = m_values.data();
+    std::vector<double> x(n, 0.);
+    // head[j]: the columns k < j whose next entry to use is in row j (linked through next_col);
+    // pos[k]: the position of that entry in column k
+    std::vector<int> head(n, -1), next_col(n, -1);
+    std::vector<std::int64_t> pos(n, 0);
+    auto link = [&](int k) {
+      if(pos[k] < cs[k + 1]) { const int r = row[pos[k]]; next_col[k] = head[r]; head[r] = k; }
+    };
+    for(int j = 0; j < n; ++j)
+    {
+      // column j of P S P^T, on and below the diagonal
+      for(Matrix::InnerIterator it(S, m_p.m_new_to_old[j]); it; ++it)
+      {
+        const int i = m_p.m_old_to_new[it.row()];
+        if(i >= j) x[i] += it.value();
+      }
+      // L(j:n, j) = that column - sum over k with L_jk != 0 of L(j:n, k) L_jk
+      for(int k = head[j]; k != -1;)
+      {
+        const int next = next_col[k];
+        const std::int64_t p0 = pos[k];
+        const double ljk = L[p0];
+        for(std::int64_t q = p0; q < cs[k + 1]; ++q) x[row[q]] -= double(L[q]) * ljk;
+        ++pos[k];
+        link(k);
+        k = next;
+      }
+      const double d = x[j];
+      x[j] = 0.;
+      if(!(d > 0.) || !std::isfinite(d)) return false;
+      const double ljj = std::sqrt(d);
+      L[cs[j]] = float(ljj);
+      for(std::int64_t q = cs[j] + 1; q < cs[j + 1]; ++q) { L[q] = float(x[row[q]] / ljj); x[row[q]] = 0.; }
+      pos[j] = cs[j] + 1;
+      link(j);
+    }
+    return true;
+  }
+
+  // x = (P^T L L^T P)^-1 b
+  Vector solve(const Vector& b) const
+  {
+    const int n = m_p.m_n;
+    const std::int64_t* cs = m_p.m_col_start.data();
+    const int* row = m_p.m_row.data();
+    const float* L = m_values.data();
+    Vector y(n);
+    for(int k = 0; k < n; ++k) y[k] = b[m_p.m_new_to_old[k]];
+    for(int j = 0; j < n; ++j) // L y' = y
+    {
+      const double yj = y[j] / double(L[cs[j]]);
+      y[j] = yj;
+      for(std::int64_t q = cs[j] + 1; q < cs[j + 1]; ++q) y[row[q]] -= double(L[q]) * yj;
+    }
+    for(int j = n - 1; j >= 0; --j) // L^T y'' = y'
+    {
+      double s = y[j];
+      for(std::int64_t q = cs[j] + 1; q < cs[j + 1]; ++q) s -= double(L[q]) * y[row[q]];
+      y[j] = s / double(L[cs[j]]);
+    }
+    Vector x(n);
+    for(int k = 0; k < n; ++k) x[m_p.m_new_to_old[k]] = y[k];
+    return x;
+  }
+
+  // frees the values (a later factorize() allocates them again)
+  void release() { std::vector<float>().swap(m_values); }
+
+private:
+  const Cholesky_pattern& m_p;
+  std::vector<float> m_values;
 };
 
 } // namespace internal
