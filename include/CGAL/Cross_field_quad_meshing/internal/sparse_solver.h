@@ -76,14 +76,6 @@ public:
       m_solver.cholmod().method[0].ordering = CHOLMOD_METIS;
     }
 #endif
-#ifdef CGAL_CFQM_USE_CHOLMOD
-    if(m_many_solves)
-    { // a simplicial LL^T (see set_many_solves())
-      m_solver.cholmod().supernodal = CHOLMOD_SIMPLICIAL;
-      m_solver.cholmod().final_asis = 0;
-      m_solver.cholmod().final_ll = 1;
-    }
-#endif
     m_solver.analyzePattern(A);
 #ifdef CGAL_CFQM_USE_CHOLMOD
     if(m_nested_dissection && (m_solver.cholmod().status < CHOLMOD_OK || !m_solver.analysed()))
@@ -103,15 +95,6 @@ public:
   // gives a smaller factor: on a 51k-quad mesh 14.0M instead of 16.9M entries, 4.4 instead of 6.7 GFlop per
   // factorisation. Call before analyze(); no effect with the Eigen backend.
   void set_nested_dissection(bool b) { m_nested_dissection = b; }
-
-  // For a factor that serves many solves (the planar Ginzburg-Landau CG used it before its Compact_cholesky): CHOLMOD
-  // factorises simplicially (no supernodes). Its triangular solves with one right-hand side are about
-  // twice as fast as the supernodal ones (which go through dense kernels sized for many right-hand
-  // sides). The factor used to be computed supernodally and converted, which kept both forms in
-  // memory for a while and left the freed supernodal one in the heap: the 10k-triangle disk's field
-  // peaked at 1.39 KiB per triangle and took 0.69 s CPU, now 1.05 KiB and 0.57 s (2026-12-17).
-  // Call before analyze(); no effect with the Eigen backend (always simplicial).
-  void set_many_solves(bool b) { m_many_solves = b; }
 
   // Numeric factorisation with the pattern of the last analyze(); returns false when the matrix is
   // not (numerically) positive definite.
@@ -157,7 +140,6 @@ private:
   Eigen::SimplicialLDLT<Matrix, Eigen::Lower> m_solver;
 #endif
   bool m_analyzed = false;
-  bool m_many_solves = false;
   bool m_nested_dissection = false;
 };
 
