@@ -333,39 +333,39 @@ else
   echo "skip - MFEM square-disc.mesh judged by quadcheck.py (no team data folder)"
 fi
 
-# --- mesh on the public gingerbread man (woody.obj, from the team folder: no license to copy it): its crotch has a
-# 270- and a 214-degree corner one edge apart (one block corner), its hands +1/4 singularities beside flat corners
-# (anchored, not merged), its head a connection whose kept copy arrives far off (blended). Valid blocks, and
-# quadcheck.py against the input meets every criterion of issue 5: all quads, one component, none inverted, boundary
-# within h/10, area within 1e-3, interior irregular vertices = the singularities, boundary ones at most the corners,
-# and the quality floor (eta 0.35 / 0.92 / 75 % while the global corner-angle smoother's steps were rejected whole
-# because one boundary edge overdrew the sliver budget or sat at its deviation limit; 0.66 / 0.95 / 88 % since)
-if [ -n "$shared" ] && [ -f "$shared/tools/quadcheck.py" ] && [ -f "$shared/data/public/planar/common-3d-test-models/woody.obj" ]; then
-  in="$shared/data/public/planar/common-3d-test-models/woody.obj"
-  expect_success "mesh woody.obj" mesh "$in" -o "$work/woody.msh" --report "$work/woody.json" --quiet
-  python3 "$shared/tools/quadcheck.py" "$work/woody.msh" --domain "$in" --json "$work/qc_woody.json" >/dev/null 2>&1
-  verdict=$( [ -f "$work/qc_woody.json" ] && planar_quadcheck_verdict "$work/qc_woody.json" "$work/woody.json" corners_and_tfi)
-  if [ "$(json_get "$work/woody.json" "r['blocks']['valid']")" = "True" ] && [ "$verdict" = "ok" ]; then
-    ok "woody.obj: valid blocks; quadcheck.py: every criterion of issue 5, quality floor included"
-  else fail "woody.obj: ${verdict:-no quadcheck report} $(json_get "$work/woody.json" "(r.get('blocks', {}).get('valid'), r.get('error'))" 2>&1 | head -c 300)"; fi
-else
-  echo "skip - woody.obj judged by quadcheck.py (no team data folder)"
-fi
-# --- mesh on Triangle's A.poly (team folder, not copied: Triangle's own terms restrict its redistribution), judged
-# by quadcheck.py against its triangulation at the same size: every criterion of issue 5, quality floor included
-# (it had eta 0.63 / 0.932 / 76 %: no step of the global corner-angle smoother was accepted, one boundary edge at its
-# deviation limit exceeded it by round-off at any step; 0.63 / 0.97 / 92 % since)
-if [ -n "$shared" ] && [ -f "$shared/tools/quadcheck.py" ] && [ -f "$shared/data/public/planar/triangle/A.poly" ]; then
-  in="$shared/data/public/planar/triangle/A.poly"
-  expect_success "mesh A.poly" mesh "$in" -o "$work/q_A.msh" --report "$work/q_A.json" --quiet
-  "$cfqm" triangulate "$in" -o "$work/dom_A.off" --size "$(json_get "$work/q_A.json" "r['parameters']['size']")" --quiet
-  python3 "$shared/tools/quadcheck.py" "$work/q_A.msh" --domain "$work/dom_A.off" --json "$work/qc_A.json" >/dev/null 2>&1
-  verdict=$( [ -f "$work/qc_A.json" ] && planar_quadcheck_verdict "$work/qc_A.json" "$work/q_A.json" corners_and_tfi)
-  if [ "$verdict" = "ok" ]; then ok "quadcheck.py: A.poly quad mesh meets every criterion, quality floor included"
-  else fail "quadcheck.py on A.poly: ${verdict:-no quadcheck report}"; fi
-else
-  echo "skip - A.poly judged by quadcheck.py (no team data folder)"
-fi
+# --- public planar inputs of the team folder that may not be copied, judged by quadcheck.py against every criterion
+# of issue 5, quality floor included: all quads, one component, none inverted, boundary within h/10, area within
+# 1e-3, interior irregular vertices = the singularities, boundary ones at most the corners, eta floor; and valid
+# blocks. DOMAIN is what quadcheck compares with: "input" (a triangle mesh) or "triangulation" (a .poly: its
+# triangulation at the size the mesh used).
+judge_team_planar() { # TAG INPUT DOMAIN
+  local tag=$1 in=$2 domain=$3 dom=$2 verdict
+  expect_success "mesh $(basename "$in")" mesh "$in" -o "$work/q_$tag.msh" --report "$work/q_$tag.json" --quiet
+  if [ "$domain" = triangulation ]; then
+    dom="$work/dom_$tag.off"
+    "$cfqm" triangulate "$in" -o "$dom" --size "$(json_get "$work/q_$tag.json" "r['parameters']['size']")" --quiet
+  fi
+  python3 "$shared/tools/quadcheck.py" "$work/q_$tag.msh" --domain "$dom" --json "$work/qc_$tag.json" >/dev/null 2>&1
+  verdict=$( [ -f "$work/qc_$tag.json" ] && planar_quadcheck_verdict "$work/qc_$tag.json" "$work/q_$tag.json" corners_and_tfi)
+  if [ "$(json_get "$work/q_$tag.json" "r['blocks']['valid']")" = "True" ] && [ "$verdict" = "ok" ]; then
+    ok "$(basename "$in"): valid blocks; quadcheck.py: every criterion of issue 5, quality floor included"
+  else fail "$(basename "$in"): ${verdict:-no quadcheck report} $(json_get "$work/q_$tag.json" "(r.get('blocks', {}).get('valid'), r.get('error'))" 2>&1 | head -c 300)"; fi
+}
+# woody.obj (gingerbread man, no licence to copy it): its crotch has a 270- and a 214-degree corner one edge apart (one
+# block corner), its hands +1/4 singularities beside flat corners (anchored, not merged), its head a connection whose
+# kept copy arrives far off (blended); eta 0.35 / 0.92 / 75 % while the global corner-angle smoother's steps were
+# rejected whole because one boundary edge overdrew the sliver budget or sat at its deviation limit, 0.66 / 0.95 / 88 %
+# since. Triangle's A.poly (its own terms restrict redistribution): eta 0.63 / 0.932 / 76 % while no step of that
+# smoother was accepted (one boundary edge at its deviation limit exceeded it by round-off at any step), 0.63 / 0.97 /
+# 92 % since.
+for pub in "woody common-3d-test-models/woody.obj input" "A triangle/A.poly triangulation"; do
+  read -r tag rel domain <<< "$pub"
+  if [ -n "$shared" ] && [ -f "$shared/tools/quadcheck.py" ] && [ -f "$shared/data/public/planar/$rel" ]; then
+    judge_team_planar "$tag" "$shared/data/public/planar/$rel" "$domain"
+  else
+    echo "skip - $(basename "$rel") judged by quadcheck.py (no team data folder)"
+  fi
+done
 
 # --- mesh on surfaces: a chart per block; all quads, irregular vertices = singularities, judged by quadcheck.py
 # (the cylinder has no singularity: its blocks come from the cut rule's field lines)
