@@ -547,6 +547,12 @@ void add_boundary_node(json& sing, const CFQM::Separatrix_set<Mesh>& seps, std::
   const bool node = i < seps.singularity_boundary_blocks.size() && seps.singularity_boundary_blocks[i] > 0;
   sing["boundary_node"] = node;
   sing["cancelled"] = cancelled(seps, i);
+  // a +1/4 singularity at a sharp corner moved into the domain as a tip node: an interior node, an interior vertex
+  if(i < seps.singularity_tip_corner.size() && seps.singularity_tip_corner[i] >= 0)
+  {
+    sing["tip_node_corner"] = seps.singularity_tip_corner[i];
+    sing["node_position"] = point_json(frame ? frame->from_plane(seps.singularity_node[i]) : seps.singularity_node[i]);
+  }
   if(!node) return;
   const Point_3 p = frame ? frame->from_plane(seps.singularity_node[i]) : seps.singularity_node[i];
   sing["boundary_node_position"] = point_json(p);

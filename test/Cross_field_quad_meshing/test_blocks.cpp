@@ -1015,6 +1015,85 @@ int main()
     }
   }
 
+  // ---------------------------------------------------------------- sharp tips
+  // A dart: a 28-degree tip at the origin (edges to (2, +-0.5)), then a 1 x 1 box. The field puts its +1/4
+  // singularity on the tip vertex (the boundary-aligned cross cannot turn by the tip's angle). Left there it starts
+  // nothing, and the blocks do not add up (one block of 3 corners; fish.poly's fins give a block of 5). The rule of
+  // trace_separatrices(): it becomes a tip node, an interior node of 3 blocks on the tip's bisector, with straight
+  // curves to the two edges and one along the field away from the tip. Checked: the precondition (one +1/4
+  // singularity, on the tip), the node (interior, on the bisector inside the dart, within a few edges of the tip), a
+  // valid decomposition of 3 blocks, the node a graph node, and the tip's block the kite of the tip, the two feet on
+  // the edges and the node.
+  {
+    std::cout << "== sharp tips: a dart with a 28-degree tip" << std::endl;
+    const double h = 0.1;
+    Mesh m = make_mesh({ { Point_2(0, 0), Point_2(2, -0.5), Point_2(3, -0.5), Point_2(3, 0.5), Point_2(2, 0.5) } }, h);
+    Field_map field = m.add_property_map<Edge_index, std::complex<double> >("e:cross", std::complex<double>(0., 0.)).first;
+    CFQM::compute_cross_field(m, field);
+    const auto sings = CFQM::detect_singularities(m, field);
+    const auto dom = CFQM::analyze_domain(m);
+    int tip_corner = -1;
+    for(std::size_t c = 0; c < dom.corners.size(); ++c)
+      if(dom.corners[c].position == Point_3(0, 0, 0)) tip_corner = int(c);
+    const bool at_tip = sings.size() == 1 && sings[0].index_quarters == 1 &&
+                        std::hypot(sings[0].position.x(), sings[0].position.y()) < 1e-9;
+    check(tip_corner >= 0 && dom.corners[std::size_t(tip_corner)].ideal_valence == 1 && at_tip,
+          "dart: the tip is a corner of valence 1 and the field's one singularity (+1/4) is on it");
+    const auto seps = CFQM::trace_separatrices(m, field, sings, dom.corners);
+    const BD bd = CFQM::build_block_decomposition(m, seps, sings, dom.corners);
+    std::cout << "    " << bd.blocks.size() << " blocks (" << (bd.valid ? "valid" : bd.message) << ")" << std::endl;
+    const bool tip_node = at_tip && seps.singularity_tip_corner.size() == 1 && seps.singularity_tip_corner[0] == tip_corner &&
+                          seps.singularity_interior.size() == 1 && seps.singularity_interior[0];
+    const Point_3 P = seps.singularity_node.empty() ? Point_3(0, 0, 0) : seps.singularity_node[0];
+    check(tip_node && std::abs(P.y()) < 1e-9 && P.x() > 0.5 * h && P.x() < 4. * h,
+          "dart: the singularity is a tip node, interior, on the bisector at " + std::to_string(P.x()) + " from the tip");
+    check(bd.valid && bd.blocks.size() == 3, "dart: valid decomposition into 3 blocks (" + std::to_string(bd.blocks.size()) + ")");
+    int node = -1, tip_graph = -1;
+    for(std::size_t n = 0; n < bd.nodes.size(); ++n)
+    {
+      if(bd.nodes[n].singularity == 0 && bd.nodes[n].position == P) node = int(n);
+      if(bd.nodes[n].corner == tip_corner) tip_graph = int(n);
+    }
+    bool kite = false;
+    for(const auto& b : bd.blocks)
+    {
+      if(b.corners.size() != 4 || std::find(b.corners.begin(), b.corners.end(), std::size_t(tip_graph)) == b.corners.end()) continue;
+      std::size_t feet = 0; // the other two corners: on the dart's edges, within 4 edges of the tip
+      for(std::size_t n : b.corners)
+      {
+        const auto& q = bd.nodes[n].position;
+        if(int(n) == tip_graph || int(n) == node) continue;
+        if(std::abs(std::abs(q.y()) - 0.25 * q.x()) < 1e-9 && q.x() > 0. && q.x() < 4. * h) ++feet;
+      }
+      kite = node >= 0 && std::find(b.corners.begin(), b.corners.end(), std::size_t(node)) != b.corners.end() && feet == 2;
+    }
+    check(node >= 0 && tip_graph >= 0 && kite, "dart: the tip node is a graph node and the tip's block is the kite tip - foot - node - foot");
+    check_structure("dart", m, bd, true);
+  }
+
+  // ---------------------------------------------------------------- soft corners
+  // soft_corner_near() (trace_separatrices()): a boundary vertex turning by more than half the feature angle, all at
+  // once, within r of a point. A chevron's 208-degree vertex (turning 28 < 30) is one for a point 0.6 edges from it;
+  // not with a feature angle of 25 (it is a real corner then), nor for a point farther than r. A 16-gon hole's
+  // vertices turn by 22.5 > 15 degrees each but are a polygonised circle: their neighbours turn as much, no soft corner.
+  {
+    std::cout << "== soft corners" << std::endl;
+    const double h = 0.05;
+    const Mesh chevron = make_mesh({ { Point_2(-0.25, 0), Point_2(-0.5, -1), Point_2(1, -1), Point_2(1, 1), Point_2(-0.5, 1) } }, h);
+    const Mesh holed = make_mesh({ rectangle(-1, -1, 1, 1), circle(0, 0, 0.3, 0.3, 16, true) }, 0.1);
+    auto soft = [](const Mesh& m, double cx, double cy, double r, double feature, CFQM::internal::V2& X) {
+      const auto vpm = get(CGAL::vertex_point, m);
+      const CFQM::internal::Streamline_tracer<Mesh, int, decltype(vpm)> tr(m, 0, vpm);
+      return CFQM::internal::soft_corner_near(tr, m, CFQM::internal::V2(cx, cy), r, feature, X);
+    };
+    CFQM::internal::V2 X;
+    check(soft(chevron, -0.25 + 0.6 * h, 0., 1.5 * h, 30., X) && X == CFQM::internal::V2(-0.25, 0.),
+          "soft corners: the chevron's 208-degree vertex, 0.6 edges away, feature angle 30");
+    check(!soft(chevron, -0.25 + 0.6 * h, 0., 1.5 * h, 25., X), "soft corners: none with feature angle 25 (the vertex is a corner)");
+    check(!soft(chevron, -0.25 + 2. * h, 0., 1.5 * h, 30., X), "soft corners: none for a point farther than r");
+    check(!soft(holed, 0.3 + 0.05, 0., 0.15, 30., X), "soft corners: none at a vertex of a 16-gon hole (22.5-degree turns all around)");
+  }
+
   // ---------------------------------------------------------------- boundary nodes
   // A square with a small round hole (radius 3 edges): the field puts four -1/4 singularities within an edge of the
   // hole (the hole meshes like a square hole with four concave corners). By default they stay inside (a ring of thin

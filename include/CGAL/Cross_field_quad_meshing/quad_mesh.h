@@ -480,6 +480,7 @@ void append_separatrices(Separatrix_set<TriangleMesh>& all, const Separatrix_set
   all.singularity_boundary_blocks.insert(all.singularity_boundary_blocks.end(), p.singularity_boundary_blocks.begin(), p.singularity_boundary_blocks.end());
   all.singularity_node.insert(all.singularity_node.end(), p.singularity_node.begin(), p.singularity_node.end());
   for(int c : p.singularity_corner) all.singularity_corner.push_back(c >= 0 && std::size_t(c) < k.corner.size() ? k.corner[std::size_t(c)] : c);
+  for(int c : p.singularity_tip_corner) all.singularity_tip_corner.push_back(c >= 0 && std::size_t(c) < k.corner.size() ? k.corner[std::size_t(c)] : c);
   for(std::size_t c = 0; c < p.corner_valence.size() && c < k.corner.size(); ++c)
     if(k.corner[c] >= 0 && std::size_t(k.corner[c]) < all.corner_valence.size()) all.corner_valence[std::size_t(k.corner[c])] = p.corner_valence[c];
   all.warnings.insert(all.warnings.end(), p.warnings.begin(), p.warnings.end());

@@ -114,6 +114,9 @@ struct Separatrix_set
   std::vector<int> singularity_boundary_blocks;
   /// planar domains, per singularity: where its node is, its position or, for a boundary node, the boundary point it was moved to
   std::vector<typename Separatrix<TriangleMesh>::Point_3> singularity_node;
+  /// planar domains, per singularity: the sharp corner (ideal valence 1) it was moved away from as a tip node (a
+  /// +1/4 singularity at the corner, which cannot take it, see `trace_separatrices()`), or -1
+  std::vector<int> singularity_tip_corner;
   std::vector<std::string> warnings;  ///< human-readable notes on anomalies
   double step = 0.;                   ///< tracing step used (0: relative to the local edge length)
   double length_bound = 0.;           ///< length bound used
@@ -577,6 +580,54 @@ cancel_boundary_dipoles(const std::vector<Sing>& singularities, const std::vecto
 // as a second try when the blocks are not valid (`retry_with_boundary_nodes()`, at this distance).
 constexpr double boundary_node_retry_distance = 1.0;
 
+// Sharp corners. At a corner of ideal valence 1 (a convex corner, below 135 degrees) the discrete field sometimes has a
+// +1/4 singularity on the corner vertex itself: at a sharp tip (fish.poly's 31-degree fins) the boundary-aligned cross
+// cannot turn by the corner's angle, so the field winds there. The corner cannot take the singularity (its valence
+// would be 0) and a singularity on the boundary starts nothing, so the blocks' corner count does not add up (a block
+// with five corners). The singularity is the +1/4 vertex of the mesh that a sharp tip needs (a wedge meshed like a
+// triangle, three quads around a valence-3 vertex): it becomes a tip node P on the corner's bisector, at `depth` (twice
+// the singularity face's mean edge length) from the corner, an interior node of 3 blocks. Its three curves leave at
+// 120 degrees from each other: one along the field away from the corner, and two straight to the corner's two edges
+// (60 degrees either side of the direction to the corner; the field there runs along the edges, its branches
+// perpendicular to them would make a flat angle at P), so that the corner's block is one quad-shaped kite: the
+// corner, the two feet and P, with angles alpha, 120 - alpha / 2 (twice) and 120 degrees.
+struct Tip_node
+{
+  V2 position;               // P
+  double depth = 0.;         // |P - corner|
+  std::array<V2, 3> dirs;    // the start directions: the two to the feet, then the one away from the corner
+  std::array<V2, 2> feet;    // where the two straight curves meet the boundary
+  std::array<std::size_t, 2> feet_loop = {{0, 0}};
+};
+
+// the tip node of the corner at X (interior sector from angle `start`, of angle `alpha`, radians) at `depth`; false if
+// P is not inside the domain or a straight curve does not meet the boundary within two depths of the corner
+template <class Tracer>
+bool tip_node_at(const Tracer& tr, const V2& X, double start, double alpha, double depth, Tip_node& t)
+{
+  const double a = start + 0.5 * alpha;
+  const V2 w(std::cos(a), std::sin(a)); // into the domain
+  t.depth = depth;
+  t.position = X + w * depth;
+  double tb, sb; std::size_t sg;
+  if(!(depth > 0.) || tr.distance_to_domain(t.position) > 0. || tr.first_boundary_hit(X, t.position, 1e-9, tb, sg, sb))
+    return false;
+  for(int j = 0; j < 2; ++j)
+  {
+    const double phi = a + CGAL_PI + (j == 0 ? 1. : -1.) * CGAL_PI / 3.;
+    const V2 u(std::cos(phi), std::sin(phi));
+    if(!tr.first_boundary_hit(t.position, t.position + u * (3. * depth), 1e-9, tb, sg, sb)) return false;
+    const Boundary_segment& bs = tr.boundary[sg];
+    const V2 F = bs.a + (bs.b - bs.a) * sb;
+    if(!(norm(F - X) < 2. * depth) || !(norm(F - X) > 0.1 * depth)) return false;
+    t.dirs[std::size_t(j)] = u;
+    t.feet[std::size_t(j)] = F;
+    t.feet_loop[std::size_t(j)] = bs.loop;
+  }
+  t.dirs[2] = w;
+  return true;
+}
+
 struct Wall_node
 {
   V2 position;          // the boundary point the singularity moves to
@@ -584,6 +635,25 @@ struct Wall_node
   V2 inward;            // the mean direction from `position` into the domain
   int blocks = 0;       // n: blocks meeting there
 };
+
+// the interior angle (degrees) of the domain at the boundary vertex of dense index i: the sum of its faces' angles
+template <class Tracer, class TM>
+double border_vertex_angle(const Tracer& tr, const TM& tm, std::size_t i)
+{
+  const auto v = tr.vertex_of_index[i];
+  auto at = [&](typename boost::graph_traits<TM>::vertex_descriptor u) {
+    const auto& q = get(tr.vpm, u);
+    return V2(CGAL::to_double(q.x()), CGAL::to_double(q.y()));
+  };
+  double a = 0.;
+  for(auto h : halfedges_around_target(halfedge(v, tm), tm))
+    if(!is_border(h, tm))
+    {
+      const V2 p = at(v), e1 = at(source(h, tm)) - p, e2 = at(target(next(h, tm), tm)) - p;
+      a += std::atan2(std::abs(cross(e1, e2)), dot(e1, e2));
+    }
+  return a * 180. / CGAL_PI;
+}
 
 // the boundary point closest to c, its interior angle and the direction into the domain (sampled on a circle of
 // radius rho around it); false if no sample is inside
@@ -607,20 +677,8 @@ bool wall_node_at(const Tracer& tr, const TM& tm, const V2& c, double rho, Wall_
   w.alpha = 180.;
   if(bt <= 1e-9 || bt >= 1. - 1e-9)
   { // at a boundary vertex: its angle is the sum of its faces' angles
-    const auto v = tr.vertex_of_index[bt <= 1e-9 ? s.va : s.vb];
     w.position = bt <= 1e-9 ? s.a : s.b;
-    auto at = [&](typename boost::graph_traits<TM>::vertex_descriptor u) {
-      const auto& q = get(tr.vpm, u);
-      return V2(CGAL::to_double(q.x()), CGAL::to_double(q.y()));
-    };
-    double a = 0.;
-    for(auto h : halfedges_around_target(halfedge(v, tm), tm))
-      if(!is_border(h, tm))
-      {
-        const V2 p = at(v), e1 = at(source(h, tm)) - p, e2 = at(target(next(h, tm), tm)) - p;
-        a += std::atan2(std::abs(cross(e1, e2)), dot(e1, e2));
-      }
-    w.alpha = a * 180. / CGAL_PI;
+    w.alpha = border_vertex_angle(tr, tm, bt <= 1e-9 ? s.va : s.vb);
   }
   V2 sum(0., 0.);
   for(int j = 0; j < 72; ++j)
@@ -631,6 +689,31 @@ bool wall_node_at(const Tracer& tr, const TM& tm, const V2& c, double rho, Wall_
   if(!(norm(sum) > 0.)) return false;
   w.inward = unit(sum);
   return true;
+}
+
+// Soft corners. A boundary vertex where the boundary turns by less than the feature angle is no corner, but when it
+// turns by more than half of it, all at once (the other boundary vertices within 2 r of it turn by less than half as
+// much in total: not a vertex of a finely polygonised curve, whose neighbours turn as much), and a singularity of
+// negative index lies within r (its patch radius) of it, the field has put the singularity there because of that
+// vertex: fish.poly's 208-degree vertex with a -1/4 singularity 0.6 edges from it, whose curves to the wall would be
+// slivers. The pair is one corner, as a singularity merged with a corner: the singularity becomes a boundary node at
+// the vertex (see Wall_node), on the first try. Returns the vertex's position in X, false if there is none.
+template <class Tracer, class TM>
+bool soft_corner_near(const Tracer& tr, const TM& tm, const V2& c, double r, double feature_angle, V2& X)
+{
+  double best = 0.5 * feature_angle;
+  long found = -1;
+  for(const Boundary_segment& s : tr.boundary)
+  {
+    if(!(norm(s.a - c) < r)) continue;
+    const double turn = std::abs(180. - border_vertex_angle(tr, tm, s.va));
+    if(turn > best && turn <= feature_angle) { best = turn; found = long(s.va); X = s.a; }
+  }
+  if(found < 0) return false;
+  double others = 0.;
+  for(const Boundary_segment& s : tr.boundary)
+    if(long(s.va) != found && norm(s.a - X) < 2. * r) others += std::abs(180. - border_vertex_angle(tr, tm, s.va));
+  return others < 0.5 * best;
 }
 
 // The start directions of a singularity of index k/4 at c (equations 11-12), `expected` = 4 - k: where a cross
@@ -900,6 +983,26 @@ namespace Cross_field_quad_meshing {
  * captures separatrices, neither is `singularity_interior` nor a boundary node, and field lines pass where they
  * were; Poincaré–Hopf still holds, their indices sum to 0.
  *
+ * <b>Sharp tips</b> (planar domains). A +1/4 singularity on the boundary within its patch radius of a corner of valence
+ * 1 (a convex corner; fish.poly's 31-degree fins put one on the tip vertex) cannot be merged with it (the valence would
+ * be 0), and left on the boundary it starts nothing: the blocks' corners do not add up. It becomes a tip node P, an
+ * interior node of 3 blocks on the corner's bisector at twice its face's mean edge length from the corner, with
+ * three curves 120 degrees apart: two straight to the corner's two edges (60 degrees either side of the direction
+ * to the corner) and one along the field away from the corner; the corner's block is the kite of the corner, the
+ * two feet and P (`singularity_tip_corner`, `singularity_node` P; it is `singularity_interior` and its quad-mesh vertex
+ * has valence 3). Its capture radius is at most half that distance. If P is outside the domain or a straight curve
+ * misses the corner's edges, it stays as it was, with a warning.
+ *
+ * <b>Soft corners</b> (planar domains). A boundary vertex that turns by less than `feature_angle` is not a corner;
+ * when it turns by more than half of it all at once (the other boundary vertices within twice the patch radius r of it
+ * turn by less than half as much in total, so a vertex of a finely polygonised curve is not one) and a singularity of
+ * negative index (not merged, not cancelled, farther than r from every corner) lies within r of it, the field put the
+ * singularity there for that vertex (fish.poly: a 208-degree vertex, a -1/4 singularity 0.6 edges from it, whose
+ * curves to the wall would cut slivers). The pair is one corner, as for a singularity merged with a corner: when
+ * \f$ n = \max(1, \mathrm{round}(\alpha / 90^\circ)) - k \f$ is within 1 of \f$ \alpha / 90^\circ \f$, the singularity becomes a
+ * boundary node of n blocks at the vertex (below), on the first try (without `boundary_node_distance`). Its quad-mesh
+ * vertex is an irregular boundary vertex (valence 3 at 208 degrees) at a vertex that turns by almost a corner's angle.
+ *
  * <b>Boundary nodes</b> (planar domains, named parameter `boundary_node_distance` d, default 0: none). A singularity
  * of index \f$ k/4 < 0 \f$ closer to the boundary than d times its face's mean edge length, not merged with a corner
  * and farther than its patch radius from every corner, moves to the closest boundary point X: a boundary vertex of
@@ -1015,7 +1118,9 @@ namespace Cross_field_quad_meshing {
  *   \cgalParamNBegin{feature_angle}
  *     \cgalParamDescription{on a curved surface, a sector between two sharp edges at a vertex whose angle differs from
  *       180 degrees by more than this (degrees) is a corner: a concave one (about 270) gets separatrices splitting it,
- *       as a concave boundary corner does; where a feature curve ends inside the surface, one separatrix continues it}
+ *       as a concave boundary corner does; where a feature curve ends inside the surface, one separatrix continues it;
+ *       on a planar domain, the threshold of the soft corners (a boundary vertex turning by more than half of it, see
+ *       above; give the value `analyze_domain()` was given)}
  *     \cgalParamType{double}
  *     \cgalParamDefault{30}
  *   \cgalParamNEnd
@@ -1062,6 +1167,7 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   const double fixed_step = choose_parameter(get_parameter(np, internal_np::tracing_step), 0.);
   const double fixed_patch = choose_parameter(get_parameter(np, internal_np::patch_radius), 0.);
   const double boundary_node_distance = choose_parameter(get_parameter(np, internal_np::boundary_node_distance), 0.);
+  const double feature_angle = choose_parameter(get_parameter(np, internal_np::feature_angle), 30.);
   const double length_bound = choose_parameter(get_parameter(np, internal_np::max_separatrix_length), 3. * tr.boundary_length);
   if(!(fixed_step >= 0.) || !(fixed_patch >= 0.) || !(length_bound > 0.) || !(boundary_node_distance >= 0.))
     throw Invalid_input("separatrices: tracing_step, patch_radius, max_separatrix_length and boundary_node_distance must be positive");
@@ -1115,12 +1221,16 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
     const auto& S = singularities[k];
     if(S.index_quarters >= 0 || merged[k] >= 0 || cancelled[k]) continue;
     const double f = tr.face_size(S.face);
-    if(!(tr.distance_to_boundary(spos[k]) < boundary_node_distance * f)) continue;
+    V2 X;
+    const bool soft = soft_corner_near(tr, tm, spos[k], capture[k], feature_angle, X);
+    if(!soft && !(tr.distance_to_boundary(spos[k]) < boundary_node_distance * f)) continue;
     bool near_corner = false;
     for(const V2& c : cpos) if(norm(c - spos[k]) < capture[k]) near_corner = true;
     if(near_corner) continue;
-    if(!wall_node_at(tr, tm, spos[k], 0.25 * f, wnode[k])) continue;
+    if(!wall_node_at(tr, tm, soft ? X : spos[k], 0.25 * f, wnode[k])) continue;
     wnode[k].blocks = (std::max)(1, int(std::lround(wnode[k].alpha / 90.))) - S.index_quarters;
+    // a soft corner takes the singularity as a corner would (merge_singularities_with_corners()): within 1 of angle / 90
+    if(soft && !(std::abs(wnode[k].alpha / 90. - wnode[k].blocks) < 1.)) continue;
     wall[k] = 1;
   }
 
@@ -1190,6 +1300,33 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   ctx->D.corner_alpha = corner_alpha;
   ctx->D.corner_capture = corner_capture;
 
+  // ---- +1/4 singularities at sharp corners: tip nodes (see tip_node_at())
+  std::vector<Tip_node> tipn(nsing);
+  std::vector<char> tip(nsing, 0);
+  out.singularity_tip_corner.assign(nsing, -1);
+  for(std::size_t k = 0; k < nsing; ++k)
+  {
+    const auto& S = singularities[k];
+    if(S.index_quarters != 1 || active[k] || merged[k] >= 0 || cancelled[k] || wall[k]) continue;
+    int ci = -1; double bd = capture[k];
+    for(std::size_t c = 0; c < cpos.size(); ++c)
+      if(norm(spos[k] - cpos[c]) < bd) { bd = norm(spos[k] - cpos[c]); ci = int(c); }
+    if(ci < 0 || out.corner_valence[std::size_t(ci)] != 1 || !(corner_alpha[std::size_t(ci)] > 0.)) continue;
+    if(!tip_node_at(tr, cpos[std::size_t(ci)], corner_start[std::size_t(ci)], corner_alpha[std::size_t(ci)],
+                    2. * tr.face_size(S.face), tipn[k]))
+    {
+      out.warnings.push_back("singularity " + std::to_string(k) + " at sharp corner " + std::to_string(ci) +
+                             ": no room for a tip node, left on the boundary");
+      continue;
+    }
+    tip[k] = 1;
+    out.singularity_tip_corner[k] = ci;
+    spos[k] = tipn[k].position;
+    capture[k] = (std::min)(capture[k], 0.5 * tipn[k].depth);
+    active[k] = 1; // an interior node of 3 blocks
+  }
+  ctx->D.capture = capture;
+
   std::vector<Trace> traces;
 
   // ---- the tracer
@@ -1217,6 +1354,7 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   for(std::size_t k = 0; k < singularities.size(); ++k)
   {
     const auto& S = singularities[k];
+    if(tip[k]) { for(const V2& u : tipn[k].dirs) sing_zeros[k].push_back(angle_of(u)); continue; }
     if(!active[k] && !wall[k]) continue;
     const int expected = 4 - S.index_quarters;
     bool on_tile = false;
@@ -1367,10 +1505,38 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
       traces.push_back(T);
     }
 
+  // ---- starts at tip nodes: two straight curves to the corner's edges, one along the field away from the corner
+  for(std::size_t k = 0; k < nsing; ++k)
+  {
+    if(!tip[k]) continue;
+    const Tip_node& t = tipn[k];
+    for(std::size_t j = 0; j < 3; ++j)
+    {
+      Trace T;
+      T.start_zero = int(j);
+      T.start_kind = Separatrix_end_kind::SINGULARITY;
+      T.start_index = k;
+      T.pts.push_back(t.position);
+      if(j < 2)
+      {
+        T.pts.push_back(t.feet[j]);
+        T.end_kind = Separatrix_end_kind::BOUNDARY;
+        T.end_index = t.feet_loop[j];
+      }
+      else
+      {
+        const V2 P0 = t.position + t.dirs[2] * capture[k];
+        T.pts.push_back(P0);
+        trace(T, P0, t.dirs[2], int(k));
+      }
+      traces.push_back(T);
+    }
+  }
+
   // ---- starts at singularities
   for(std::size_t k = 0; k < singularities.size(); ++k)
   {
-    if(!active[k]) continue;
+    if(!active[k] || tip[k]) continue;
     const V2 c = spos[k];
     // an anchored singularity: its start direction closest to its corner (within 60 degrees) is the curve to the
     // corner, along that direction for half the way, then straight to the corner (so that the blocks on either
@@ -1451,6 +1617,34 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
       trace(T, cpos[ci], dir, -1);
       traces.push_back(T);
     }
+
+  // ---- a tip node's curve away from its corner is often the same field line as a curve that some node farther
+  // along the wedge traced towards the tip (fish.poly: the eye's 233-degree corner) and that the tip node captured
+  // along that direction; the two miss each other by a little and would cut a sliver between them. The captured
+  // curve is the connection: the tip node's own one is dropped when it ends at no node (boundary or length bound)
+  {
+    std::vector<char> drop(traces.size(), 0);
+    for(std::size_t k = 0; k < nsing; ++k)
+    {
+      if(!tip[k]) continue;
+      std::size_t own_away = traces.size();
+      bool arrives = false;
+      for(std::size_t i = 0; i < traces.size(); ++i)
+      {
+        const Trace& T = traces[i];
+        if(T.start_kind == Separatrix_end_kind::SINGULARITY && T.start_index == k && T.start_zero == 2) own_away = i;
+        else if(T.end_kind == Separatrix_end_kind::SINGULARITY && T.end_index == k && T.pts.size() >= 2 &&
+                ctx->D.slot_of(k, T.pts[T.pts.size() - 2]) == 2)
+          arrives = true;
+      }
+      if(arrives && own_away < traces.size() && traces[own_away].end_kind != Separatrix_end_kind::SINGULARITY &&
+         traces[own_away].end_kind != Separatrix_end_kind::CORNER)
+        drop[own_away] = 1;
+    }
+    std::vector<Trace> kept;
+    for(std::size_t i = 0; i < traces.size(); ++i) if(!drop[i]) kept.push_back(traces[i]);
+    traces.swap(kept);
+  }
 
   // ---- slot resolution: each start direction of a singularity keeps one curve (resolve_planar_slots())
   if(second_try) out.captures_refused = resolve_planar_slots(tr, ctx->D, traces);
