@@ -236,6 +236,14 @@ if [ -n "$shared" ] && [ -f "$shared/tools/quadcheck.py" ] && [ -f "$work/q_bnod
     ok "quadcheck.py: square_small_hole.poly with boundary nodes meets every criterion, 4 boundary irregular vertices"
   else fail "quadcheck.py on square_small_hole.poly with boundary nodes: $verdict, boundary irregular $(json_get "$work/qc_bnodes.json" "r['irregular']['boundary_irregular']")"; fi
 fi
+# --- mesh with a sharp tip: handmade/dart.poly's 28-degree tip, where the field puts its one +1/4 singularity on the
+# tip vertex. trace_separatrices() makes it a tip node (an interior node of 3 blocks on the tip's bisector): valid
+# blocks, the singularity interior and a tip node of the tip corner, and the quad mesh's one irregular interior vertex
+# (valence 3) is it; without the rule the blocks are invalid (a 3-cornered block)
+expect_success "mesh dart.poly (sharp tip)" mesh "$data/handmade/dart.poly" --size 0.1 -o "$work/q_dart.msh" --report "$work/q_dart.json" --quiet
+if [ "$(json_get "$work/q_dart.json" "r['blocks']['valid'] and len(r['singularities']) == 1 and not r['singularities'][0]['on_boundary'] and r['input']['corners'][r['singularities'][0]['tip_node_corner']]['position'][:2] == [0.0, 0.0] and r['quad_mesh']['irregular_interior_vertices'] == 1 == r['quad_mesh']['interior_singularities']")" = "True" ]; then
+  ok "dart.poly: the +1/4 singularity on the 28-degree tip is a tip node; valid blocks, one irregular interior vertex"
+else fail "dart.poly: $(json_get "$work/q_dart.json" "(r.get('singularities'), r.get('blocks'), r.get('quad_mesh'), r.get('error'))" 2>&1 | head -c 600)"; fi
 expect_error "negative --boundary-node-distance" "boundary-node-distance must be a finite number >= 0" "$work/x.msh" mesh "$data/handmade/square_small_hole.poly" --boundary-node-distance -1 -o "$work/x.msh" --quiet
 
 for pub in double_hex3; do
