@@ -29,6 +29,16 @@ if(CFQM_USE_CHOLMOD)
     target_include_directories(Cross_field_quad_meshing INTERFACE ${CHOLMOD_INCLUDE_DIR})
     target_link_libraries(Cross_field_quad_meshing INTERFACE ${CHOLMOD_LIBRARY})
     target_compile_definitions(Cross_field_quad_meshing INTERFACE CGAL_CFQM_USE_CHOLMOD)
+    # CHOLMOD 3 opens OpenMP regions of a compiled-in 4 threads in its supernodal factorisation (see
+    # sparse_solver.h): with the OpenMP runtime linked (its library only: no -fopenmp, so that our own code and
+    # Eigen stay serial), Sparse_spd_solver runs CHOLMOD's regions on one thread.
+    find_package(OpenMP COMPONENTS CXX QUIET)
+    if(OpenMP_CXX_FOUND AND OpenMP_CXX_LIBRARIES)
+      message(STATUS "CHOLMOD's OpenMP regions run serially (OpenMP runtime: ${OpenMP_CXX_LIBRARIES})")
+      target_include_directories(Cross_field_quad_meshing INTERFACE ${OpenMP_CXX_INCLUDE_DIRS})
+      target_link_libraries(Cross_field_quad_meshing INTERFACE ${OpenMP_CXX_LIBRARIES})
+      target_compile_definitions(Cross_field_quad_meshing INTERFACE CGAL_CFQM_SERIAL_CHOLMOD)
+    endif()
   else()
     message(STATUS "CHOLMOD not found: using Eigen::SimplicialLDLT")
   endif()

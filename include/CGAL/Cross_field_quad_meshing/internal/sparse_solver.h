@@ -26,6 +26,9 @@
 #include <vector>
 #ifdef CGAL_CFQM_USE_CHOLMOD
 #include <Eigen/CholmodSupport>
+#ifdef CGAL_CFQM_SERIAL_CHOLMOD
+#include <omp.h>
+#endif
 #endif
 
 namespace CGAL {
@@ -38,6 +41,25 @@ class Cholmod_llt : public Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<doubl
 {
 public:
   bool analysed() const { return m_cholmodFactor != nullptr; }
+};
+
+// While alive, OpenMP parallel regions run on one thread (no region is active when the maximal number of active
+// levels is 0), so CHOLMOD's do: CHOLMOD 3's supernodal factorisation opens a region of CHOLMOD_OMP_NUM_THREADS
+// threads, a constant compiled into the library (4), whatever OMP_NUM_THREADS says, around the clearing and copying
+// loops of every large supernode. Those loops are short: on a busy 2-core machine the wake-ups and waits of the
+// 4 threads cost more CPU time than the dense kernels (the corner-angle smoother's factorisations of a 51k-quad mesh:
+// 0.88 s of CPU each, 0.52 s on one thread), and the loops only clear and copy entries, so the factor is the same
+// to the bit. The setting is the process's (libgomp keeps it global), hence restored on exit; CGAL_CFQM_SERIAL_CHOLMOD
+// is defined by our CMake when it links the OpenMP runtime that CHOLMOD uses (without it, nothing changes).
+class Serial_openmp_regions
+{
+public:
+#ifdef CGAL_CFQM_SERIAL_CHOLMOD
+  Serial_openmp_regions() : m_levels(omp_get_max_active_levels()) { omp_set_max_active_levels(0); }
+  ~Serial_openmp_regions() { omp_set_max_active_levels(m_levels); }
+private:
+  int m_levels;
+#endif
 };
 #endif
 
@@ -76,6 +98,9 @@ public:
       m_solver.cholmod().method[0].ordering = CHOLMOD_METIS;
     }
 #endif
+#ifdef CGAL_CFQM_USE_CHOLMOD
+    const Serial_openmp_regions serial;
+#endif
     m_solver.analyzePattern(A);
 #ifdef CGAL_CFQM_USE_CHOLMOD
     if(m_nested_dissection && (m_solver.cholmod().status < CHOLMOD_OK || !m_solver.analysed()))
@@ -102,6 +127,9 @@ public:
   {
     if(!m_analyzed)
       analyze(A);
+#ifdef CGAL_CFQM_USE_CHOLMOD
+    const Serial_openmp_regions serial;
+#endif
     m_solver.factorize(A);
     if(m_solver.info() != Eigen::Success)
       return false;
