@@ -169,6 +169,33 @@ struct Boundary_slider
   }
 };
 
+// the items (quads, boundary edges) at each vertex, in compressed rows: items(v) lists the items that have v
+struct Vertex_items
+{
+  std::vector<std::size_t> start, item;
+  template <class Items>
+  Vertex_items(std::size_t nv, const Items& items) : start(nv + 1, 0)
+  {
+    for(const auto& it : items) for(std::size_t v : it) ++start[v + 1];
+    for(std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+    item.resize(start[nv]);
+    std::vector<std::size_t> next(start.begin(), start.end() - 1);
+    for(std::size_t i = 0; i < items.size(); ++i) for(std::size_t v : items[i]) item[next[v]++] = i;
+  }
+  const std::size_t* begin(std::size_t v) const { return item.data() + start[v]; }
+  const std::size_t* end(std::size_t v) const { return item.data() + start[v + 1]; }
+};
+
+// Appends to `out` the items at the vertices of `moved`, each once: stamp[i] == visit marks those already in it
+// (`visit` new at every call).
+inline void items_at(const Vertex_items& vi, const std::vector<std::size_t>& moved, std::vector<long>& stamp, long visit,
+                     std::vector<std::size_t>& out)
+{
+  for(std::size_t v : moved)
+    for(const std::size_t* i = vi.begin(v); i != vi.end(v); ++i)
+      if(stamp[*i] != visit) { stamp[*i] = visit; out.push_back(*i); }
+}
+
 inline bool corner_is_valid(const P2& a, const P2& n, const P2& b)
 {
   const double ux = n[0] - a[0], uy = n[1] - a[1], vx = b[0] - a[0], vy = b[1] - a[1];
@@ -484,6 +511,11 @@ inline Result smooth(std::vector<P2>& x, const std::vector<Quad>& quads, const s
 
   std::vector<char> valid(nq);
   for(std::size_t qi = 0; qi < nq; ++qi) valid[qi] = quad_is_valid(x, quads[qi]);
+  // for the hold-back rounds of a trial step (below): which quads and boundary edges a held vertex touches
+  const Vertex_items quads_at(nv, quads), bedges_at(nv, bedges);
+  std::vector<std::size_t> check_quads, check_bedges, moved;
+  std::vector<long> quad_stamp(nq, -1), bedge_stamp(bedges.size(), -1);
+  long visit = 0;
 
   Sparse_spd_solver solver;
   // nested dissection pays on large meshes only (its analysis costs more than AMD's)
@@ -560,29 +592,44 @@ inline Result smooth(std::vector<P2>& x, const std::vector<Quad>& quads, const s
     // vertices back can fold a neighbour. Rejecting the whole step let one edge block the whole mesh: an edge that
     // starts at its deviation limit exceeds it by round-off at any step however short, and on Triangle's A.poly and
     // woody.obj no step was ever accepted.
+    //   The first round checks every quad and edge; a later one only those at a vertex the round before held back:
+    // nothing else moved since it was checked, and what a round finds wrong has all its vertices held back, hence
+    // back where every check passed (the current x). The same vertices are held as by checking everything every
+    // round, at a fraction of the cost when many rounds are needed. The sliver budget is a sum over all the edges,
+    // each edge's area kept from the round that last computed it (the same value, summed in the same order). A
+    // sliding vertex is held back when its position or its arc length moved (an edge's deviation reads both).
     bool folds = false;
+    check_quads.clear();
+    check_bedges.clear();
+    for(std::size_t qi = 0; qi < nq; ++qi) check_quads.push_back(qi);
+    for(std::size_t i = 0; i < bedges.size(); ++i) check_bedges.push_back(i);
     for(int round = 0;; ++round)
     {
       held.clear();
-      for(std::size_t qi = 0; qi < nq; ++qi)
+      for(std::size_t qi : check_quads)
         if(valid[qi] && !quad_is_valid(trial, quads[qi])) held.insert(held.end(), quads[qi].begin(), quads[qi].end());
-      double slivers = 0.;
-      for(std::size_t i = 0; i < bedges.size(); ++i)
+      for(std::size_t i : check_bedges)
       {
         const std::size_t a = bedges[i][0], b = bedges[i][1];
         const Boundary_slider::Chord_error ce = slider.chord_error(loop[a], trial_arc[a], trial_arc[b], trial[a], trial[b]);
         if(ce.deviation > bedge_limit[i]) { held.push_back(a); held.push_back(b); }
         bedge_area[i] = ce.area;
-        slivers += ce.area;
       }
+      double slivers = 0.;
+      for(double a : bedge_area) slivers += a;
       if(slivers > sliver_limit) // over the budget: the edges over their share hold back their ends
         for(std::size_t i = 0; i < bedges.size(); ++i)
           if(bedge_area[i] > bedge_area_limit[i]) { held.push_back(bedges[i][0]); held.push_back(bedges[i][1]); }
       if(held.empty()) break;
-      bool changed = false;
+      moved.clear();
       for(std::size_t v : held)
-        if(trial[v] != x[v]) { trial[v] = x[v]; trial_arc[v] = arc[v]; changed = true; }
-      if(!changed || round == max_hold_rounds) { folds = true; break; }
+        if(trial[v] != x[v] || trial_arc[v] != arc[v]) { trial[v] = x[v]; trial_arc[v] = arc[v]; moved.push_back(v); }
+      if(moved.empty() || round == max_hold_rounds) { folds = true; break; }
+      check_quads.clear();
+      check_bedges.clear();
+      ++visit;
+      items_at(quads_at, moved, quad_stamp, visit, check_quads);
+      items_at(bedges_at, moved, bedge_stamp, visit, check_bedges);
     }
     const double Et = folds ? E : energy(trial);
     if(folds || !(Et < E))
