@@ -59,6 +59,8 @@ public:
   ~Serial_openmp_regions() { omp_set_max_active_levels(m_levels); }
 private:
   int m_levels;
+#else
+  Serial_openmp_regions() {} // nothing to do (user-provided: no unused-variable warning where it is declared)
 #endif
 };
 #endif
