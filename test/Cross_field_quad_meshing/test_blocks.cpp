@@ -549,11 +549,60 @@ static void dipole_cancellation()
   check(pairs2.size() == 1 && pairs2[0] == std::make_pair(std::size_t(0), std::size_t(1)), "dipoles: a singularity merged with a corner is not cancelled");
 }
 
+// drop_folded_feature_spurs() on hand-marked flags of a flat fan: center O, an inner ring of rays at 0, 20, 70, 120,
+// ..., 320 degrees (lengths 1, 0.6 at 20 degrees, 0.8 at 70), an outer ring at radius 2 (the border). A crease from
+// the border along 0 degrees to O with a spur back at 20 degrees: the spur goes, the crease stays; the same spur at
+// 70 degrees (no fold: a sector above 45) stays; two dangling arms 20 degrees apart: the shorter goes; the caller's
+// own marks are never dropped.
+static void folded_feature_spurs()
+{
+  std::cout << "== folded feature spurs (hand-marked fan)" << std::endl;
+  const std::vector<double> angle = { 0., 20., 70., 120., 170., 220., 270., 320. }, inner = { 1., 0.6, 0.8, 1., 1., 1., 1., 1. };
+  Mesh m;
+  const Mesh::Vertex_index o = m.add_vertex(Point_3(0., 0., 0.));
+  std::vector<Mesh::Vertex_index> r, R;
+  for(std::size_t i = 0; i < angle.size(); ++i)
+  {
+    const double a = angle[i] * CGAL_PI / 180.;
+    r.push_back(m.add_vertex(Point_3(inner[i] * std::cos(a), inner[i] * std::sin(a), 0.)));
+    R.push_back(m.add_vertex(Point_3(2. * std::cos(a), 2. * std::sin(a), 0.)));
+  }
+  const std::size_t n = angle.size();
+  for(std::size_t i = 0; i < n; ++i)
+  {
+    const std::size_t j = (i + 1) % n;
+    m.add_face(o, r[i], r[j]);
+    m.add_face(r[i], R[i], R[j]);
+    m.add_face(r[i], R[j], r[j]);
+  }
+  check(CGAL::is_valid_polygon_mesh(m) && m.number_of_faces() == 3 * n, "spurs: the fan is a valid mesh");
+  auto edge_of = [&](Mesh::Vertex_index a, Mesh::Vertex_index b) { return m.edge(m.halfedge(a, b)).idx(); };
+  auto marks = [&](const std::vector<std::pair<Mesh::Vertex_index, Mesh::Vertex_index> >& es) {
+    std::vector<char> f(m.number_of_edges(), 0);
+    for(const auto& e : es) f[edge_of(e.first, e.second)] = 1;
+    return f;
+  };
+  const auto crease_and = [&](std::size_t spur) { return marks({ { R[0], r[0] }, { r[0], o }, { o, r[spur] } }); };
+  std::vector<char> f = crease_and(1);
+  CFQM::internal::drop_folded_feature_spurs(m, m.points(), f, std::vector<char>());
+  check(!f[edge_of(o, r[1])] && f[edge_of(o, r[0])] && f[edge_of(r[0], R[0])], "spurs: a spur folded back at 20 degrees is dropped, the crease kept");
+  f = crease_and(2);
+  CFQM::internal::drop_folded_feature_spurs(m, m.points(), f, std::vector<char>());
+  check(f == crease_and(2), "spurs: a branch at 70 degrees is no fold: kept");
+  f = marks({ { o, r[0] }, { o, r[1] } });
+  CFQM::internal::drop_folded_feature_spurs(m, m.points(), f, std::vector<char>());
+  check(f[edge_of(o, r[0])] && !f[edge_of(o, r[1])], "spurs: of two dangling arms folded on each other the shorter one is dropped");
+  f = crease_and(1);
+  CFQM::internal::drop_folded_feature_spurs(m, m.points(), f, f);
+  check(f == crease_and(1), "spurs: edges the caller marked are not dropped");
+}
+
 int main()
 {
   std::cout << std::boolalpha;
   const auto t_start = std::chrono::steady_clock::now();
   dipole_cancellation();
+  folded_feature_spurs();
 
   // ---------------------------------------------------------------- basic domains
   std::cout << "== unit square" << std::endl;

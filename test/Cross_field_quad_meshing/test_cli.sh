@@ -401,6 +401,16 @@ expect_error "mesh eight.off: the error names the forced chord and its T-junctio
   "chord K[0-9]+ .*forces it to 0 segments.*T-junction at node [0-9]+: end of separatrix [0-9]+" "$work/q_eight.msh" \
   mesh "$data/public/eight.off" -o "$work/q_eight.msh" --quiet
 
+# --- fandisk.off (team folder only: no licence to ship it): a crease fading out left a spur of 4 sharp edges folded
+# back 21.6 degrees onto it; as feature curves they made a three-cornered wedge, and the repair's removal of the
+# spur's continuation slit a block (and a five-cornered block beside it). The spur is dropped: all blocks valid.
+fandisk="$shared/data/public/surfaces/libigl-tutorial-data/fandisk.off"
+if [ -n "$shared" ] && [ -f "$fandisk" ]; then
+  expect_success "blocks fandisk.off" blocks "$fandisk" -o "$work/b_fandisk.vtk" --report "$work/b_fandisk.json" --quiet
+  if [ "$(json_get "$work/b_fandisk.json" "r['blocks']['valid'] and r['blocks']['four_sided'] == r['blocks']['count'] > 0 and r['poincare_hopf']['holds']")" = "True" ]; then
+    ok "blocks fandisk.off: every block a four-sided disk"; else fail "blocks fandisk.off: $(json_get "$work/b_fandisk.json" "r.get('blocks')")"; fi
+fi
+
 # --- a planar mesh in an oblique plane is processed as planar and written back in its plane ---------
 python3 - "$data/bench/planar/disk/small.msh" "$work/oblique.off" <<'EOF'
 import math, sys
