@@ -409,6 +409,18 @@ if [ -n "$shared" ] && [ -f "$fandisk" ]; then
   expect_success "blocks fandisk.off" blocks "$fandisk" -o "$work/b_fandisk.vtk" --report "$work/b_fandisk.json" --quiet
   if [ "$(json_get "$work/b_fandisk.json" "r['blocks']['valid'] and r['blocks']['four_sided'] == r['blocks']['count'] > 0 and r['poincare_hopf']['holds']")" = "True" ]; then
     ok "blocks fandisk.off: every block a four-sided disk"; else fail "blocks fandisk.off: $(json_get "$work/b_fandisk.json" "r.get('blocks')")"; fi
+  # separatrices from the 270-degree corners of its stepped face ended 0.3 edges from the next corner: T-junctions
+  # whose curve to the corner no mesh can hold (chords forced to 0, `mesh` failed). They end at the corner now.
+  if [ "$(json_get "$work/b_fandisk.json" "r['blocks']['chords']['curves_forced_to_zero']")" = "0" ]; then
+    ok "blocks fandisk.off: no curve forced to 0 segments"; else fail "blocks fandisk.off: $(json_get "$work/b_fandisk.json" "r['blocks']['chords']")"; fi
+  expect_success "mesh fandisk.off" mesh "$fandisk" -o "$work/q_fandisk.msh" --report "$work/q_fandisk.json" --quiet
+  if [ -f "$shared/tools/quadcheck.py" ] && [ -f "$work/q_fandisk.msh" ]; then
+    python3 "$shared/tools/quadcheck.py" "$work/q_fandisk.msh" --domain "$fandisk" --json "$work/qc_fandisk.json" >/dev/null 2>&1
+    if [ -f "$work/qc_fandisk.json" ] &&
+       [ "$(json_get "$work/qc_fandisk.json" "(r['counts']['all_quad'], r['topology']['orientation_consistent'], r['topology']['components'], r['topology']['euler_characteristic'], r['domain']['surface_dist_mesh_vertices_to_ref_max_rel'] * r['domain']['reference_bbox_diagonal'] <= $(json_get "$work/q_fandisk.json" "r['parameters']['size']") / 10)")" = "(True, True, 1, 2, True)" ]; then
+      ok "quadcheck.py: fandisk quad mesh all-quad, consistently oriented, one component, chi 2, nodes within h/10 of the input"
+    else fail "quadcheck.py on the fandisk quad mesh: $(head -c 400 "$work/qc_fandisk.json")"; fi
+  fi
 fi
 
 # --- a planar mesh in an oblique plane is processed as planar and written back in its plane ---------

@@ -524,13 +524,19 @@ void trace_surface_streamline(const Tracer& tr, const Surface_tracing_data& D, S
       const auto& FD = tr.fd[nf];
       T.end_kind = Separatrix_end_kind::BOUNDARY;
       T.end_index = std::size_t(tr.border_loop[FD.e[side]]);
-      // snap to a corner at an end of the border edge closer than a quarter of the local edge length
+      // Snap to a corner at an end of the border edge when the end point is the edge's closer end to it and lies
+      // within half the local edge length. Left a T-junction, the point would cut a curve of less than half an
+      // edge between it and the corner, which no mesh at the input's resolution can hold: its chord is forced to 0
+      // segments (fandisk: a separatrix from one 270-degree corner of a stepped face ending 0.3 edges from the next
+      // one, whose own separatrix runs back beside it).
       const Vec3 X = tr.point3(nf, nw);
       for(int c = 0; c < 2; ++c)
       {
-        const int corner = (side + c) % 3;
+        const int corner = (side + c) % 3, other = (side + 1 - c) % 3;
+        const double d = (X - FD.p[corner]).norm();
+        if(!(d < 0.5 * FD.size && d <= (X - FD.p[other]).norm())) continue;
         for(std::size_t ci = 0; ci < D.corner_vertex.size(); ++ci)
-          if(D.corner_vertex[ci] == long(FD.v[corner]) && (X - FD.p[corner]).norm() < 0.25 * FD.size)
+          if(D.corner_vertex[ci] == long(FD.v[corner]))
           {
             std::array<double, 3> cw = {{ 0., 0., 0. }};
             cw[corner] = 1.;
