@@ -564,6 +564,53 @@ void test_shared_surfaces()
 #endif
 }
 
+// The energy change E(y) - E(x) that the Newton line search uses near the rounding floor of E is
+// computed term by term from y - x (Ginzburg_landau_solver::energy_change()); where the plain
+// difference is still accurate (a perturbation of 1e-3) both must agree. The planar solver keeps
+// only the free block of A and the constant coupling A_fc x_c; the latter once leaked into the
+// change (it made the term-by-term test reject every step near the tolerance).
+void test_energy_change()
+{
+  std::cout << "== energy change of the Newton line search" << std::endl;
+  const Mesh m = read_mesh(data_dir + "planar/disk/small.off");
+  typedef boost::graph_traits<Mesh> GT;
+  std::vector<GT::edge_descriptor> ev(edges(m).begin(), edges(m).end());
+  std::vector<GT::face_descriptor> fv(faces(m).begin(), faces(m).end());
+  auto eidx = get(CGAL::dynamic_edge_property_t<std::size_t>(), m);
+  auto fidx = get(CGAL::dynamic_face_property_t<std::size_t>(), m);
+  for(std::size_t i = 0; i < ev.size(); ++i) put(eidx, ev[i], i);
+  for(std::size_t i = 0; i < fv.size(); ++i) put(fidx, fv[i], i);
+  const auto d = CFQM::internal::build_cr_mesh_data(m, m.points(), ev, fv, eidx, fidx);
+  for(const bool strong : { true, false })
+  {
+    std::vector<char> fixed(d.n_edges, 0);
+    std::vector<double> penalty(d.n_edges, 0.);
+    std::vector<std::complex<double> > target(d.n_edges, 0.);
+    for(std::size_t e = 0; e < d.n_edges; ++e)
+      if(d.edge_on_border[e])
+      {
+        target[e] = std::polar(1., 4. * d.edge_gauge_angle[e]);
+        if(strong) fixed[e] = 1;
+        else penalty[e] = 10. * d.edge_length[e];
+      }
+    CFQM::internal::Sp_matrix A = CFQM::internal::cr_laplacian(d);
+    CFQM::internal::Ginzburg_landau_solver solver(A, d.edge_mass, fixed, penalty, target, d.mean_edge_length, true);
+    const Eigen::VectorXd x = solver.initial_guess(false);
+    Eigen::VectorXd y = x;
+    for(std::size_t e = 0; e < d.n_edges; ++e)
+      if(!fixed[e])
+      {
+        y[2 * e] += 1e-3 * std::sin(1. + double(e));
+        y[2 * e + 1] += 1e-3 * std::cos(2. + 3. * double(e));
+      }
+    const double plain = solver.energy(y) - solver.energy(x);
+    const double by_terms = solver.energy_change(x, y);
+    std::cout << "  " << (strong ? "strong" : "weak") << ": E(y) - E(x) = " << plain << ", term by term " << by_terms << std::endl;
+    CHECK(std::abs(by_terms - plain) <= 1e-6 * std::abs(plain),
+          std::string(strong ? "strong" : "weak") + " alignment: the term-by-term energy change equals E(y) - E(x) to 1e-6");
+  }
+}
+
 int main()
 {
   if(!std::filesystem::exists(data_dir))
@@ -573,6 +620,7 @@ int main()
   }
   std::cout << "sparse backend: " << CFQM::internal::Sparse_spd_solver::backend_name() << std::endl;
   test_invalid_input();
+  test_energy_change();
   test_square();
   test_disk();
   test_planar_bench();

@@ -242,6 +242,35 @@ public:
     return E;
   }
 
+  // E(y) - E(x) without subtracting two large sums: with w = x_e, v = y_e - x_e and
+  // s = |w|^2 - 1, the quadratic part changes by v^T A x + v^T A v / 2, the potential of an edge by
+  // m/(4 eps^2) (s_y - s)(s_y + s) with s_y - s = 2 w.v + |v|^2, the penalty by
+  // p (v.(w - t) + |v|^2 / 2): every term is small when v is, so the difference keeps its accuracy
+  // where E(y) - E(x) would be rounding noise.
+  double energy_change(const Vector& x, const Vector& y) const
+  {
+    const Vector v = y - x;
+    // v vanishes on the fixed edges: only the free rows of A x and A v count
+    const Vector vf = free_part(v);
+    Vector Av = free_rows_of_A_times(v);
+    // with only the free block kept, free_rows_of_A_times() adds the constant A_fc x_c of the
+    // fixed values; v is zero there, so A v has no such term
+    if(m_free_block_only) Av -= m_coupling;
+    const Vector Ax = free_rows_of_A_times(x);
+    double dE = vf.dot(Ax) + 0.5 * vf.dot(Av);
+    for(std::size_t e = 0; e < m_n; ++e)
+    {
+      const double a = x[2 * e], b = x[2 * e + 1], va = v[2 * e], vb = v[2 * e + 1];
+      if(va == 0. && vb == 0.) continue;
+      const double s = a * a + b * b - 1.;
+      const double ds = 2. * (a * va + b * vb) + va * va + vb * vb;
+      dE += 0.25 * m_mass[e] * m_inv_eps2 * ds * (2. * s + ds);
+      if(m_penalty[e] > 0.)
+        dE += m_penalty[e] * (va * (a - m_target[e].real()) + vb * (b - m_target[e].imag()) + 0.5 * (va * va + vb * vb));
+    }
+    return dE;
+  }
+
   // gradient with respect to the free variables (size 2 * number_of_free_edges())
   Vector gradient(const Vector& x) const
   {
@@ -801,33 +830,6 @@ private:
       rz = rz_new;
     }
     return false;
-  }
-
-  // A x in the interleaved real form
-  // E(y) - E(x) without subtracting two large sums: with w = x_e, v = y_e - x_e and
-  // s = |w|^2 - 1, the quadratic part changes by v^T A x + v^T A v / 2, the potential of an edge by
-  // m/(4 eps^2) (s_y - s)(s_y + s) with s_y - s = 2 w.v + |v|^2, the penalty by
-  // p (v.(w - t) + |v|^2 / 2): every term is small when v is, so the difference keeps its accuracy
-  // where E(y) - E(x) would be rounding noise.
-  double energy_change(const Vector& x, const Vector& y) const
-  {
-    const Vector v = y - x;
-    // v vanishes on the fixed edges: only the free rows of A x and A v count
-    const Vector vf = free_part(v);
-    const Vector Av = free_rows_of_A_times(v);
-    const Vector Ax = free_rows_of_A_times(x);
-    double dE = vf.dot(Ax) + 0.5 * vf.dot(Av);
-    for(std::size_t e = 0; e < m_n; ++e)
-    {
-      const double a = x[2 * e], b = x[2 * e + 1], va = v[2 * e], vb = v[2 * e + 1];
-      if(va == 0. && vb == 0.) continue;
-      const double s = a * a + b * b - 1.;
-      const double ds = 2. * (a * va + b * vb) + va * va + vb * vb;
-      dE += 0.25 * m_mass[e] * m_inv_eps2 * ds * (2. * s + ds);
-      if(m_penalty[e] > 0.)
-        dE += m_penalty[e] * (va * (a - m_target[e].real()) + vb * (b - m_target[e].imag()) + 0.5 * (va * va + vb * vb));
-    }
-    return dE;
   }
 
   // A x in the interleaved real form (all edges); only before keep_only_free_block()
