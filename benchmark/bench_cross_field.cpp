@@ -65,14 +65,7 @@ double floor_cpu_s = 0.; // CPU time of the last floor_time()
 // one factorisation + solve of the real CR Laplacian restricted to interior edges
 double floor_time(const Mesh& m)
 {
-  typedef boost::graph_traits<Mesh> GT;
-  std::vector<GT::edge_descriptor> ev(edges(m).begin(), edges(m).end());
-  std::vector<GT::face_descriptor> fv(faces(m).begin(), faces(m).end());
-  auto eidx = get(CGAL::dynamic_edge_property_t<std::size_t>(), m);
-  auto fidx = get(CGAL::dynamic_face_property_t<std::size_t>(), m);
-  for(std::size_t i = 0; i < ev.size(); ++i) put(eidx, ev[i], i);
-  for(std::size_t i = 0; i < fv.size(); ++i) put(fidx, fv[i], i);
-  const auto d = CFQM::internal::build_cr_mesh_data(m, m.points(), ev, fv, eidx, fidx);
+  const auto d = CFQM::internal::build_cr_mesh_data(m, m.points());
   const CFQM::internal::Sp_matrix Kfull = CFQM::internal::cr_laplacian(d);
   std::vector<int> free_of(d.n_edges, -1);
   int nf = 0;

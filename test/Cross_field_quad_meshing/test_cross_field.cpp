@@ -573,14 +573,7 @@ void test_energy_change()
 {
   std::cout << "== energy change of the Newton line search" << std::endl;
   const Mesh m = read_mesh(data_dir + "planar/disk/small.off");
-  typedef boost::graph_traits<Mesh> GT;
-  std::vector<GT::edge_descriptor> ev(edges(m).begin(), edges(m).end());
-  std::vector<GT::face_descriptor> fv(faces(m).begin(), faces(m).end());
-  auto eidx = get(CGAL::dynamic_edge_property_t<std::size_t>(), m);
-  auto fidx = get(CGAL::dynamic_face_property_t<std::size_t>(), m);
-  for(std::size_t i = 0; i < ev.size(); ++i) put(eidx, ev[i], i);
-  for(std::size_t i = 0; i < fv.size(); ++i) put(fidx, fv[i], i);
-  const auto d = CFQM::internal::build_cr_mesh_data(m, m.points(), ev, fv, eidx, fidx);
+  const auto d = CFQM::internal::build_cr_mesh_data(m, m.points());
   for(const bool strong : { true, false })
   {
     std::vector<char> fixed(d.n_edges, 0);

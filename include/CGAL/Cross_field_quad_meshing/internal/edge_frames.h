@@ -192,6 +192,20 @@ Cr_mesh_data build_cr_mesh_data(const TM& tm, const VPM& vpm,
   return d;
 }
 
+// The same with dense indices in the order of edges(tm) and faces(tm), for callers that keep no descriptors of
+// their own (the cross-field benchmark's floor, tests of the solver).
+template <class TM, class VPM>
+Cr_mesh_data build_cr_mesh_data(const TM& tm, const VPM& vpm)
+{
+  const std::vector<typename boost::graph_traits<TM>::edge_descriptor> ev(edges(tm).begin(), edges(tm).end());
+  const std::vector<typename boost::graph_traits<TM>::face_descriptor> fv(faces(tm).begin(), faces(tm).end());
+  auto eidx = get(CGAL::dynamic_edge_property_t<std::size_t>(), tm);
+  auto fidx = get(CGAL::dynamic_face_property_t<std::size_t>(), tm);
+  for(std::size_t i = 0; i < ev.size(); ++i) put(eidx, ev[i], i);
+  for(std::size_t i = 0; i < fv.size(); ++i) put(fidx, fv[i], i);
+  return build_cr_mesh_data(tm, vpm, ev, fv, eidx, fidx);
+}
+
 } // namespace internal
 } // namespace Cross_field_quad_meshing
 } // namespace CGAL
