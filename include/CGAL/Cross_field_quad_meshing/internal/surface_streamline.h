@@ -416,6 +416,17 @@ struct Surface_tracing_data
   std::vector<long> corner_vertex;   // dense vertex index of each corner (the domain's, then the feature corners)
   std::size_t feature_corner_count = 0;
   std::vector<Vec3> cpos;
+  // the separatrices a corner starts (concave sectors): per corner, the 3D unit direction each leaves along and
+  // its start point (the corner vertex in the face it leaves through), for the capture of streamlines that come
+  // in along one of them (see corner_arrival())
+  // the border snapping below sees the corners [0, snap_corner_limit) only: as when each start was traced as soon
+  // as it was set up, the singularities' separatrices snap to the domain's corners, a feature corner's to the
+  // domain's and the earlier feature corners (all of them once every start is traced)
+  std::size_t snap_corner_limit = (std::numeric_limits<std::size_t>::max)();
+  std::vector<Vec3> corner_slot_pos;
+  std::vector<std::vector<Vec3> > corner_slot_dir;
+  std::vector<std::vector<Surface_point> > corner_slot_point;
+  std::vector<double> corner_capture;
 };
 
 inline double point_segment_distance3(const Vec3& p, const Vec3& a, const Vec3& b)
@@ -453,6 +464,32 @@ int arrives_along_separatrix(const Tracer& tr, const Surface_tracing_data& D, st
     if(dphi < tol) return int(j);
   }
   return -1;
+}
+
+// A streamline whose step [a, b] passes corner c closer than the corner's capture radius (half its local edge
+// length), with the corner ahead of a and heading the opposite way (within 25 degrees) of one of the separatrices
+// the corner starts, arrives along that separatrix: it is the same curve traced from its other end and ends at the
+// corner. Left to go on, it runs past the corner a fraction of an edge away, and the corner, whose own separatrix
+// then runs beside it, has a curve too few while the next corner or edge it reaches has one too many (fandisk: a
+// separatrix from one 270-degree corner of a stepped face passed the next 270-degree corner 0.02 edges away, along
+// its crease, and ended at a 90-degree corner: valences 4 and 4 where the corners ask 5 and 3). The direction is the
+// step's own (not the one from the corner to a), so that a streamline grazing the corner side-on is captured too.
+// Returns the slot, or -1.
+inline int corner_arrival(const Surface_tracing_data& D, std::size_t c, const Vec3& a, const Vec3& b)
+{
+  if(c >= D.corner_slot_dir.size() || D.corner_slot_dir[c].empty()) return -1;
+  const Vec3& C = D.corner_slot_pos[c];
+  const Vec3 d = b - a;
+  const double l = d.norm();
+  if(!(l > 0.) || !((C - a).dot(d) > 0.) || !(point_segment_distance3(C, a, b) < D.corner_capture[c])) return -1;
+  const std::vector<Vec3>& dirs = D.corner_slot_dir[c];
+  int best = -1; double best_cos = std::cos(25. * CGAL_PI / 180.);
+  for(std::size_t j = 0; j < dirs.size(); ++j)
+  {
+    const double cj = -d.dot(dirs[j]) / l;
+    if(cj >= best_cos) { best_cos = cj; best = int(j); }
+  }
+  return best;
 }
 
 // Traces from the last point of T, (f, w), in the branch closest to dir until a stop (Heun's scheme, eq. 13-15):
@@ -509,6 +546,37 @@ void trace_surface_streamline(const Tracer& tr, const Surface_tracing_data& D, S
         a = b;
       }
     }
+    // corners: a streamline coming in along a separatrix the corner starts (not its own corner's)
+    if(hit < 0)
+    {
+      long corner_hit = -1; int corner_slot = -1; best = std::numeric_limits<double>::infinity();
+      for(std::size_t c = 0; c < D.corner_slot_dir.size(); ++c)
+      {
+        if(D.corner_slot_dir[c].empty() || (T.start_kind == Separatrix_end_kind::CORNER && T.start_index == c)) continue;
+        if((D.corner_slot_pos[c] - P).norm() > D.corner_capture[c] + 2. * h) continue;
+        Vec3 a = P;
+        for(std::size_t i = before; i < T.pts.size(); ++i)
+        {
+          const Vec3 b = tr.point3(T.pts[i]);
+          const int z = corner_arrival(D, c, a, b);
+          const double dc = point_segment_distance3(D.corner_slot_pos[c], a, b);
+          if(z >= 0 && dc < best) { best = dc; corner_hit = long(c); corner_slot = z; }
+          a = b;
+        }
+      }
+      if(corner_hit >= 0)
+      {
+        Surface_trace W = T;
+        W.pts.resize(before); W.seg.resize(before - 1);
+        if(tr.walk_to(f, w, D.corner_slot_point[std::size_t(corner_hit)][std::size_t(corner_slot)], W))
+        {
+          T = W;
+          T.end_kind = Separatrix_end_kind::CORNER;
+          T.end_index = std::size_t(corner_hit);
+          return;
+        }
+      }
+    }
     if(hit >= 0)
     {
       T.pts.resize(before); T.seg.resize(before - 1);
@@ -535,7 +603,7 @@ void trace_surface_streamline(const Tracer& tr, const Surface_tracing_data& D, S
         const int corner = (side + c) % 3, other = (side + 1 - c) % 3;
         const double d = (X - FD.p[corner]).norm();
         if(!(d < 0.5 * FD.size && d <= (X - FD.p[other]).norm())) continue;
-        for(std::size_t ci = 0; ci < D.corner_vertex.size(); ++ci)
+        for(std::size_t ci = 0; ci < (std::min)(D.corner_vertex.size(), D.snap_corner_limit); ++ci)
           if(D.corner_vertex[ci] == long(FD.v[corner]))
           {
             std::array<double, 3> cw = {{ 0., 0., 0. }};
@@ -978,6 +1046,11 @@ trace_surface_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   }
 
   std::vector<Surface_trace> traces;
+  // Every start is set up first and traced after all of them are known, so that every streamline sees every
+  // corner's separatrices (corner_arrival()) and every corner (the snapping at border and feature edges),
+  // whichever was started first.
+  struct Pending_start { Surface_trace T; std::size_t f; std::array<double, 3> w; V2 dir; int own; std::size_t snap_corners; };
+  std::vector<Pending_start> pending;
   // ---- starts at singularities: zeros of wrap(theta(phi) - phi) on a geodesic circle of radius r (eq. 11-12)
   D.zeros.assign(singularities.size(), std::vector<double>());
   for(std::size_t k = 0; k < singularities.size(); ++k)
@@ -1020,8 +1093,7 @@ trace_surface_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
       T.start_index = k;
       std::size_t of; std::array<double, 3> ow; V2 rad;
       tr.polar(c.f, c.w, phi, r, of, ow, rad, &T);
-      trace_surface_streamline(tr, D, T, of, ow, rad, int(k));
-      traces.push_back(T);
+      pending.push_back(Pending_start{ T, of, ow, rad, int(k), corners.size() });
     }
   }
 
@@ -1053,8 +1125,16 @@ trace_surface_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
     T.pts.push_back(sp);
     T.start_kind = Separatrix_end_kind::CORNER;
     T.start_index = corner_id;
-    trace_surface_streamline(tr, D, T, fan.faces[i].first, w, dir, -1);
-    traces.push_back(T);
+    pending.push_back(Pending_start{ T, fan.faces[i].first, w, dir, -1, (std::max)(corner_id, corners.size()) });
+    if(D.corner_slot_dir.size() <= corner_id)
+    {
+      D.corner_slot_dir.resize(corner_id + 1); D.corner_slot_point.resize(corner_id + 1);
+      D.corner_slot_pos.resize(corner_id + 1, Vec3(0., 0., 0.)); D.corner_capture.resize(corner_id + 1, 0.);
+    }
+    D.corner_slot_dir[corner_id].push_back(tr.to_3d_dir(fan.faces[i].first, dir).normalized());
+    D.corner_slot_point[corner_id].push_back(sp);
+    D.corner_slot_pos[corner_id] = tr.point3(sp);
+    D.corner_capture[corner_id] = (std::max)(D.corner_capture[corner_id], 0.5 * F.size);
   };
 
   // ---- starts at concave corners: n - 1 directions splitting the corner's angle (sum of its face angles)
@@ -1101,6 +1181,13 @@ trace_surface_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
       ++D.feature_corner_count;
     }
   }
+  for(Pending_start& p : pending)
+  {
+    D.snap_corner_limit = p.snap_corners;
+    trace_surface_streamline(tr, D, p.T, p.f, p.w, p.dir, p.own);
+    traces.push_back(p.T);
+  }
+  D.snap_corner_limit = (std::numeric_limits<std::size_t>::max)();
   for(auto& T : traces) dedupe_surface_trace(T);
 
   std::vector<char> is_limit(traces.size(), 0), processed(traces.size(), 0), dead(traces.size(), 0);
