@@ -794,7 +794,9 @@ Surface_quad_mesh_result<TriangleMesh> quad_mesh_surface(const TriangleMesh& tm,
   if(!r.decomposition.valid)
     throw std::runtime_error("quad_mesh_surface: invalid block decomposition: " + r.decomposition.message);
 
-  r.subdivision = compute_subdivision(r.decomposition, h);
+  // feature and border curves get enough segments for the quad edges to follow them within 0.09 h (issue 6 asks
+  // h/10 of every feature edge; the side nodes stay on the curves, no smoother moves them)
+  r.subdivision = compute_subdivision(r.decomposition, h, surface_curve_minimum_segments(r.decomposition, h, 0.09 * h));
   r.blocks = mesh_surface_blocks(r.decomposition, r.subdivision, np);
   const double counts_and_blocks = clock.lap();
   r.timings.smoothing = r.blocks.time_smoothing;

@@ -624,8 +624,72 @@ inline void mark_boundary(Surface_quad_mesh& m)
     if(e.second == 1) m.fixed[e.first.first] = m.fixed[e.first.second] = 1;
 }
 
+// the largest distance of a vertex of the polyline from the chord of the resampled curve (`resample_3()`, n
+// segments) that spans it
+inline double chord_deviation_3(const std::vector<P3>& poly, int n)
+{
+  if(poly.size() < 3 || n < 1) return 0.;
+  const std::vector<Curve_sample> smp = resample_3(poly, n);
+  auto at = [&](const Curve_sample& c) {
+    P3 p;
+    for(int d = 0; d < 3; ++d) p[std::size_t(d)] = (1. - c.a) * poly[c.seg][std::size_t(d)] + c.a * poly[c.seg + 1][std::size_t(d)];
+    return p;
+  };
+  double worst = 0.;
+  for(std::size_t i = 0; i + 1 < smp.size(); ++i)
+  {
+    const P3 a = at(smp[i]), b = at(smp[i + 1]);
+    const double l2 = (b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]) + (b[2] - a[2]) * (b[2] - a[2]);
+    // the polyline vertices strictly inside chord i: from the one after a's segment start to b's segment
+    for(std::size_t k = smp[i].seg + 1; k <= smp[i + 1].seg && k < poly.size(); ++k)
+    {
+      const P3& p = poly[k];
+      double t = l2 > 0. ? ((p[0] - a[0]) * (b[0] - a[0]) + (p[1] - a[1]) * (b[1] - a[1]) + (p[2] - a[2]) * (b[2] - a[2])) / l2 : 0.;
+      t = (std::min)(1., (std::max)(0., t));
+      const P3 q{{a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])}};
+      worst = (std::max)(worst, dist3(p, q));
+    }
+  }
+  return worst;
+}
+
 } // namespace surface_blocks
 } // namespace internal
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingQuadMesh
+ * \brief lower bounds on the segment counts of the curves of a surface decomposition, for `compute_subdivision()`,
+ * so that the straight quad edges along sharp features and borders follow them.
+ *
+ * A curve that follows sharp feature edges (`Curve::sharp_feature`) or a border (`Curve::boundary_loop` >= 0) gets
+ * the smallest \f$ n_c \ge 1 \f$ whose chords (`mesh_surface_blocks()` places the side nodes by 3D arc length)
+ * pass within `deviation_tolerance` of every vertex of its polyline, at most its number of polyline segments; a
+ * straight one gets 1 (no bound), as do separatrix curves. Without it the subdivision can give a curved feature
+ * one segment where its chord conformity asks few (fandisk: a 0.23-long fillet of a feature arc and a 0.27-long
+ * bent crease meshed by a single quad edge, 0.03 and 0.019 from the input's feature edges, h/10 = 0.0099). The bound
+ * is no more than that: asking \f$ \mathrm{round}(L_c/h) \f$ of every feature curve, as `boundary_minimum_segments()`
+ * does of planar boundaries, made fandisk's chords 3.3 times finer (16018 quads for 4788, eta mean 0.911 -> 0.890).
+ */
+template <class TriangleMesh>
+std::vector<int> surface_curve_minimum_segments(const Block_decomposition<TriangleMesh>& bd, double h, double deviation_tolerance)
+{
+  namespace SB = internal::surface_blocks;
+  std::vector<int> m(bd.curves.size(), 1);
+  if(!(h > 0.) || !std::isfinite(h) || !(deviation_tolerance > 0.)) return m;
+  for(std::size_t c = 0; c < bd.curves.size(); ++c)
+  {
+    const auto& C = bd.curves[c];
+    if(!C.sharp_feature && C.boundary_loop < 0) continue;
+    std::vector<SB::P3> poly;
+    for(const auto& p : C.points) poly.push_back(SB::to_p3(p));
+    if(poly.size() < 3) continue;
+    const int cap = int(poly.size()) - 1;
+    int n = 1;
+    while(n < cap && SB::chord_deviation_3(poly, n) > deviation_tolerance) ++n;
+    m[c] = n;
+  }
+  return m;
+}
 
 /*!
  * \ingroup PkgCrossFieldQuadMeshingQuadMesh
