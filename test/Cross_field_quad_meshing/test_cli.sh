@@ -420,6 +420,52 @@ if [ -n "$shared" ] && [ -f "$fandisk" ]; then
        [ "$(json_get "$work/qc_fandisk.json" "(r['counts']['all_quad'], r['topology']['orientation_consistent'], r['topology']['components'], r['topology']['euler_characteristic'], r['domain']['surface_dist_mesh_vertices_to_ref_max_rel'] * r['domain']['reference_bbox_diagonal'] <= $(json_get "$work/q_fandisk.json" "r['parameters']['size']") / 10)")" = "(True, True, 1, 2, True)" ]; then
       ok "quadcheck.py: fandisk quad mesh all-quad, consistently oriented, one component, chi 2, nodes within h/10 of the input"
     else fail "quadcheck.py on the fandisk quad mesh: $(head -c 400 "$work/qc_fandisk.json")"; fi
+    # a separatrix from a 270-degree corner of the stepped face passed the next 270-degree corner 0.02 edges away and
+    # ran on beside its crease: a block side folding back on itself (2 folded quads, eta 0) and two corners of the
+    # wrong valence. It ends at that corner now.
+    if [ "$(json_get "$work/qc_fandisk.json" "(r['validity']['bad_faces'], r['quality']['eta']['min'] > 0.)")" = "(0, True)" ]; then
+      ok "quadcheck.py: no folded fandisk quad (eta min $(json_get "$work/qc_fandisk.json" "round(r['quality']['eta']['min'], 3)"))"
+    else fail "quadcheck.py: fandisk quads folded: $(json_get "$work/qc_fandisk.json" "(r['validity'], r['quality']['eta'])")"; fi
+    # interior irregular vertices exactly the singularities: as many of valence 3 as of index +1/4, of 5 as of -1/4
+    want=$(json_get "$work/q_fandisk.json" "sorted({'3': sum(1 for s in r['singularities'] if s['index'] > 0 and not s['cancelled']), '5': sum(1 for s in r['singularities'] if s['index'] < 0 and not s['cancelled'])}.items())")
+    got=$(json_get "$work/qc_fandisk.json" "sorted(r['irregular']['interior_valence_hist'].items())")
+    if [ "$want" = "$got" ]; then ok "quadcheck.py: fandisk's irregular vertices are its singularities ($got)"
+    else fail "quadcheck.py: fandisk irregular vertices $got, singularities $want"; fi
+  fi
+  # every edge of the input with a dihedral angle above the sharp-edge angle lies within h/10 of the quad edges (10
+  # samples per edge), except the 4 of the folded spur the feature detection drops (sharp_features.h: dihedral 61-76
+  # degrees, but they leave the crease 21.6 degrees from it, a sector no block corner holds)
+  if [ -f "$shared/tools/quadcheck.py" ] && [ -f "$work/q_fandisk.msh" ]; then
+    far=$(python3 - "$shared/tools" "$fandisk" "$work/q_fandisk.msh" "$work/q_fandisk.json" <<'PY'
+import json, math, sys
+sys.path.insert(0, sys.argv[1])
+import quadcheck as qc
+R, M, rep = qc.read_mesh(sys.argv[2]), qc.read_mesh(sys.argv[3]), json.load(open(sys.argv[4]))
+h, angle = rep['parameters']['size'], rep['parameters']['sharp_edge_angle_degrees']
+P = R.points
+def normal(f):
+    a, b, c = P[f[0]], P[f[1]], P[f[2]]
+    u = [b[k] - a[k] for k in range(3)]; v = [c[k] - a[k] for k in range(3)]
+    n = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]]
+    l = math.sqrt(sum(x * x for x in n)); return [x / l for x in n]
+N = [normal(f) for f in R.faces]
+faces_of = {}
+for i, f in enumerate(R.faces):
+    for k in range(3): faces_of.setdefault(tuple(sorted((f[k], f[(k + 1) % 3]))), []).append(i)
+cos_sharp = math.cos(math.radians(angle))
+feature = [e for e, fs in faces_of.items() if len(fs) == 2 and sum(N[fs[0]][k] * N[fs[1]][k] for k in range(3)) < cos_sharp]
+edges = set()
+for f in M.faces:
+    for k in range(len(f)): edges.add(tuple(sorted((f[k], f[(k + 1) % len(f)]))))
+segs, boxes = qc._segments(M.points, list(edges))
+lo, hi = qc._union_box(*(boxes + [qc.bbox(P)]))
+grid = qc.Grid(segs, boxes, [x - 1. for x in lo], [x + 1. for x in hi], "seg")
+far = sum(1 for e in feature if max(math.sqrt(grid.nearest_d2(*p)) for p in qc._samples(P, [e], 10)) > h / 10.)
+print(len(feature), far)
+PY
+)
+    if [ "${far#* }" -le 4 ] 2>/dev/null; then ok "fandisk: ${far#* } of ${far% *} feature edges beyond h/10 of the quad edges (the dropped spur's 4 at most)"
+    else fail "fandisk: feature edges (count, beyond h/10 of the quad edges): $far"; fi
   fi
 fi
 
