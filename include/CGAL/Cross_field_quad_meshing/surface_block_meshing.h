@@ -96,6 +96,7 @@ struct Block_chart_report
   std::size_t vertices = 0;         ///< vertices of the chart
   std::size_t mvc_bad_triangles = 0;///< triangles of the first mean-value map that are flipped or flat (0 when it is one-to-one)
   std::size_t chords_split = 0;     ///< interior edges joining two border vertices that were split (only when the first map failed)
+  std::size_t folded_quads = 0;     ///< quads of the final mesh with a corner turned against the quad's normal (\f$ \eta = 0 \f$, `quad_quality_3()`)
   std::string method;               ///< "mean_value", "mean_value_refined" or "barycentric" (Tutte): the map that was used
   int orientation = 1;              ///< +1 if the block's corners are counterclockwise on the triangulation's faces, -1 if clockwise
 };
@@ -724,7 +725,8 @@ std::vector<int> surface_curve_minimum_segments(const Block_decomposition<Triang
  * \param bd a valid decomposition whose `triangulation` has the curves as chains of its edges (every curve
  *        point is a vertex of it) and `face_block` for every face
  * \param sub conforming segment counts, e.g. from `compute_subdivision()`
- * \throws Invalid_input if a block is not a topological disk, or no one-to-one map of it was found
+ * \throws Invalid_input if a block is not a topological disk, or no one-to-one map of it was found, or a quad of the
+ *         final mesh is folded (a corner turned against its normal: a block side folding back on itself)
  * \throws std::runtime_error if the decomposition is malformed (a curve point is not a triangulation vertex, a
  *         curve segment not an edge, a block not four-sided or with opposite sides of different counts)
  */
@@ -974,6 +976,17 @@ Surface_block_meshing_result mesh_surface_blocks(const Block_decomposition<Trian
   }
   res.time_smoothing += secs(t0);
   res.quality = quad_qualities_3(m);
+  // A one-to-one chart does not make a valid grid: a block with a side that folds back on itself (fandisk, before
+  // the corner capture of the separatrices: a separatrix ran 0.0025 beside a crease to the corner past its end)
+  // maps TFI quads across the fold, and no smoothing with fixed sides can unfold them. Such a mesh is an error.
+  std::string folded;
+  for(std::size_t q = 0; q < m.quads.size(); ++q)
+    if(!(res.quality[q] > 0.)) ++res.charts[std::size_t(m.quad_block[q])].folded_quads;
+  for(std::size_t b = 0; b < res.charts.size(); ++b)
+    if(res.charts[b].folded_quads > 0)
+      folded += (folded.empty() ? "" : ", ") + std::string("block ") + std::to_string(b) + ": " + std::to_string(res.charts[b].folded_quads);
+  if(!folded.empty())
+    throw Invalid_input("surface block meshing: folded quads (a corner turned against the quad's normal) in " + folded);
   return res;
 }
 
