@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <ctime>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -91,6 +92,7 @@ int main(int argc, char** argv)
     else if(a == "--tri-size") tri = std::atof(argv[i + 1]);
   }
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock(); // CPU time: the wall-clock timings are noisy on a shared machine
   Mesh tm;
   CFQM::triangulate_planar_domain(domain(name, std::min(h, tri)), tm, CFQMP::target_edge_length(tri));
   const double t_tri = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -109,10 +111,13 @@ int main(int argc, char** argv)
               << ", \"eta_tfi\": " << summary(r.summary_tfi) << ", \"eta_winslow\": " << summary(r.summary_winslow)
               << ", \"eta_angles\": " << summary(r.summary_angle_smoothing)
               << ", \"eta\": " << summary(r.summary) << ", \"winslow_iterations\": " << r.winslow.iterations
+              << ", \"winslow_factorizations\": " << r.winslow.factorizations << ", \"winslow_krylov_iterations\": " << r.winslow.krylov_iterations
               << ", \"lm_iterations\": " << r.angle_smoothing.iterations << ", \"lm_rejected\": " << r.angle_smoothing.rejected
+              << ", \"lm_factorizations\": " << r.angle_smoothing.factorizations
               << ", \"time\": {\"cross_field\": " << t.cross_field << ", \"singularities\": " << t.singularities
               << ", \"separatrices\": " << t.separatrices << ", \"blocks\": " << t.blocks << ", \"meshing\": " << t.meshing
-              << ", \"smoothing\": " << t.smoothing << ", \"angle_smoothing\": " << t.angle_smoothing << ", \"finishing\": " << t.finishing << ", \"total\": " << t.total << "}";
+              << ", \"smoothing\": " << t.smoothing << ", \"angle_smoothing\": " << t.angle_smoothing << ", \"finishing\": " << t.finishing << ", \"total\": " << t.total
+              << ", \"process_cpu\": " << double(std::clock() - c0) / CLOCKS_PER_SEC << "}";
     if(!msh.empty())
     {
       CFQM::IO::Mesh_attachments att;

@@ -88,7 +88,8 @@ public:
   typedef Eigen::SparseMatrix<double> Matrix;
   Earlier_lu_preconditioner() {}
   template <class M> explicit Earlier_lu_preconditioner(const M&) {}
-  void set_factors(const Eigen::SparseLU<Matrix>* lu) { m_lu = lu; }
+  typedef Eigen::SparseLU<Matrix> LU;
+  void set_factors(const LU* lu) { m_lu = lu; }
   template <class M> Earlier_lu_preconditioner& analyzePattern(const M&) { return *this; }
   template <class M> Earlier_lu_preconditioner& factorize(const M&) { return *this; }
   template <class M> Earlier_lu_preconditioner& compute(const M&) { return *this; }
@@ -96,7 +97,7 @@ public:
   Eigen::ComputationInfo info() { return m_lu ? Eigen::Success : Eigen::InvalidInput; }
 
 private:
-  const Eigen::SparseLU<Matrix>* m_lu = nullptr;
+  const LU* m_lu = nullptr;
 };
 
 inline double mean_edge_length(const Planar_quad_mesh& m)
@@ -185,7 +186,7 @@ Winslow_result winslow_smoothing(Planar_quad_mesh& m, const NamedParameters& np 
   if(n == 0) return res;
 
   typedef Eigen::SparseMatrix<double> SpMat;
-  Eigen::SparseLU<SpMat> solver;
+  W::Earlier_lu_preconditioner::LU solver;
   bool factored = false; // solver holds the analysis and the LU of an earlier iteration's matrix
   Eigen::BiCGSTAB<SpMat, W::Earlier_lu_preconditioner> iterative;
   iterative.preconditioner().set_factors(&solver);
@@ -193,9 +194,39 @@ Winslow_result winslow_smoothing(Planar_quad_mesh& m, const NamedParameters& np 
   // about 1e-8 h), tighter with a tighter tolerance so that convergence is never declared on solver noise
   iterative.setTolerance((std::min)(1e-8, 1e-4 * tol));
   iterative.setMaxIterations(20);
-  for(int it = 0; it < max_iterations; ++it)
+  // the pattern (a row per unknown: its diagonal and its stencil's unknowns), assembled once; slot[k] is the
+  // position in A's values of the k-th stencil entry of the unknowns in order (-1 for a fixed vertex), dslot[i]
+  // that of the diagonal of row i. Each iteration writes the values in place, in the order the entries were
+  // summed into triplets before (the same values to the bit).
+  SpMat A(n, n);
+  std::vector<int> slot, dslot(static_cast<std::size_t>(n));
   {
     std::vector<Eigen::Triplet<double> > trip;
+    for(long i = 0; i < n; ++i)
+    {
+      trip.push_back(Eigen::Triplet<double>(i, i, 0.));
+      for(const auto& e : S[free_list[std::size_t(i)]])
+        if(unknown[e.vertex] >= 0) trip.push_back(Eigen::Triplet<double>(i, unknown[e.vertex], 0.));
+    }
+    A.setFromTriplets(trip.begin(), trip.end());
+    A.makeCompressed();
+    const int* outer = A.outerIndexPtr();
+    const int* inner = A.innerIndexPtr();
+    auto position = [&](long r, long c) {
+      return int(std::lower_bound(inner + outer[c], inner + outer[c + 1], int(r)) - inner);
+    };
+    for(long i = 0; i < n; ++i)
+    {
+      dslot[std::size_t(i)] = position(i, i);
+      for(const auto& e : S[free_list[std::size_t(i)]])
+        slot.push_back(unknown[e.vertex] >= 0 ? position(i, unknown[e.vertex]) : -1);
+    }
+  }
+  double* val = A.valuePtr();
+  for(int it = 0; it < max_iterations; ++it)
+  {
+    std::fill(val, val + A.nonZeros(), 0.);
+    const int* sl = slot.data();
     Eigen::VectorXd bx = Eigen::VectorXd::Zero(n), by = Eigen::VectorXd::Zero(n);
     for(long i = 0; i < n; ++i)
     {
@@ -213,27 +244,24 @@ Winslow_result winslow_smoothing(Planar_quad_mesh& m, const NamedParameters& np 
       const double g22 = deta[0] * deta[0] + deta[1] * deta[1];
       const double scale = g11 + g22 > 0. ? 1. / (g11 + g22) : 1.;
       double diag = 0.;
-      // every pattern entry is written (zeros included) so the sparsity pattern never changes
-      trip.push_back(Eigen::Triplet<double>(i, i, 0.));
+      const int* row_slots = sl;
       for(const auto& e : S[v])
       {
         const double c = scale * (g22 * e.xixi - 2. * g12 * e.xieta + g11 * e.etaeta);
         diag -= c;
-        const long j = unknown[e.vertex];
-        if(j >= 0) trip.push_back(Eigen::Triplet<double>(i, j, c));
+        if(*sl >= 0) val[*sl] += c;
         else { bx[i] -= c * m.points[e.vertex][0]; by[i] -= c * m.points[e.vertex][1]; }
+        ++sl;
       }
       if(std::abs(diag) < 1e-14)
       { // degenerate metric: keep the vertex where it is
         diag = 1.;
-        for(auto& t : trip) if(t.row() == i && t.col() != i) t = Eigen::Triplet<double>(i, t.col(), 0.);
+        for(std::size_t k = 0; k < S[v].size(); ++k)
+          if(row_slots[k] >= 0 && unknown[S[v][k].vertex] != i) val[row_slots[k]] = 0.;
         bx[i] = xn[0]; by[i] = xn[1];
       }
-      trip.push_back(Eigen::Triplet<double>(i, i, diag));
+      val[dslot[std::size_t(i)]] += diag;
     }
-    SpMat A(n, n);
-    A.setFromTriplets(trip.begin(), trip.end());
-    A.makeCompressed();
     // the solution is near the current positions: BiCGSTAB from there, preconditioned by the last LU;
     // a new factorisation when it does not converge
     Eigen::VectorXd X(n), Y(n);
@@ -360,6 +388,7 @@ struct Angle_smoothing_result
   double energy_before = 0., energy_after = 0.; ///< \f$ E \f$ at the start and the end
   std::size_t free_vertices = 0;    ///< interior vertices moved (2 unknowns each)
   std::size_t sliding_vertices = 0; ///< boundary vertices sliding on the input boundary (1 unknown each)
+  int factorizations = 0;           ///< numeric Cholesky factorisations (one per trial step)
 };
 
 /*!
@@ -414,6 +443,7 @@ smooth_corner_angles(Planar_quad_mesh& m, int iterations = 25,
   res.energy_after = r.energy_after;
   res.free_vertices = r.free_vertices;
   res.sliding_vertices = r.sliding_vertices;
+  res.factorizations = r.factorizations;
   return res;
 }
 

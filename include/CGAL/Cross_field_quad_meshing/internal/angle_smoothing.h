@@ -312,6 +312,84 @@ inline std::vector<Term> ratio_terms(std::size_t nv, const std::vector<Quad>& qu
   return out;
 }
 
+// A nested dissection order of the vertices `verts` of a planar graph (adjacency in compressed rows over all the
+// vertices; neighbours outside `verts` are ignored), by coordinates: a set of more than 32 vertices is split in two
+// halves at the median of its projection on x, y, x + y or x - y, and the vertices of one half with a neighbour in
+// the other are its separator, numbered after both halves (each ordered the same way); of these 8 choices (4
+// directions, 2 sides), the one with the smallest separator. Quasi-uniform meshes have short straight separators:
+// on the corner-angle normal equations of a 51k-quad plate the factorisation takes as long as with METIS's order
+// (0.29 s), which took 0.45 s to compute, this one 0.08 s. Deterministic: ties are broken by vertex index.
+inline std::vector<std::size_t> coordinate_nested_dissection(const std::vector<P2>& x, std::vector<std::size_t> verts,
+                                                              const std::vector<std::size_t>& adj_start,
+                                                              const std::vector<std::size_t>& adj)
+{
+  std::vector<std::size_t> out;
+  out.reserve(verts.size());
+  std::vector<long> side(x.size(), -1); // 2 call (+ 1): v is in the lower (upper) half of that call's set
+  long calls = 0;
+  struct Range { std::size_t begin, end; bool separator; };
+  std::vector<Range> stack(1, Range{0, verts.size(), false});
+  // depth first: a range is split into (lower, upper, separator), pushed in reverse so that the lower half is
+  // ordered first and the separator after both
+  while(!stack.empty())
+  {
+    const Range r = stack.back();
+    stack.pop_back();
+    std::size_t* b = verts.data() + r.begin;
+    std::size_t* e = verts.data() + r.end;
+    if(r.separator || r.end - r.begin <= 32)
+    {
+      std::sort(b, e);
+      out.insert(out.end(), b, e);
+      continue;
+    }
+    // the split (of 4 directions: x, y and the diagonals; separator on the lower or the upper side) with the
+    // smallest separator
+    const double dir[4][2] = {{1., 0.}, {0., 1.}, {1., 1.}, {1., -1.}};
+    std::size_t best_size = std::size_t(-1);
+    int best_dir = 0;
+    bool best_upper_side = false;
+    std::size_t* mid = b + (e - b) / 2;
+    auto split = [&](int d) {
+      const double dx = dir[d][0], dy = dir[d][1];
+      std::nth_element(b, mid, e, [&](std::size_t u, std::size_t w) {
+        const double pu = dx * x[u][0] + dy * x[u][1], pw = dx * x[w][0] + dy * x[w][1];
+        return pu < pw || (pu == pw && u < w);
+      });
+      const long call = calls++;
+      for(const std::size_t* v = b; v != e; ++v) side[*v] = 2 * call + (v < mid ? 0 : 1);
+      return call;
+    };
+    auto touches = [&](std::size_t v, long call, bool in_upper) {
+      const long other = 2 * call + (in_upper ? 0 : 1);
+      for(std::size_t k = adj_start[v]; k < adj_start[v + 1]; ++k) if(side[adj[k]] == other) return true;
+      return false;
+    };
+    for(int d = 0; d < 4; ++d)
+    {
+      const long call = split(d);
+      std::size_t lower_sep = 0, upper_sep = 0;
+      for(const std::size_t* v = b; v != mid; ++v) lower_sep += touches(*v, call, false);
+      for(const std::size_t* v = mid; v != e; ++v) upper_sep += touches(*v, call, true);
+      if(lower_sep < best_size) { best_size = lower_sep; best_dir = d; best_upper_side = false; }
+      if(upper_sep < best_size) { best_size = upper_sep; best_dir = d; best_upper_side = true; }
+    }
+    const long call = split(best_dir);
+    // the separator's vertices go to the end of the set, after both halves
+    std::size_t* lower_end = std::stable_partition(b, mid, [&](std::size_t v) { return best_upper_side || !touches(v, call, false); });
+    std::size_t* upper_end = std::stable_partition(mid, e, [&](std::size_t v) { return !best_upper_side || !touches(v, call, true); });
+    // [b, lower_end) lower half, [lower_end, mid) or [upper_end, e) separator, [mid, upper_end) upper half
+    if(!best_upper_side) std::rotate(lower_end, mid, e); // lower, upper, separator
+    const std::size_t n_lower = std::size_t((best_upper_side ? mid : lower_end) - b);
+    const std::size_t n_upper = std::size_t(best_upper_side ? upper_end - mid : e - mid);
+    const std::size_t ib = r.begin, im = r.begin + n_lower, is = im + n_upper;
+    stack.push_back(Range{is, r.end, true});
+    stack.push_back(Range{im, is, false});
+    stack.push_back(Range{ib, im, false});
+  }
+  return out;
+}
+
 struct Options
 {
   int max_iterations = 25;        // Levenberg-Marquardt iterations (accepted or not)
@@ -441,6 +519,26 @@ inline Result smooth(std::vector<P2>& x, const std::vector<Quad>& quads, const s
     kept_terms.swap(terms);
   }
   const std::size_t nt = terms.size();
+  // ---- the unknowns renumbered in a nested dissection order of the vertices (the graph of the terms), which CHOLMOD
+  // keeps (see coordinate_nested_dissection(): as good a factor as METIS's order, at a fifth of its cost)
+  std::vector<std::size_t> adj_start(nv + 1, 0), adj; // the neighbours of each vertex in the terms (repeated)
+  {
+    for(const Term& t : terms)
+      for(int i = 0; i < 3; ++i) adj_start[t.v[i] + 1] += 2;
+    for(std::size_t v = 0; v < nv; ++v) adj_start[v + 1] += adj_start[v];
+    adj.resize(adj_start[nv]);
+    {
+      std::vector<std::size_t> next(adj_start.begin(), adj_start.end() - 1);
+      for(const Term& t : terms)
+        for(int i = 0; i < 3; ++i)
+          for(int j = 0; j < 3; ++j) if(i != j) adj[next[t.v[i]]++] = t.v[j];
+    }
+    std::vector<std::size_t> verts;
+    for(std::size_t v = 0; v < nv; ++v) if(col[v] >= 0) verts.push_back(v);
+    const std::vector<std::size_t> order = coordinate_nested_dissection(x, verts, adj_start, adj);
+    long c = 0;
+    for(std::size_t v : order) { col[v] = c; c += sliding[v] ? 1 : 2; }
+  }
   auto energy = [&](const std::vector<P2>& p) {
     double e = 0., J[6], gfac, hfac;
     for(const Term& t : terms) e += term_energy(t, term_value(p, t, J), gfac, hfac);
@@ -460,22 +558,19 @@ inline Result smooth(std::vector<P2>& x, const std::vector<Quad>& quads, const s
   };
   // pattern: the unknowns of two vertices interact if the vertices share a term; built column by column
   SpMat H(n, n);
+  std::vector<std::size_t> by_col(std::size_t(n), nv); // vertex of each first column
+  for(std::size_t v = 0; v < nv; ++v) if(col[v] >= 0) by_col[std::size_t(col[v])] = v;
   {
-    std::vector<std::vector<std::size_t> > nb(nv);
-    for(const Term& t : terms)
-      for(int i = 0; i < 3; ++i)
-        for(int j = 0; j < 3; ++j)
-          if(col[t.v[i]] >= 0 && col[t.v[j]] >= col[t.v[i]]) nb[t.v[i]].push_back(t.v[j]);
-    std::vector<std::size_t> by_col(std::size_t(n), nv); // vertex of each first column
-    for(std::size_t v = 0; v < nv; ++v) if(col[v] >= 0) by_col[std::size_t(col[v])] = v;
     std::vector<int> outer(1, 0), inner;
+    std::vector<std::size_t> L; // the vertex of the column and its neighbours of no smaller column, by column
     for(long c = 0; c < n; ++c)
     {
       const bool second = by_col[std::size_t(c)] == nv; // the y column of a free vertex
       const std::size_t u = second ? by_col[std::size_t(c - 1)] : by_col[std::size_t(c)];
-      std::vector<std::size_t>& L = nb[u];
       if(!second)
       {
+        L.assign(1, u);
+        for(std::size_t k = adj_start[u]; k < adj_start[u + 1]; ++k) if(col[adj[k]] >= col[u]) L.push_back(adj[k]);
         std::sort(L.begin(), L.end(), [&](std::size_t a, std::size_t b) { return col[a] < col[b]; });
         L.erase(std::unique(L.begin(), L.end()), L.end());
       }
@@ -490,24 +585,38 @@ inline Result smooth(std::vector<P2>& x, const std::vector<Quad>& quads, const s
     H = Eigen::Map<const SpMat>(n, n, long(inner.size()), outer.data(), inner.data(), zeros.data());
     H.makeCompressed();
   }
-  auto slot = [&](long r, long c) -> int {
-    const int* inner = H.innerIndexPtr();
-    const int b = H.outerIndexPtr()[c], e = H.outerIndexPtr()[c + 1];
-    return int(std::lower_bound(inner + b, inner + e, int(r)) - inner);
-  };
+  // the slot of each (row, column) entry of each term's block: column by column, the slots of its rows scattered
+  // into `where`, then read by the terms at the column's vertex
   std::vector<int> slots(nt * 36, -1);
   std::vector<long> cols(nt * 6);
-  for(std::size_t ti = 0; ti < nt; ++ti)
-  {
-    long* c = &cols[6 * ti];
-    term_cols(terms[ti], c);
-    int* s = &slots[36 * ti];
-    for(int i = 0; i < 6; ++i)
-      for(int j = 0; j < 6; ++j)
-        if(c[i] >= 0 && c[j] >= 0 && c[i] >= c[j]) s[6 * i + j] = slot(c[i], c[j]);
-  }
+  for(std::size_t ti = 0; ti < nt; ++ti) term_cols(terms[ti], &cols[6 * ti]);
   std::vector<int> diag(static_cast<std::size_t>(n));
-  for(long i = 0; i < n; ++i) diag[std::size_t(i)] = slot(i, i);
+  {
+    std::vector<std::size_t> tstart(nv + 1, 0), titem(3 * nt);
+    for(const Term& t : terms) for(std::size_t v : t.v) ++tstart[v + 1];
+    for(std::size_t v = 0; v < nv; ++v) tstart[v + 1] += tstart[v];
+    std::vector<std::size_t> next(tstart.begin(), tstart.end() - 1);
+    for(std::size_t ti = 0; ti < nt; ++ti) for(std::size_t v : terms[ti].v) titem[next[v]++] = ti;
+    std::vector<int> where(static_cast<std::size_t>(n), -1);
+    const int* outer = H.outerIndexPtr();
+    const int* inner = H.innerIndexPtr();
+    for(long c = 0; c < n; ++c)
+    {
+      for(int p = outer[c]; p < outer[c + 1]; ++p) where[std::size_t(inner[p])] = p;
+      diag[std::size_t(c)] = where[std::size_t(c)];
+      const std::size_t u = by_col[std::size_t(c)] == nv ? by_col[std::size_t(c - 1)] : by_col[std::size_t(c)];
+      for(std::size_t k = tstart[u]; k < tstart[u + 1]; ++k)
+      {
+        const std::size_t ti = titem[k];
+        const long* tc = &cols[6 * ti];
+        int* ts = &slots[36 * ti];
+        for(int j = 0; j < 6; ++j)
+          if(tc[j] == c)
+            for(int i = 0; i < 6; ++i)
+              if(tc[i] >= c) ts[6 * i + j] = where[std::size_t(tc[i])];
+      }
+    }
+  }
 
   std::vector<char> valid(nq);
   for(std::size_t qi = 0; qi < nq; ++qi) valid[qi] = quad_is_valid(x, quads[qi]);
@@ -518,8 +627,8 @@ inline Result smooth(std::vector<P2>& x, const std::vector<Quad>& quads, const s
   long visit = 0;
 
   Sparse_spd_solver solver;
-  // nested dissection pays on large meshes only (its analysis costs more than AMD's)
-  solver.set_nested_dissection(n > 30000);
+  // the unknowns are numbered in a nested dissection order (above): CHOLMOD keeps it
+  solver.set_natural_ordering(true);
   solver.analyze(H);
   double lambda = 1e-3;
   // The damping shrinks tenfold after a kept step only if the step before was kept too: after a step rejected at

@@ -94,7 +94,12 @@ public:
   void analyze(const Matrix& A)
   {
 #ifdef CGAL_CFQM_USE_CHOLMOD
-    if(m_nested_dissection)
+    if(m_natural_ordering)
+    { // the caller numbered the unknowns in a fill-reducing order
+      m_solver.cholmod().nmethods = 1;
+      m_solver.cholmod().method[0].ordering = CHOLMOD_NATURAL;
+    }
+    else if(m_nested_dissection)
     { // METIS's nested dissection (trying AMD as well would cost a second analysis: 0.4 s at 100k unknowns)
       m_solver.cholmod().nmethods = 1;
       m_solver.cholmod().method[0].ordering = CHOLMOD_METIS;
@@ -122,6 +127,11 @@ public:
   // gives a smaller factor: on a 51k-quad mesh 14.0M instead of 16.9M entries, 4.4 instead of 6.7 GFlop per
   // factorisation. Call before analyze(); no effect with the Eigen backend.
   void set_nested_dissection(bool b) { m_nested_dissection = b; }
+
+  // Keeps the order of the unknowns (CHOLMOD: CHOLMOD_NATURAL, still postordered), for callers that number them in a
+  // fill-reducing order of their own (the corner-angle smoother: a nested dissection of the mesh by coordinates, far
+  // cheaper than METIS's). Call before analyze(); no effect with the Eigen backend (AMD).
+  void set_natural_ordering(bool b) { m_natural_ordering = b; }
 
   // Numeric factorisation with the pattern of the last analyze(); returns false when the matrix is
   // not (numerically) positive definite.
@@ -171,6 +181,7 @@ private:
 #endif
   bool m_analyzed = false;
   bool m_nested_dissection = false;
+  bool m_natural_ordering = false;
 };
 
 // Symbolic analysis shared by Compact_cholesky factors of one sparsity pattern: a fill-reducing

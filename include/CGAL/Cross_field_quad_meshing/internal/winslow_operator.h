@@ -19,7 +19,6 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 namespace CGAL {
@@ -32,20 +31,24 @@ namespace winslow {
 template <class QuadArray>
 std::vector<std::vector<std::size_t> > rings(std::size_t nv, const QuadArray& quads)
 {
-  std::unordered_map<std::uint64_t, std::pair<std::size_t, int> > corner_of; // (v, next) -> (quad, corner)
-  std::vector<std::pair<std::size_t, int> > some_corner(nv, std::make_pair(std::size_t(-1), 0));
-  auto key = [nv](std::size_t a, std::size_t b) { return std::uint64_t(a) * std::uint64_t(nv) + std::uint64_t(b); };
+  // the corners at each vertex (quad, corner), in compressed rows in the order of the quads; the corner of
+  // v whose next vertex is w is the last of them with that next vertex
+  std::vector<std::size_t> start(nv + 1, 0);
   for(std::size_t q = 0; q < quads.size(); ++q)
-    for(int k = 0; k < 4; ++k)
-    {
-      corner_of[key(quads[q][k], quads[q][(k + 1) % 4])] = std::make_pair(q, k);
-      some_corner[quads[q][k]] = std::make_pair(q, k);
-    }
+    for(int k = 0; k < 4; ++k) ++start[quads[q][k] + 1];
+  for(std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+  std::vector<std::pair<std::size_t, int> > corners(start[nv]);
+  {
+    std::vector<std::size_t> next(start.begin(), start.end() - 1);
+    for(std::size_t q = 0; q < quads.size(); ++q)
+      for(int k = 0; k < 4; ++k) corners[next[quads[q][k]]++] = std::make_pair(q, k);
+  }
   std::vector<std::vector<std::size_t> > R(nv);
   for(std::size_t v = 0; v < nv; ++v)
   {
-    if(some_corner[v].first == std::size_t(-1)) continue;
-    std::pair<std::size_t, int> c = some_corner[v];
+    if(start[v] == start[v + 1]) continue;
+    const std::pair<std::size_t, int> first = corners[start[v + 1] - 1];
+    std::pair<std::size_t, int> c = first;
     std::vector<std::size_t> r;
     bool closed = false;
     for(std::size_t guard = 0; guard < 64; ++guard)
@@ -54,10 +57,11 @@ std::vector<std::vector<std::size_t> > rings(std::size_t nv, const QuadArray& qu
       r.push_back(q[(c.second + 1) % 4]);
       r.push_back(q[(c.second + 2) % 4]);
       const std::size_t prev = q[(c.second + 3) % 4];
-      auto it = corner_of.find(key(v, prev));
-      if(it == corner_of.end()) break;
-      c = it->second;
-      if(c == some_corner[v]) { closed = true; break; }
+      std::size_t i = start[v + 1];
+      while(i > start[v] && quads[corners[i - 1].first][(corners[i - 1].second + 1) % 4] != prev) --i;
+      if(i == start[v]) break;
+      c = corners[i - 1];
+      if(c == first) { closed = true; break; }
     }
     if(closed) R[v] = r;
   }
