@@ -1226,9 +1226,9 @@ int main()
         if(!frame) continue;
         CFQM::transform_to_plane(m, *frame);
       }
-      // face.poly, A.poly, woody.obj and flatmesh.off still get invalid blocks (e.g. a 5-sided block where a
+      // A.poly, woody.obj and flatmesh.off still get invalid blocks on the first try (e.g. a 5-sided block where a
       // corner's patch and a close singularity meet; see scripts/sweep_planar.sh): structure only for them
-      const bool fixed = in.first == "double_hex3.poly";
+      const bool fixed = in.first == "double_hex3.poly" || in.first == "face.poly";
       const Summary r = run("public " + in.first, m, -1, -1, -1, fixed);
       std::cout << "    " << r.merged << " of " << r.singularities << " singularities merged with a corner, " << r.on_tile
                 << " with their start directions from the tile contour" << std::endl;
@@ -1246,6 +1246,51 @@ int main()
               std::to_string(r.corner_twins) + " pairs do)");
       if(in.first == "double_hex3.poly")
         check(r.merged == 4 && r.singularities == 4, "double_hex3: the 4 singularities next to 240-degree corners merged with them");
+      // face.poly: a +1/4 singularity 0.8 edges from one of the eyes' 333-degree corners, merged with it (valence 4 -> 3).
+      // With the Newton forcing-term floor (15a7b0b) the field falls into the mirror-image minimum, the singularity at
+      // the left eye: the corner's two separatrices started along branches sampled next to the corner, 20-25 degrees
+      // off the singularity's own lines, the connection from the 224-degree corner passed between the corner and the
+      // singularity while two lines that circled the singularity ended at the corner, and the triangle repairs left
+      // the eye's 270-degree corner without its separatrices (a reflex turn, invalid). The corner's separatrices now
+      // start from the singularity's radial directions, and its ends are judged from the singularity (see
+      // trace_separatrices()): every block four-sided (checked by run() above). Not yet robust to the field's
+      // minimum: with the field of the solve without that floor (the singularity at the right eye) the same rule leaves
+      // a five-cornered block after the greedy triangle repairs (the old starts left that field's blocks valid)
+      if(in.first == "face.poly")
+      {
+        Field_map field = m.add_property_map<Edge_index, std::complex<double> >("e:cross", std::complex<double>(0., 0.)).first;
+        CFQM::compute_cross_field(m, field);
+        const auto sings = CFQM::detect_singularities(m, field);
+        const auto dom = CFQM::analyze_domain(m);
+        const auto seps = CFQM::trace_separatrices(m, field, sings, dom.corners);
+        std::size_t beside = 0, from_singularity = 0;
+        for(std::size_t k = 0; k < sings.size(); ++k)
+        {
+          const int c = seps.singularity_corner[k];
+          if(sings[k].index_quarters != 1 || c < 0 || !(dom.corners[std::size_t(c)].angle_degrees > 300.)) continue;
+          const double d = std::sqrt(CGAL::squared_distance(sings[k].position, dom.corners[std::size_t(c)].position));
+          if(!(d > 0. && d < seps.patch_radius[k])) continue;
+          ++beside;
+          // the corner's separatrices: straight from the corner to the point at half the patch radius from the
+          // singularity along one of its radial directions (or at a quarter, an eighth... when that is outside), then
+          // along the field
+          std::size_t starts = 0, near = 0;
+          for(const auto& sp : seps.separatrices)
+          {
+            if(sp.cut || sp.start_kind != CFQM::Separatrix_end_kind::CORNER || sp.start_index != std::size_t(c) || sp.points.size() < 2) continue;
+            ++starts;
+            const double ratio = std::sqrt(CGAL::squared_distance(sp.points[1], sings[k].position)) / (0.5 * seps.patch_radius[k]);
+            for(double f = 1.; f > 0.1; f *= 0.5) if(std::abs(ratio - f) < 1e-9) { ++near; break; }
+          }
+          std::cout << "    +1/4 singularity " << k << " merged with corner " << c << " (" << dom.corners[std::size_t(c)].angle_degrees
+                    << " degrees, valence " << seps.corner_valence[std::size_t(c)] << ") " << d << " from it; " << near << " of "
+                    << starts << " corner separatrices start from its patch" << std::endl;
+          if(starts == std::size_t(seps.corner_valence[std::size_t(c)] - 1) && near == starts) ++from_singularity;
+        }
+        check(beside == 1 && from_singularity == 1,
+              "face.poly: the +1/4 singularity beside a 333-degree corner is merged with it, and the corner's separatrices "
+              "start from the singularity's radial directions (" + std::to_string(from_singularity) + " of " + std::to_string(beside) + ")");
+      }
       // A.poly (-1/4 singularities half an edge from its one-edge-thick serifs) and flatmesh.off (-1/4 singularities
       // on and next to its holes' walls): the second try with boundary nodes must leave fewer invalid blocks plus
       // misplaced singularities, and each boundary node must be a correctly placed node on the boundary (a corner

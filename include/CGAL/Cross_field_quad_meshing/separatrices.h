@@ -238,6 +238,10 @@ struct Tracing_data
   std::vector<V2> wall_origin;
   std::vector<double> wall_tolerance;
   std::vector<double> corner_capture; // per corner with start directions: radius of its capture patch (empty: none)
+  // per corner: the point its start directions are seen from, the corner itself or the merged singularity whose
+  // separatrices the corner's are (see trace_separatrices()); empty: the corners
+  std::vector<V2> corner_origin;
+  V2 corner_seen_from(std::size_t c) const { return c < corner_origin.size() ? corner_origin[c] : cpos[c]; }
   // per singularity: its start directions (slots; empty for one that starts nothing), and, during the slot
   // resolution of trace_separatrices(), the slots no capture may arrive along (empty: all open)
   std::vector<std::vector<V2> > slot_dirs;
@@ -284,7 +288,7 @@ inline bool corner_captures(const Tracing_data& D, std::size_t c, const V2& P, c
   if(!(norm(travel) > 0.) || point_segment_distance(D.cpos[c], P, Pn) >= D.corner_capture[c]) return false;
   for(const V2& d : D.corner_dirs[c])
   {
-    if(dot(P - D.cpos[c], d) > 0. && within_angle(unit(travel) * -1., d, D.corner_tolerance[c])) return true;
+    if(dot(P - D.corner_seen_from(c), d) > 0. && within_angle(unit(travel) * -1., d, D.corner_tolerance[c])) return true;
   }
   return false;
 }
@@ -309,7 +313,23 @@ inline bool corner_accepts(const Tracing_data& D, std::size_t c, const V2& P)
     while(a >= 2. * CGAL_PI) a -= 2. * CGAL_PI;
     return a >= 0.25 * alpha && a <= 0.75 * alpha;
   }
-  return along_start_direction(D.cpos[c], D.corner_dirs[c], D.corner_tolerance[c], P);
+  return along_start_direction(D.corner_seen_from(c), D.corner_dirs[c], D.corner_tolerance[c], P);
+}
+
+// A corner whose separatrices are those of its merged singularity (`corner_origin` is the singularity, see
+// trace_separatrices()) takes a line captured by the singularity's patch only when the step heads for the
+// singularity against the start direction it arrives along (within 35 degrees): a line that passes the
+// singularity through a hyperbolic sector turns around it inside the patch and, seen from it, crosses a start
+// direction sideways (face.poly's 333-degree corner beside a +1/4 singularity: two lines that circled it ended at
+// the corner along its curves' first segments, cutting two-cornered slivers)
+inline bool heading_for_merged_corner(const Tracing_data& D, std::size_t c, const V2& P, const V2& Pn)
+{
+  if(c >= D.corner_origin.size() || !(norm(D.corner_origin[c] - D.cpos[c]) > 0.)) return true;
+  const V2 travel = Pn - P, r = P - D.corner_origin[c];
+  if(!(norm(travel) > 0.) || !(norm(r) > 0.)) return false;
+  const V2* best = nullptr; double bd = -2.;
+  for(const V2& d : D.corner_dirs[c]) if(dot(unit(r), d) > bd) { bd = dot(unit(r), d); best = &d; }
+  return best != nullptr && within_angle(unit(travel) * -1., *best, 35. * CGAL_PI / 180.);
 }
 
 // traces from P (the last point of T) in the direction closest to dir until a stop; see trace_separatrices()
@@ -358,6 +378,7 @@ void trace_streamline(const Tracer& tr, const Tracing_data& D, Trace& T, V2 P, V
       const int mc = D.merged_corner.empty() ? -1 : D.merged_corner[k];
       if(!D.active[k] && mc < 0) continue;
       if(mc >= 0 && !corner_accepts(D, std::size_t(mc), P)) continue;
+      if(mc >= 0 && !heading_for_merged_corner(D, std::size_t(mc), P, Pn)) continue;
       const bool wall = is_wall_node(D, k);
       if(wall && !along_start_direction(D.wall_origin[k], D.wall_dirs[k], D.wall_tolerance[k], P)) continue;
       if(int(k) == own_singularity && !left_own) continue;
@@ -967,14 +988,23 @@ namespace Cross_field_quad_meshing {
  * direction closest to the corner (within 60 degrees) becomes a separatrix to the corner (along that direction for
  * half the way, then straight), and the corner starts none of its own and takes ends only along the direction of
  * the singularity (woody.obj's hands).
- * With `boundary_node_distance` > 0 (the pipeline's second try), when
- * the singularity's index is negative (it raised the corner's valence), the corner's separatrices are the singularity's: for each splitting direction, the singularity's radial
- * direction u closest to it (within half the corner's block angle; all of them found, else the corner starts as
- * above), the separatrix going from the corner straight to the point at half the patch radius from the singularity
- * along u, then along the field. The branch sampled next to the corner lies where the field turns fast around the
+ * The corner's separatrices are the singularity's when its index is positive (it lowered the corner's valence), and,
+ * with `boundary_node_distance` > 0 (the pipeline's second try), when it is negative (it raised it): for each
+ * splitting direction, the singularity's radial direction u closest to it (within half the corner's block angle; all
+ * of them found, else the corner starts as above), the separatrix going from the corner straight to the point at
+ * half the patch radius from the singularity along u, then along the field. The ends such a corner takes are then
+ * judged from the singularity's position against those directions u (the snapping onto the corner, its capture of
+ * lines coming in along them, and the merged singularity's capture), and a line captured by the singularity's patch
+ * ends at the corner only when its step heads for the singularity against the u it comes along (within 35 degrees;
+ * a line that passes through a hyperbolic sector turns around the singularity inside the patch and crosses a u
+ * sideways). The branch sampled next to the corner lies where the field turns fast around the
  * singularity and may run along one of the corner's own edges (Triangle's A.poly: the 114-degree apex corner started
  * down along the right leg's outer side, cutting a triangle that the repair removed with the line, which left a
- * five-cornered apex block).
+ * five-cornered apex block), or off the singularity's own field lines: face.poly's 333-degree corner, with a +1/4
+ * singularity 0.8 edges from it (valence 3), started 20-25 degrees off them, so the connection from the 224-degree
+ * corner passed between the corner and the singularity, two lines that circled the singularity ended at the corner,
+ * and the repair of the triangles they cut stripped the 270-degree corner of the eye of both its separatrices (a
+ * reflex turn). Seen from the singularity, the connection ends at the corner and the two pass by.
  *
  * <b>Dipoles at the boundary</b> (planar domains). A singularity on the boundary (not started from, not merged
  * with a corner) and one of opposite index whose critical patches overlap are a dipole of the discrete field
@@ -1171,10 +1201,11 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   const double length_bound = choose_parameter(get_parameter(np, internal_np::max_separatrix_length), 3. * tr.boundary_length);
   if(!(fixed_step >= 0.) || !(fixed_patch >= 0.) || !(length_bound > 0.) || !(boundary_node_distance >= 0.))
     throw Invalid_input("separatrices: tracing_step, patch_radius, max_separatrix_length and boundary_node_distance must be positive");
-  // the planar slot resolution and the merged corners' starts from their singularity (see below) are used with
-  // boundary nodes only, i.e. in the pipeline's second try (retry_with_boundary_nodes()): on first tries that were
-  // valid they changed decompositions for the worse (the bench plate7holes at its default size: 81 -> 80 % of quads
-  // above eta 0.9; Triangle's face.poly: a five-cornered block)
+  // the planar slot resolution and the starts of corners merged with a singularity of negative index from that
+  // singularity (see below) are used with boundary nodes only, i.e. in the pipeline's second try
+  // (retry_with_boundary_nodes()): on first tries that were valid they changed decompositions for the worse (the
+  // bench plate7holes at its default size: 81 -> 80 % of quads above eta 0.9; Triangle's face.poly: a five-cornered
+  // block)
   const bool second_try = boundary_node_distance > 0.;
 
   Separatrix_set<TriangleMesh> out;
@@ -1370,19 +1401,24 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
     sing_zeros[k] = zeros;
   }
 
-  // ---- corners whose valence a merged singularity of negative index raised: their separatrices are the
-  // singularity's. The corner's ideal splitting directions point at the singularity next to it, where the field
-  // turns fast: the branch sampled there may run along one of the corner's own edges (Triangle's A.poly: the
-  // 114-degree apex corner, with a -1/4 singularity an edge from it, started down along the right leg's outer side,
-  // cutting a triangle there that the repair removed with the line, leaving a five-cornered apex block). For each
-  // ideal direction the closest radial direction u of the singularity (within half the corner's block angle) is
-  // taken, and the separatrix goes from the corner straight to the point at half the patch radius from the
-  // singularity along u, then along the field, as from a boundary node. Otherwise the corner starts as above
+  // ---- corners whose valence a merged singularity changed: their separatrices are the singularity's (for a
+  // negative index, which raised the valence, on the second try only). The corner's ideal splitting directions
+  // point at the singularity next to it, where the field turns fast: the branch sampled there may run along one of
+  // the corner's own edges (Triangle's A.poly: the 114-degree apex corner, with a -1/4 singularity an edge from it,
+  // started down along the right leg's outer side, cutting a triangle there that the repair removed with the line,
+  // leaving a five-cornered apex block), or 20-25 degrees off the singularity's own lines (face.poly's 333-degree
+  // corner with a +1/4 singularity 0.8 edges from it). For each ideal direction the closest radial direction u of
+  // the singularity (within half the corner's block angle) is taken, and the separatrix goes from the corner straight
+  // to the point at half the patch radius from the singularity along u, then along the field, as from a boundary
+  // node. The corner's ends are then judged from the singularity against the u (`corner_origin`,
+  // heading_for_merged_corner()). Otherwise the corner starts as above
   std::vector<std::vector<V2> > corner_start_pts(corners.size()), corner_start_dirs(corners.size());
   std::vector<int> corner_sing(corners.size(), -1);
-  for(std::size_t k = 0; k < nsing && second_try; ++k)
+  std::vector<V2> corner_origin = cpos;
+  for(std::size_t k = 0; k < nsing; ++k)
   {
-    if(merged[k] < 0 || singularities[k].index_quarters >= 0) continue;
+    if(merged[k] < 0 || singularities[k].index_quarters == 0) continue;
+    if(singularities[k].index_quarters < 0 && !second_try) continue;
     const std::size_t ci = std::size_t(merged[k]);
     if(valence_dropped[ci] || corner_sing[ci] >= 0 || corner_dirs[ci].empty()) continue;
     const int n = out.corner_valence[ci];
@@ -1418,10 +1454,11 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
     corner_sing[ci] = int(k);
     corner_start_pts[ci] = pts;
     corner_start_dirs[ci] = dirs;
-    corner_dirs[ci].clear();
-    for(const V2& P0 : pts) corner_dirs[ci].push_back(unit(P0 - cpos[ci]));
+    corner_dirs[ci] = dirs;
+    corner_origin[ci] = spos[k];
   }
   ctx->D.corner_dirs = corner_dirs;
+  ctx->D.corner_origin = corner_origin;
 
   // ---- boundary nodes: the n - 1 start directions that point farthest into the domain, each started from the point
   // at half the patch radius from the singularity (inside the domain, seen from the boundary node without crossing

@@ -170,7 +170,7 @@ struct Gl_planar_options
 {
   bool enabled = true;
   int max_cg_iterations = 100;
-  double max_forcing = 0.3;       // eta_k = min(max_forcing, sqrt(|g_k| / g_0))
+  double max_forcing = 0.3;       // eta_k = min(max_forcing, sqrt(|g_k| / g_0)), see forcing_term()
   double radial_shift = 2.;       // amplitude block of the preconditioner: K + radial_shift m/eps^2
   double tangential_shift = 0.02; // phase block: K + tangential_shift m/eps^2
   // The amplitude block K + radial_shift m/eps^2 is approximated by radial_sweeps symmetric
@@ -431,6 +431,17 @@ public:
     }
   }
 
+  // Relative tolerance of the inner (CG) solve of a Newton step at gradient norm gn: the usual
+  // superlinear forcing min(cap, sqrt(gn / g0)), but never tighter than needed to meet the outer
+  // stop: a step whose linear model leaves |H d + g| <= tolerance g0 / 2 already lands within the
+  // tolerance up to the quadratic term, so solving more accurately only buys CG iterations. Near
+  // convergence (gn a few times tolerance g0) this cuts the last steps' CG to a fraction.
+  static double forcing_term(double cap, double gn, double g0, double tolerance)
+  {
+    const double superlinear = (std::min)(cap, std::sqrt(gn / g0));
+    return (std::max)(superlinear, 0.5 * tolerance * g0 / gn);
+  }
+
   // Safeguarded Newton: the exact Hessian when it is positive definite, otherwise a shifted one
   // (see below), so that the step is a descent direction; Armijo backtracking on E keeps the
   // energy monotonically non-increasing. Stops when |g| <= tolerance * g_0 (Euclidean norms over
@@ -500,7 +511,7 @@ public:
       if(stale_factor_usable)
       {
         set_hessian(H, base, slots, x, mu);
-        const double eta = (std::min)(1e-2, std::sqrt(g.norm() / g0));
+        const double eta = forcing_term(1e-2, g.norm(), g0, tolerance);
         const auto tc = Clock::now();
         ok = preconditioned_cg(H, solver, g, d, eta, 30);
         rep.cg_seconds += std::chrono::duration<double>(Clock::now() - tc).count();
@@ -688,7 +699,7 @@ private:
         else { ua[k] = 1.; ub[k] = 0.; }
       }
       const auto tc = Clock::now();
-      const double eta = (std::min)(o.max_forcing, std::sqrt(gn / g0));
+      const double eta = forcing_term(o.max_forcing, gn, g0, tolerance);
       d = Vector::Zero(2 * nf);
       r = -g;
       precondition(r, z);
