@@ -985,6 +985,45 @@ static void surface_tests()
   }
 }
 
+// check_no_folded_quads(), the last check of mesh_surface_blocks(), on a hand-built mesh of two quads in space:
+// block 0 a unit square tilted out of the plane z = 0 (valid), block 1 a dart whose third corner is pushed inside
+// the quad (reflex: its turn is against the Newell normal, eta = 0, as a block side folding back on itself
+// leaves it). With both, the folded quad is counted in block 1 only and the Invalid_input names block 1, not block
+// 0; with only the good quad, nothing is counted and nothing thrown.
+static void check_folded_quad_detection()
+{
+  const double t = 0.3; // tilt: z = t * y
+  CFQM::Surface_quad_mesh m;
+  m.points = {{0., 0., 0.}, {1., 0., 0.}, {1., 1., t}, {0., 1., t},                  // block 0: square
+              {3., 0., 0.}, {5., 0., 0.}, {3.5, 0.5, 0.5 * t}, {3., 2., 2. * t}};   // block 1: dart, reflex at 6
+  m.quads = {{{0, 1, 2, 3}}, {{4, 5, 6, 7}}};
+  m.quad_block = {0, 1};
+  const std::vector<double> eta = CFQM::quad_qualities_3(m);
+  check(eta.size() == 2 && eta[0] > 0.99 && eta[1] == 0.,
+        "folded-quad fixture: eta of the square " + num(eta.at(0)) + ", of the dart " + num(eta.at(1)));
+
+  std::vector<CFQM::Block_chart_report> charts(2);
+  std::string what;
+  try { CFQM::check_no_folded_quads(m, eta, charts); }
+  catch(const CFQM::Invalid_input& e) { what = e.what(); std::cout << "         " << what << std::endl; }
+  check(!what.empty() && what.find("block 1: 1") != std::string::npos && what.find("block 0") == std::string::npos,
+        "folded-quad fixture: Invalid_input naming block 1 (1 quad), not block 0");
+  check(charts[0].folded_quads == 0 && charts[1].folded_quads == 1,
+        "folded-quad fixture: folded_quads " + std::to_string(charts[0].folded_quads) + " in block 0, " +
+        std::to_string(charts[1].folded_quads) + " in block 1");
+
+  // the good quad alone
+  CFQM::Surface_quad_mesh g = m;
+  g.points.resize(4);
+  g.quads.resize(1);
+  g.quad_block.resize(1);
+  std::vector<CFQM::Block_chart_report> one(1);
+  bool thrown = false;
+  try { CFQM::check_no_folded_quads(g, CFQM::quad_qualities_3(g), one); }
+  catch(const std::exception&) { thrown = true; }
+  check(!thrown && one[0].folded_quads == 0, "folded-quad fixture: the square alone passes, no folded quad counted");
+}
+
 // compute_subdivision() on hand-made decompositions with one T-junction: block 0 has sides c0 | c1 + c2 (a
 // T-junction on its side, the end of separatrix 7, curve c3), block 1 sides c1 | c0, so c0 = c1 = c1 + c2: chord
 // K(c2) is 0 in every solution and the error must say so (which chord, which relation, which T-junction), not only
@@ -1162,6 +1201,7 @@ int main()
   quadcheck("plate4holes", plate, 0.05);
 
   surface_tests();
+  check_folded_quad_detection();
   surface_pipeline_tests();
   sharp_feature_tests();
 

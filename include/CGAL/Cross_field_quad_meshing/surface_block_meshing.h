@@ -173,6 +173,27 @@ inline std::vector<double> quad_qualities_3(const Surface_quad_mesh& m)
   return eta;
 }
 
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingQuadMesh
+ * \brief counts the folded quads of `m` per block and throws if there is any.
+ *
+ * A quad is folded when its \f$ \eta \f$ in `eta` (`quad_qualities_3(m)`) is not above 0: a corner turned against
+ * the quad's Newell normal, or a degenerate corner. Each one adds 1 to `charts[b].folded_quads` of its block `b`
+ * (`m.quad_block`); `charts` has one report per block.
+ * \throws Invalid_input if a quad is folded, naming each block that has any and its count ("block 3: 2, block 7: 1")
+ */
+inline void check_no_folded_quads(const Surface_quad_mesh& m, const std::vector<double>& eta, std::vector<Block_chart_report>& charts)
+{
+  std::string folded;
+  for(std::size_t q = 0; q < m.quads.size(); ++q)
+    if(!(eta[q] > 0.)) ++charts[std::size_t(m.quad_block[q])].folded_quads;
+  for(std::size_t b = 0; b < charts.size(); ++b)
+    if(charts[b].folded_quads > 0)
+      folded += (folded.empty() ? "" : ", ") + std::string("block ") + std::to_string(b) + ": " + std::to_string(charts[b].folded_quads);
+  if(!folded.empty())
+    throw Invalid_input("surface block meshing: folded quads (a corner turned against the quad's normal) in " + folded);
+}
+
 namespace internal {
 namespace surface_blocks {
 
@@ -979,14 +1000,7 @@ Surface_block_meshing_result mesh_surface_blocks(const Block_decomposition<Trian
   // A one-to-one chart does not make a valid grid: a block with a side that folds back on itself (fandisk, before
   // the corner capture of the separatrices: a separatrix ran 0.0025 beside a crease to the corner past its end)
   // maps TFI quads across the fold, and no smoothing with fixed sides can unfold them. Such a mesh is an error.
-  std::string folded;
-  for(std::size_t q = 0; q < m.quads.size(); ++q)
-    if(!(res.quality[q] > 0.)) ++res.charts[std::size_t(m.quad_block[q])].folded_quads;
-  for(std::size_t b = 0; b < res.charts.size(); ++b)
-    if(res.charts[b].folded_quads > 0)
-      folded += (folded.empty() ? "" : ", ") + std::string("block ") + std::to_string(b) + ": " + std::to_string(res.charts[b].folded_quads);
-  if(!folded.empty())
-    throw Invalid_input("surface block meshing: folded quads (a corner turned against the quad's normal) in " + folded);
+  check_no_folded_quads(m, res.quality, res.charts);
   return res;
 }
 
