@@ -162,6 +162,11 @@ inline Box2 box_of(const std::vector<V2>& p)
                          b.ymin = (std::min)(b.ymin, q.y); b.ymax = (std::max)(b.ymax, q.y); }
   return b;
 }
+// the bounding box of segment [p, q] (no container: polylines_cross() asks it for every pair of segments)
+inline Box2 segment_box(const V2& p, const V2& q)
+{
+  return { (std::min)(p.x, q.x), (std::max)(p.x, q.x), (std::min)(p.y, q.y), (std::max)(p.y, q.y) };
+}
 
 // true if polylines a and b cross at a point that is not an end point of both
 inline bool polylines_cross(const std::vector<V2>& a, const std::vector<V2>& b, double tol)
@@ -171,10 +176,10 @@ inline bool polylines_cross(const std::vector<V2>& a, const std::vector<V2>& b, 
   const V2 ends[4] = { a.front(), a.back(), b.front(), b.back() };
   for(std::size_t i = 0; i + 1 < a.size(); ++i)
   {
-    const Box2 sa = box_of({ a[i], a[i + 1] });
+    const Box2 sa = segment_box(a[i], a[i + 1]);
     for(std::size_t j = 0; j + 1 < b.size(); ++j)
     {
-      const Box2 sb = box_of({ b[j], b[j + 1] });
+      const Box2 sb = segment_box(b[j], b[j + 1]);
       if(!sa.overlaps(sb)) continue;
       double t, s;
       if(!segment_intersection(a[i], a[i + 1], b[j], b[j + 1], t, s)) continue;
