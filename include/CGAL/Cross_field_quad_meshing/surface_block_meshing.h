@@ -657,20 +657,14 @@ inline double chord_deviation_3(const std::vector<P3>& poly, int n)
     for(int d = 0; d < 3; ++d) p[std::size_t(d)] = (1. - c.a) * poly[c.seg][std::size_t(d)] + c.a * poly[c.seg + 1][std::size_t(d)];
     return p;
   };
+  auto vec = [](const P3& p) { return Vec3(p[0], p[1], p[2]); };
   double worst = 0.;
   for(std::size_t i = 0; i + 1 < smp.size(); ++i)
   {
-    const P3 a = at(smp[i]), b = at(smp[i + 1]);
-    const double l2 = (b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]) + (b[2] - a[2]) * (b[2] - a[2]);
+    const Vec3 a = vec(at(smp[i])), b = vec(at(smp[i + 1]));
     // the polyline vertices strictly inside chord i: from the one after a's segment start to b's segment
     for(std::size_t k = smp[i].seg + 1; k <= smp[i + 1].seg && k < poly.size(); ++k)
-    {
-      const P3& p = poly[k];
-      double t = l2 > 0. ? ((p[0] - a[0]) * (b[0] - a[0]) + (p[1] - a[1]) * (b[1] - a[1]) + (p[2] - a[2]) * (b[2] - a[2])) / l2 : 0.;
-      t = (std::min)(1., (std::max)(0., t));
-      const P3 q{{a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])}};
-      worst = (std::max)(worst, dist3(p, q));
-    }
+      worst = (std::max)(worst, point_segment_distance3(vec(poly[k]), a, b));
   }
   return worst;
 }
