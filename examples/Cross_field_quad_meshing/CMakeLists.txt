@@ -16,3 +16,13 @@ foreach(src ${CFQM_EXAMPLES})
   target_link_libraries(${name} PRIVATE CGAL::Cross_field_quad_meshing)
   target_compile_options(${name} PRIVATE -Wall -Wextra)
 endforeach()
+
+# The examples that run the whole pipeline are run by ctest too, writing into the build folder: each exits
+# non-zero when it throws or when its quad mesh's interior irregular vertices are not the singularities.
+if(BUILD_TESTING)
+  add_test(NAME example_quad_mesh_planar_domain
+           COMMAND quad_mesh_planar_domain ${CMAKE_CURRENT_SOURCE_DIR}/data/plate4holes.poly 0.05
+                   ${CMAKE_CURRENT_BINARY_DIR}/quad_mesh_planar_domain.off)
+  add_test(NAME example_quad_mesh_surface
+           COMMAND quad_mesh_surface - 0.05 ${CMAKE_CURRENT_BINARY_DIR}/quad_mesh_surface.off)
+endif()
