@@ -603,6 +603,42 @@ void test_energy_change()
           std::string(strong ? "strong" : "weak") + " alignment: the term-by-term energy change equals E(y) - E(x) to 1e-6");
   }
 }
+// The single-precision Cholesky factors of the planar solver (Compact_cholesky): a solve is the inverse of
+// the factorised matrix up to the factor's rounding (relative residual ~1e-7), and solve_pair(), which runs
+// two substitutions (two factors of one pattern, or one factor and two right-hand sides) in one pass, gives
+// the same vectors as two solve() calls, to the bit.
+void test_compact_cholesky()
+{
+  std::cout << "== single-precision Cholesky factors and their paired solves" << std::endl;
+  const Mesh m = read_mesh(data_dir + "planar/disk/small.off");
+  const auto d = CFQM::internal::build_cr_mesh_data(m, m.points());
+  const CFQM::internal::Sp_matrix K = CFQM::internal::cr_laplacian(d);
+  const int n = int(K.rows());
+  // the two blocks of the planar preconditioner at eps = mean edge length: K + 2 m/eps^2 and K + 0.02 m/eps^2
+  CFQM::internal::Sp_matrix S1 = K, S2 = K;
+  const double inv_eps2 = 1. / (d.mean_edge_length * d.mean_edge_length);
+  for(int k = 0; k < n; ++k)
+  {
+    S1.coeffRef(k, k) += 2. * d.edge_mass[std::size_t(k)] * inv_eps2;
+    S2.coeffRef(k, k) += 0.02 * d.edge_mass[std::size_t(k)] * inv_eps2;
+  }
+  CFQM::internal::Cholesky_pattern pattern;
+  pattern.analyze(S1);
+  CFQM::internal::Compact_cholesky a(pattern), b(pattern);
+  CHECK(a.factorize(S1) && b.factorize(S2), "both shifted CR Laplacians are factorised");
+  Eigen::VectorXd r1(n), r2(n);
+  for(int k = 0; k < n; ++k) { r1[k] = std::cos(0.3 * k); r2[k] = std::sin(1. + 0.7 * k); }
+  const Eigen::VectorXd x1 = a.solve(r1), x2 = b.solve(r2), x12 = a.solve(r2);
+  const double res1 = (S1 * x1 - r1).norm() / r1.norm(), res2 = (S2 * x2 - r2).norm() / r2.norm();
+  std::cout << "  " << n << " unknowns, " << pattern.nonzeros() << " factor entries, relative residuals " << res1 << ", "
+            << res2 << std::endl;
+  CHECK(res1 < 1e-5 && res2 < 1e-4, "a solve inverts the factorised matrix up to the single-precision rounding");
+  Eigen::VectorXd y1, y2;
+  CFQM::internal::Compact_cholesky::solve_pair(a, r1, y1, b, r2, y2);
+  CHECK(y1 == x1 && y2 == x2, "solve_pair() of two factors equals two solve() calls to the bit");
+  CFQM::internal::Compact_cholesky::solve_pair(a, r1, y1, a, r2, y2);
+  CHECK(y1 == x1 && y2 == x12, "solve_pair() of one factor and two right-hand sides equals two solve() calls to the bit");
+}
 
 int main()
 {
@@ -614,6 +650,7 @@ int main()
   std::cout << "sparse backend: " << CFQM::internal::Sparse_spd_solver::backend_name() << std::endl;
   test_invalid_input();
   test_energy_change();
+  test_compact_cholesky();
   test_square();
   test_disk();
   test_planar_bench();

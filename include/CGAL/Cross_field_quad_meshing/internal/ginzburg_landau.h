@@ -137,8 +137,14 @@ public:
       return m_solver.solve(b);
     const Eigen::Index m = b.size() / 2;
     Eigen::Map<const Vector, 0, Eigen::InnerStride<2> > re(b.data(), m), im(b.data() + 1, m);
-    const Vector xr = m_use_scalar ? m_scalar->solve(Vector(re)) : m_solver.solve(Vector(re));
-    const Vector xi = m_use_scalar ? m_scalar->solve(Vector(im)) : m_solver.solve(Vector(im));
+    Vector xr, xi;
+    if(m_use_scalar) // both components in one pass over the factor
+      Compact_cholesky::solve_pair(*m_scalar, Vector(re), xr, *m_scalar, Vector(im), xi);
+    else
+    {
+      xr = m_solver.solve(Vector(re));
+      xi = m_solver.solve(Vector(im));
+    }
     Vector x(b.size());
     for(Eigen::Index k = 0; k < m; ++k) { x[2 * k] = xr[k]; x[2 * k + 1] = xi[k]; }
     return x;
@@ -658,16 +664,14 @@ private:
     Vector ua(nf), ub(nf), vr(nf), vi(nf);
     // out = H v (H at the current x)
     auto hessian_times = [&](const Vector& v, Vector& out) {
-      for(Eigen::Index k = 0; k < nf; ++k) { vr[k] = v[2 * k]; vi[k] = v[2 * k + 1]; }
-      const Vector yr = K * vr, yi = K * vi;
-      out.resize(2 * nf);
+      symmetric_times_interleaved(K, v, out);
       for(Eigen::Index k = 0; k < nf; ++k)
       {
         const std::size_t e = m_free_edges[std::size_t(k)];
         const double a = x[2 * e], b = x[2 * e + 1];
         const double s = a * a + b * b - 1., ab = 2. * a * b;
-        out[2 * k] = yr[k] + c[k] * ((s + 2. * a * a) * v[2 * k] + ab * v[2 * k + 1]);
-        out[2 * k + 1] = yi[k] + c[k] * (ab * v[2 * k] + (s + 2. * b * b) * v[2 * k + 1]);
+        out[2 * k] += c[k] * ((s + 2. * a * a) * v[2 * k] + ab * v[2 * k + 1]);
+        out[2 * k + 1] += c[k] * (ab * v[2 * k] + (s + 2. * b * b) * v[2 * k + 1]);
       }
     };
     auto precondition = [&](const Vector& r, Vector& z) {
@@ -676,9 +680,14 @@ private:
         vr[k] = ua[k] * r[2 * k] + ub[k] * r[2 * k + 1];
         vi[k] = -ub[k] * r[2 * k] + ua[k] * r[2 * k + 1];
       }
-      if(sweep_radial) symmetric_gauss_seidel(K, rad_shift, rad_inv_diag, vr, o.radial_sweeps, zr);
-      else zr = radial.solve(vr);
-      const Vector yt = tangential.solve(vi);
+      Vector yt;
+      if(sweep_radial)
+      {
+        symmetric_gauss_seidel(K, rad_shift, rad_inv_diag, vr, o.radial_sweeps, zr);
+        yt = tangential.solve(vi);
+      }
+      else // both blocks in one pass over their common pattern
+        Compact_cholesky::solve_pair(radial, vr, zr, tangential, vi, yt);
       z.resize(2 * nf);
       for(Eigen::Index k = 0; k < nf; ++k)
       {
@@ -694,7 +703,8 @@ private:
       for(Eigen::Index k = 0; k < nf; ++k)
       {
         const std::size_t e = m_free_edges[std::size_t(k)];
-        const double a = x[2 * e], b = x[2 * e + 1], n = std::hypot(a, b);
+        // |w| = O(1): no overflow for std::hypot to guard against, and sqrt is several times cheaper
+        const double a = x[2 * e], b = x[2 * e + 1], n = std::sqrt(a * a + b * b);
         if(n > 1e-8) { ua[k] = a / n; ub[k] = b / n; }
         else { ua[k] = 1.; ub[k] = 0.; }
       }
@@ -919,12 +929,34 @@ private:
   // m_K applied to both components of an interleaved free vector
   Vector free_block_times(const Vector& xf) const
   {
-    const Eigen::Index nf = Eigen::Index(m_free_edges.size());
-    Eigen::Map<const Vector, 0, Eigen::InnerStride<2> > re(xf.data(), nf), im(xf.data() + 1, nf);
-    const Vector yr = m_K * Vector(re), yi = m_K * Vector(im);
-    Vector y(2 * nf);
-    for(Eigen::Index k = 0; k < nf; ++k) { y[2 * k] = yr[k]; y[2 * k + 1] = yi[k]; }
+    Vector y;
+    symmetric_times_interleaved(m_K, xf, y);
     return y;
+  }
+
+  // y = S v on both components of an interleaved v (2 values per row of S), S symmetric with both triangles
+  // stored (compressed column-major): row k of S is its column k, so each value of y is a sum over one column,
+  // both components in the same pass, instead of the column-major product's scattered updates. Each sum adds the
+  // products in the same (increasing) order as S * v does, so the result is the same to the bit.
+  static void symmetric_times_interleaved(const Sp_matrix& S, const Vector& v, Vector& y)
+  {
+    const Eigen::Index n = S.cols();
+    const int* outer = S.outerIndexPtr();
+    const int* inner = S.innerIndexPtr();
+    const double* val = S.valuePtr();
+    y.resize(2 * n);
+    for(Eigen::Index k = 0; k < n; ++k)
+    {
+      double re = 0., im = 0.;
+      for(int p = outer[k]; p < outer[k + 1]; ++p)
+      {
+        const int j = inner[p];
+        re += val[p] * v[2 * j];
+        im += val[p] * v[2 * j + 1];
+      }
+      y[2 * k] = re;
+      y[2 * k + 1] = im;
+    }
   }
 
   // shift schedule: first non-zero shift, growth on a failed factorisation (or a damped step),
@@ -1069,11 +1101,11 @@ private:
   {
     double mx = 0.;
     for(std::size_t e = 0; e < m_n; ++e)
-      mx = (std::max)(mx, std::hypot(x[2 * e], x[2 * e + 1]));
+      mx = (std::max)(mx, std::sqrt(x[2 * e] * x[2 * e] + x[2 * e + 1] * x[2 * e + 1]));
     for(std::size_t e = 0; e < m_n; ++e)
     {
       if(m_fixed[e]) continue;
-      const double r = std::hypot(x[2 * e], x[2 * e + 1]);
+      const double r = std::sqrt(x[2 * e] * x[2 * e] + x[2 * e + 1] * x[2 * e + 1]);
       if(r > 1e-12 * mx)
       {
         x[2 * e] /= r;

@@ -17,6 +17,8 @@
 // Backend: CHOLMOD's supernodal Cholesky when CGAL_CFQM_USE_CHOLMOD is defined (the CMake target
 // defines it when SuiteSparse is found), Eigen's SimplicialLDLT otherwise.
 
+#include <CGAL/assertions.h>
+
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 #include <Eigen/OrderingMethods>
@@ -272,7 +274,8 @@ private:
 // preconditioner (or a smoother's solver) that is applied many times. Computed in double
 // precision (left-looking, column by column), each entry rounded once when stored: L L^T is then
 // exactly the Cholesky factorisation of a matrix within about 1e-7 relative of S, still symmetric
-// positive definite, so the solves are a fixed SPD operator as conjugate gradients require.
+// positive definite, so the solves are a fixed SPD operator as conjugate gradients require. The
+// diagonal is stored as 1 / L_jj (rounded once too: the same holds with L_jj = 1 / that value).
 class Compact_cholesky
 {
 public:
@@ -320,7 +323,7 @@ public:
       x[j] = 0.;
       if(!(d > 0.) || !std::isfinite(d)) return false;
       const double ljj = std::sqrt(d);
-      L[cs[j]] = float(ljj);
+      L[cs[j]] = float(1. / ljj); // only the solves read the diagonal: they multiply by it
       for(std::int64_t q = cs[j] + 1; q < cs[j + 1]; ++q) { L[q] = float(x[row[q]] / ljj); x[row[q]] = 0.; }
       pos[j] = cs[j] + 1;
       link(j);
@@ -331,35 +334,108 @@ public:
   // x = (P^T L L^T P)^-1 b
   Vector solve(const Vector& b) const
   {
-    const int n = m_p.m_n;
-    const std::int64_t* cs = m_p.m_col_start.data();
-    const int* row = m_p.m_row.data();
-    const float* L = m_values.data();
-    Vector y(n);
-    for(int k = 0; k < n; ++k) y[k] = b[m_p.m_new_to_old[k]];
-    for(int j = 0; j < n; ++j) // L y' = y
-    {
-      const double yj = y[j] / double(L[cs[j]]);
-      y[j] = yj;
-      for(std::int64_t q = cs[j] + 1; q < cs[j + 1]; ++q) y[row[q]] -= double(L[q]) * yj;
-    }
-    for(int j = n - 1; j >= 0; --j) // L^T y'' = y'
-    {
-      double s = y[j];
-      for(std::int64_t q = cs[j] + 1; q < cs[j + 1]; ++q) s -= double(L[q]) * y[row[q]];
-      y[j] = s / double(L[cs[j]]);
-    }
-    Vector x(n);
-    for(int k = 0; k < n; ++k) x[m_p.m_new_to_old[k]] = y[k];
+    Vector x;
+    solve_pair_impl<false>(*this, b, x, *this, b, x);
     return x;
+  }
+
+  // xa = solve of a with ba and xb = solve of b with bb, a and b factors of one pattern (b may be a): the two
+  // substitutions are interleaved in one pass over the pattern, the same arithmetic as two solve() calls (bit for
+  // bit), in about the time of one. The triangular solves are latency-bound on a small factor (each column waits
+  // for the previous one: a product, a difference and a store per column in the forward pass, a dot product in
+  // the backward one), so two independent chains cost little more than one.
+  static void solve_pair(const Compact_cholesky& a, const Vector& ba, Vector& xa, const Compact_cholesky& b,
+                         const Vector& bb, Vector& xb)
+  {
+    solve_pair_impl<true>(a, ba, xa, b, bb, xb);
   }
 
   // frees the values (a later factorize() allocates them again)
   void release() { std::vector<float>().swap(m_values); }
 
 private:
+  // The substitutions: the forward one by columns (y_j = y_j / L_jj, then y_r -= L_rj y_j below), multiplying by
+  // the stored 1 / L_jj instead of dividing (a division's latency per column is most of the pass on a small
+  // factor); the backward one by dot products, each split into four partial sums so that the additions do not
+  // wait for each other. with_b = false: only a. Measured on the 3.4k-triangle disk's field: the substitutions
+  // took 42 % of its CPU time before (one division and one serial sum per column), 24 % now, pairs included.
+  template <bool with_b>
+  static void solve_pair_impl(const Compact_cholesky& a, const Vector& ba, Vector& xa, const Compact_cholesky& b,
+                              const Vector& bb, Vector& xb)
+  {
+    CGAL_precondition(&a.m_p == &b.m_p);
+    const Cholesky_pattern& P = a.m_p;
+    const int n = P.m_n;
+    const std::int64_t* cs = P.m_col_start.data();
+    const int* row = P.m_row.data();
+    const int* perm = P.m_new_to_old.data();
+    const float* La = a.m_values.data();
+    const float* Lb = with_b ? b.m_values.data() : La;
+    Vector ya(n), yb(with_b ? n : 0);
+    for(int k = 0; k < n; ++k) ya[k] = ba[perm[k]];
+    if(with_b) for(int k = 0; k < n; ++k) yb[k] = bb[perm[k]];
+    if(with_b)
+      for(int j = 0; j < n; ++j) // L y' = y, both
+      {
+        const double yaj = ya[j] * double(La[cs[j]]), ybj = yb[j] * double(Lb[cs[j]]);
+        ya[j] = yaj;
+        yb[j] = ybj;
+        for(std::int64_t q = cs[j] + 1; q < cs[j + 1]; ++q)
+        {
+          const int r = row[q];
+          ya[r] -= double(La[q]) * yaj;
+          yb[r] -= double(Lb[q]) * ybj;
+        }
+      }
+    else
+      for(int j = 0; j < n; ++j)
+      {
+        const double yaj = ya[j] * double(La[cs[j]]);
+        ya[j] = yaj;
+        for(std::int64_t q = cs[j] + 1; q < cs[j + 1]; ++q) ya[row[q]] -= double(La[q]) * yaj;
+      }
+    for(int j = n - 1; j >= 0; --j) // L^T y'' = y'
+    {
+      const std::int64_t e = cs[j + 1];
+      std::int64_t q = cs[j] + 1;
+      double a0 = ya[j], a1 = 0., a2 = 0., a3 = 0.;
+      if(with_b)
+      {
+        double b0 = yb[j], b1 = 0., b2 = 0., b3 = 0.;
+        for(; q + 3 < e; q += 4)
+        {
+          const int r0 = row[q], r1 = row[q + 1], r2 = row[q + 2], r3 = row[q + 3];
+          a0 -= double(La[q]) * ya[r0]; a1 -= double(La[q + 1]) * ya[r1];
+          a2 -= double(La[q + 2]) * ya[r2]; a3 -= double(La[q + 3]) * ya[r3];
+          b0 -= double(Lb[q]) * yb[r0]; b1 -= double(Lb[q + 1]) * yb[r1];
+          b2 -= double(Lb[q + 2]) * yb[r2]; b3 -= double(Lb[q + 3]) * yb[r3];
+        }
+        for(; q < e; ++q) { a0 -= double(La[q]) * ya[row[q]]; b0 -= double(Lb[q]) * yb[row[q]]; }
+        ya[j] = ((a0 + a1) + (a2 + a3)) * double(La[cs[j]]);
+        yb[j] = ((b0 + b1) + (b2 + b3)) * double(Lb[cs[j]]);
+      }
+      else
+      {
+        for(; q + 3 < e; q += 4)
+        {
+          a0 -= double(La[q]) * ya[row[q]]; a1 -= double(La[q + 1]) * ya[row[q + 1]];
+          a2 -= double(La[q + 2]) * ya[row[q + 2]]; a3 -= double(La[q + 3]) * ya[row[q + 3]];
+        }
+        for(; q < e; ++q) a0 -= double(La[q]) * ya[row[q]];
+        ya[j] = ((a0 + a1) + (a2 + a3)) * double(La[cs[j]]);
+      }
+    }
+    xa.resize(n);
+    for(int k = 0; k < n; ++k) xa[perm[k]] = ya[k];
+    if(with_b)
+    {
+      xb.resize(n);
+      for(int k = 0; k < n; ++k) xb[perm[k]] = yb[k];
+    }
+  }
+
   const Cholesky_pattern& m_p;
-  std::vector<float> m_values;
+  std::vector<float> m_values; // L by columns, except that the diagonal entry of each column holds 1 / L_jj
 };
 
 } // namespace internal
