@@ -260,8 +260,10 @@ void compute_face_cross_directions(const TriangleMesh& tm, const EdgeCrossMap& c
  * conjugate-gradient steps instead, without any 2n x 2n matrix: each edge's residual is rotated into the frame of
  * its current value and preconditioned by two real n x n operators per \f$ \varepsilon \f$ (the CR Laplacian
  * plus \f$ 2 m_e/\varepsilon^2 \f$ for the amplitude, plus \f$ 0.02\, m_e/\varepsilon^2 \f$ for the phase), factorised,
- * except the amplitude one when \f$ \varepsilon \f$ is about the mesh size: its shift then makes it diagonally
- * dominant enough for two symmetric Gauss-Seidel sweeps (one factorisation less, cheaper CG iterations); the general
+ * except the amplitude one when \f$ \varepsilon \f$ is about the mesh size on meshes of 60k free edges or more: its
+ * shift then makes it diagonally dominant enough for two symmetric Gauss-Seidel sweeps (one factorisation less, cheaper
+ * CG iterations; on smaller meshes the factorisation is cheap and both blocks are solved in one pass over their common
+ * pattern, so the better preconditioner wins); the general
  * path takes over if that fails. All the real n x n factorisations of a planar solve (start, smoothing,
  * preconditioners) share one symbolic analysis (approximate minimum degree ordering, the pattern of the factor)
  * and store their values in single precision, computed in double (the start is refined back to double precision):

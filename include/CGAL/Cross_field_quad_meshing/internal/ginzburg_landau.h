@@ -183,9 +183,14 @@ struct Gl_planar_options
   // Gauss-Seidel sweeps instead of a factorisation when radial_shift sum m/eps^2 is at least
   // radial_sweep_min_shift_ratio times its trace (at eps = mean edge length the ratio is about 0.1,
   // at 2 eps about 0.025): one factorisation less and a cheaper preconditioner, for about the same
-  // number of CG iterations. radial_sweeps = 0 always factorises.
+  // number of CG iterations. radial_sweeps = 0 always factorises. Only from radial_sweep_min_unknowns
+  // free edges on: below, the factorisation is cheap and its solve runs in the same pass as the phase
+  // block's (Compact_cholesky::solve_pair()), so the better preconditioner wins. CPU time of the field
+  // with sweeps / with the factorisation: disk 4.2 / 2.9 s and plate 1.7 / 1.4 s at 30k triangles (45k
+  // edges), 7.2 / 8.1 and 3.8 / 3.6 s at 60k (90k edges), 18.9 / 24.5 and 9.5 / 11.4 s at 100k.
   int radial_sweeps = 2;
   double radial_sweep_min_shift_ratio = 0.05;
+  std::size_t radial_sweep_min_unknowns = 60000;
 };
 
 class Ginzburg_landau_solver
@@ -605,7 +610,7 @@ private:
   // solving its radial part with K + 2 m/eps^2 and its tangential part with K: two real n x n
   // factorisations per value of eps, none per Newton step (the 2n x 2n Hessian is never formed).
   // When eps is about the mesh size, 2 m/eps^2 is a sizeable part of the diagonal of K + 2 m/eps^2
-  // and symmetric Gauss-Seidel sweeps replace its factorisation (Gl_planar_options::radial_sweeps):
+  // and symmetric Gauss-Seidel sweeps replace its factorisation on large meshes (Gl_planar_options::radial_sweeps):
   // measured on the 100k-triangle disk and plate, about as many CG iterations, each cheaper.
   // Steihaug truncation: CG stops at the forcing tolerance, on negative curvature (returning the
   // last iterate, or the preconditioned gradient at the first iteration) or after
@@ -635,7 +640,8 @@ private:
       // diagonal (eps about the mesh size): then a few Gauss-Seidel sweeps replace its factorisation
       double shift_sum = 0., diag_sum = 0.;
       for(Eigen::Index k = 0; k < nf; ++k) { shift_sum += o.radial_shift * c[k]; diag_sum += S.coeff(int(k), int(k)); }
-      sweep_radial = o.radial_sweeps > 0 && shift_sum >= o.radial_sweep_min_shift_ratio * diag_sum;
+      sweep_radial = o.radial_sweeps > 0 && std::size_t(nf) >= o.radial_sweep_min_unknowns &&
+                     shift_sum >= o.radial_sweep_min_shift_ratio * diag_sum;
       bool ok = true;
       if(sweep_radial)
       {
