@@ -85,6 +85,7 @@ struct Options
   bool allow_invalid_blocks = false;
   int smoothing_iterations = 30;
   int finishing_sweeps = 2;
+  bool finishing_sweeps_given = false; // surfaces have their own default (CFQM::surface_finishing_sweeps_default: there the sweeps are the only finisher)
   double boundary_node_distance = 0.0; // 0: boundary nodes only as the second try of an invalid decomposition
 };
 
@@ -133,7 +134,7 @@ po::options_description make_option_descriptions(Options& o)
     ("smoothing-iterations", po::value<int>(&o.smoothing_iterations)->default_value(30),
      "mesh: Winslow (Picard) iterations; 0 keeps the transfinite-interpolation mesh")
     ("finishing-sweeps", po::value<int>(&o.finishing_sweeps)->default_value(2),
-     "mesh: sweeps of the local corner-angle optimisation after the global one; 0 for none")
+     "mesh: sweeps of the local corner-angle optimisation after the global one (surfaces: the only one, default 20); 0 for none")
     ("newton-tolerance", po::value<double>(&o.newton_tolerance)->default_value(1e-8),
      "relative residual at which the Newton iterations stop");
   return d;
@@ -193,6 +194,7 @@ bool parse_command_line(int argc, char** argv, Options& o)
   if(!finite_positive(o.newton_tolerance)) throw Usage_error("--newton-tolerance must be a positive number");
   if(o.smoothing_iterations < 0) throw Usage_error("--smoothing-iterations must be >= 0");
   if(o.finishing_sweeps < 0) throw Usage_error("--finishing-sweeps must be >= 0");
+  o.finishing_sweeps_given = vm.count("finishing-sweeps") && !vm["finishing-sweeps"].defaulted();
   if(!(o.boundary_penalty >= 0) || !std::isfinite(o.boundary_penalty))
     throw Usage_error("--boundary-penalty must be a non-negative number");
   return true;
@@ -727,7 +729,9 @@ void run_surface_quad_meshing(const Options& o, Domain& d, json& report, json& t
               .newton_tolerance(o.newton_tolerance)
               .feature_angle(o.feature_angle)
               .sharp_edge_angle(o.sharp_edge_angle)
-              .smoothing_iterations(o.smoothing_iterations);
+              .smoothing_iterations(o.smoothing_iterations)
+              .finishing_sweeps(o.finishing_sweeps_given ? o.finishing_sweeps : CFQM::surface_finishing_sweeps_default);
+  report["parameters"]["finishing_sweeps"] = o.finishing_sweeps_given ? o.finishing_sweeps : CFQM::surface_finishing_sweeps_default;
   const CFQM::Surface_quad_mesh_result<Mesh> r = o.boundary_penalty > 0
     ? CFQM::quad_mesh_surface(d.mesh, quads, np.boundary_penalty(o.boundary_penalty))
     : CFQM::quad_mesh_surface(d.mesh, quads, np);
@@ -739,6 +743,8 @@ void run_surface_quad_meshing(const Options& o, Domain& d, json& report, json& t
   report["blocks"] = blocks_json(r.decomposition);
   report["quad_mesh"] = quad_mesh_json(quads, r);
   report["quad_mesh"]["charts"] = {{"blocks_refined", r.blocks.blocks_refined}, {"blocks_tutte", r.blocks.blocks_barycentric}};
+  report["quad_mesh"]["quality_before_finishing"] = quality_json(r.summary_surface_winslow);
+  report["quad_mesh"]["finishing_moves"] = r.blocks.finishing_moves;
   report_pipeline_stages(r, quads, ", one chart per block", timings, progress);
   warn_if_poincare_hopf_fails(o, r.poincare_hopf);
   if(!o.svg.empty())

@@ -727,6 +727,11 @@ static void check_surface_quads(const std::string& name, const Mesh& tm, const C
             << ", smoothing " << num(r.time_smoothing, 2) << ", mapping " << num(r.time_mapping, 2) << std::endl;
   check(q.min >= ex.eta_min && q.mean >= ex.eta_mean,
         name + ": eta_min " + num(q.min) + " >= " + num(ex.eta_min) + ", eta_mean " + num(q.mean) + " >= " + num(ex.eta_mean));
+  // the corner-angle finishing only accepts moves that keep the smallest eta of the quads around the vertex
+  const CFQM::Quality_summary qs = CFQM::summarize_quality(r.quality_surface_winslow);
+  std::cout << "         eta before the finishing min " << num(qs.min) << " mean " << num(qs.mean) << " >0.9 "
+            << num(qs.fraction_above_0_9) << " | " << r.finishing_moves << " moves, " << num(r.time_finishing, 2) << " s" << std::endl;
+  check(q.min >= qs.min - 1e-12, name + ": the finishing does not lower eta_min (" + num(qs.min) + " -> " + num(q.min) + ")");
   check(CFQM::quad_qualities_3(m) == r.quality, name + ": quality is quad_quality_3 of the final quads");
   surface_quadcheck(name, qm, r, q, ex.sharp_edges);
 }

@@ -709,7 +709,7 @@ inline std::vector<Irregular_vertex> irregular_vertices(const Surface_quad_mesh&
 template <class TriangleMesh>
 struct Surface_quad_mesh_result
 {
-  typedef typename Quad_mesh_result<TriangleMesh>::Timings Timings; ///< `meshing`: charts and TFI; `smoothing`: Winslow (square and surface)
+  typedef typename Quad_mesh_result<TriangleMesh>::Timings Timings; ///< `meshing`: charts and TFI; `smoothing`: Winslow (square and surface); `finishing`: the corner-angle sweeps
 
   double target_edge_length = 0.;                            ///< \f$ h \f$ in force
   Domain_analysis<TriangleMesh> analysis;                   ///< the input surface
@@ -721,6 +721,7 @@ struct Surface_quad_mesh_result
   Subdivision subdivision;                                   ///< segments per curve
   Surface_block_meshing_result blocks;                       ///< charts, the quad mesh as arrays (`blocks.mesh`, same order as `out`), per-stage qualities
   Quality_summary summary_tfi, summary_winslow, summary;     ///< \f$ \eta \f$ after TFI, after Winslow in the squares, final
+  Quality_summary summary_surface_winslow;                   ///< ... after Winslow on the surface (before the corner-angle finishing)
   std::vector<Irregular_vertex> irregular_vertices;          ///< interior vertices of valence not 4, boundary vertices of valence not ideal
   std::size_t irregular_interior_vertices = 0;
   std::size_t irregular_boundary_vertices = 0;
@@ -735,7 +736,7 @@ struct Surface_quad_mesh_result
  * The stages: `analyze_domain()` → `compute_cross_field()` → `detect_singularities()` → `trace_separatrices()` →
  * `build_block_decomposition()` (on a surface: the surface re-triangulated with the separatrices as edges) →
  * `compute_subdivision()` (3D curve lengths) → `mesh_surface_blocks()` (a mean-value chart per block, TFI and
- * Winslow in its square, mapped back, Winslow on the surface) → `copy_to_quad_mesh()`. `np` is passed on to
+ * Winslow in its square, mapped back, Winslow on the surface, then `finishing_sweeps` (default `surface_finishing_sweeps_default`) sweeps of corner-angle moves over the whole mesh) → `copy_to_quad_mesh()`. `np` is passed on to
  * every stage; `target_edge_length` defaults to the mean edge length of `tm`.
  *
  * \throws Invalid_input if `tm` is empty, or `target_edge_length` is not positive and finite or larger than the
@@ -800,9 +801,11 @@ Surface_quad_mesh_result<TriangleMesh> quad_mesh_surface(const TriangleMesh& tm,
   r.blocks = mesh_surface_blocks(r.decomposition, r.subdivision, np);
   const double counts_and_blocks = clock.lap();
   r.timings.smoothing = r.blocks.time_smoothing;
-  r.timings.meshing = counts_and_blocks - r.blocks.time_smoothing; // counts, charts, TFI, mapping
+  r.timings.finishing = r.blocks.time_finishing;
+  r.timings.meshing = counts_and_blocks - r.blocks.time_smoothing - r.blocks.time_finishing; // counts, charts, TFI, mapping
   r.summary_tfi = summarize_quality(r.blocks.quality_tfi);
   r.summary_winslow = summarize_quality(r.blocks.quality_winslow_parameter);
+  r.summary_surface_winslow = summarize_quality(r.blocks.quality_surface_winslow);
   r.summary = summarize_quality(r.blocks.quality);
   r.irregular_vertices = irregular_vertices(r.blocks.mesh);
   for(auto& iv : r.irregular_vertices)

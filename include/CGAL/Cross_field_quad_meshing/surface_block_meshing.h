@@ -103,6 +103,14 @@ struct Block_chart_report
 
 /*!
  * \ingroup PkgCrossFieldQuadMeshingQuadMesh
+ * \brief the default number of corner-angle finishing sweeps of `mesh_surface_blocks()` (named parameter
+ * `finishing_sweeps`). On the bench surfaces \f$ \eta_{mean} \f$ rises from 0.91-0.95 to 0.957-0.965 after 10
+ * sweeps, 0.961-0.970 after 20 and 0.961-0.972 after 30, the time growing about linearly.
+ */
+constexpr int surface_finishing_sweeps_default = 20;
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingQuadMesh
  * \brief what `mesh_surface_blocks()` computed.
  */
 struct Surface_block_meshing_result
@@ -111,12 +119,15 @@ struct Surface_block_meshing_result
   std::vector<Block_chart_report> charts;       ///< one per block
   std::vector<double> quality_tfi;              ///< \f$ \eta \f$ (3D, `quad_quality_3()`) of each quad of the TFI mesh mapped to the surface
   std::vector<double> quality_winslow_parameter;///< ... after Winslow in the parameter squares, mapped to the surface
-  std::vector<double> quality;                  ///< ... of the final mesh (after Winslow on the surface)
+  std::vector<double> quality_surface_winslow;  ///< ... after Winslow on the surface, block by block (block sides fixed)
+  std::vector<double> quality;                  ///< ... of the final mesh (after the corner-angle finishing)
+  std::size_t finishing_moves = 0;              ///< vertex moves accepted by the corner-angle finishing
   std::size_t winslow_iterations = 0;           ///< Picard iterations in the parameter squares, summed over the blocks
   std::size_t surface_winslow_iterations = 0;   ///< Picard iterations on the surface, summed over the blocks
   std::size_t blocks_refined = 0;               ///< blocks whose first map failed and that were refined
   std::size_t blocks_barycentric = 0;           ///< blocks that needed the Tutte (uniform barycentric) fallback
   double time_parameterization = 0., time_meshing = 0., time_smoothing = 0., time_mapping = 0.; ///< seconds
+  double time_finishing = 0.;                   ///< seconds of the corner-angle finishing
 };
 
 /*!
@@ -607,6 +618,341 @@ int surface_winslow(const Chart<Point_3>& ch, std::vector<P3>& x, const std::vec
   return sweep;
 }
 
+// The corner deviations of a quad in space, measured as quad_quality_3() does (3D angles, oriented by the quad's
+// Newell normal): `worst` the largest |pi/2 - alpha|, `sum_sq` the sum of the four squares. False when a corner is
+// reflex, flipped or degenerate (eta = 0), or when the normal turned against `ref` (a quad flipped as a whole).
+inline bool quad_deviations_3(const std::vector<P3>& x, const std::array<std::size_t, 4>& q, const P3& ref,
+                              double& worst, double& sum_sq)
+{
+  const P3 n = newell_normal(x, q);
+  if(!(n[0] * ref[0] + n[1] * ref[1] + n[2] * ref[2] > 0.)) return false;
+  worst = 0.; sum_sq = 0.;
+  for(int i = 0; i < 4; ++i)
+  {
+    const P3& c = x[q[std::size_t(i)]];
+    const P3& nx = x[q[std::size_t((i + 1) % 4)]];
+    const P3& pv = x[q[std::size_t((i + 3) % 4)]];
+    const double e1[3] = {nx[0] - c[0], nx[1] - c[1], nx[2] - c[2]};
+    const double e2[3] = {pv[0] - c[0], pv[1] - c[1], pv[2] - c[2]};
+    const double cr[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    const double cn = std::sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
+    const double ll = std::sqrt((e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]) * (e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2]));
+    if(!(ll > 0.) || !(cr[0] * n[0] + cr[1] * n[1] + cr[2] * n[2] > 0.) || !(cn / ll > 1e-12)) return false;
+    const double d = 0.5 * CGAL_PI - std::atan2(cn, e1[0] * e2[0] + e1[1] * e2[1] + e1[2] * e2[2]);
+    worst = (std::max)(worst, std::abs(d));
+    sum_sq += d * d;
+  }
+  return true;
+}
+
+// The local measure of optimize_surface_corner_angles(), as in the planar optimize_corner_angles(): the smallest
+// eta of the quads `set` and the sum over them of (largest deviation)^2 + 0.025 (sum of the squared deviations);
+// smallest eta -1 when one of them is not valid.
+inline std::pair<double, double> local_quality_3(const std::vector<P3>& x, const std::vector<std::array<std::size_t, 4> >& quads,
+                                                 const std::vector<P3>& ref, const std::vector<std::size_t>& set)
+{
+  double mn = 1., dev = 0.;
+  for(std::size_t q : set)
+  {
+    double worst, sum_sq;
+    if(!quad_deviations_3(x, quads[q], ref[q], worst, sum_sq)) return std::make_pair(-1., 0.);
+    dev += worst * worst + 0.025 * sum_sq;
+    mn = (std::min)(mn, (std::max)(0., 1. - worst / (0.5 * CGAL_PI)));
+  }
+  return std::make_pair(mn, dev);
+}
+
+// f of a term of the planar corner-angle energy (internal::angle_smoothing::Term: the cosine of a corner, or the
+// ratio (la - lb) / (la + lb) of two edges at a vertex, with the dead zone `slack`), measured in space, and its
+// gradient `g` with respect to the position of vertex `v` (zero if the term does not involve v)
+inline double term_value_3(const std::vector<P3>& x, const internal::angle_smoothing::Term& t, std::size_t v, double g[3])
+{
+  const P3 &a = x[t.v[0]], &n = x[t.v[1]], &b = x[t.v[2]];
+  const double u[3] = {n[0] - a[0], n[1] - a[1], n[2] - a[2]}, w[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+  const double uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2], ww = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+  double f, g1[3], g2[3]; // f, and its gradients with respect to x_1 (n) and x_2 (b)
+  if(t.kind == internal::angle_smoothing::LENGTH_RATIO)
+  {
+    const double la = std::sqrt(uu), lb = std::sqrt(ww), S = la + lb;
+    f = (la - lb) / S;
+    const double da = 2. * lb / (S * S * la), db = -2. * la / (S * S * lb);
+    for(int d = 0; d < 3; ++d) { g1[d] = da * u[d]; g2[d] = db * w[d]; }
+  }
+  else
+  {
+    const double il = 1. / std::sqrt(uu * ww);
+    f = (u[0] * w[0] + u[1] * w[1] + u[2] * w[2]) * il;
+    for(int d = 0; d < 3; ++d) { g1[d] = w[d] * il - f * u[d] / uu; g2[d] = u[d] * il - f * w[d] / ww; }
+  }
+  if(t.slack > 0.)
+  {
+    if(std::abs(f) <= t.slack) { f = 0.; for(int d = 0; d < 3; ++d) g1[d] = g2[d] = 0.; }
+    else f -= f > 0. ? t.slack : -t.slack;
+  }
+  for(int d = 0; d < 3; ++d)
+    g[d] = (v == t.v[0] ? -g1[d] - g2[d] : 0.) + (v == t.v[1] ? g1[d] : 0.) + (v == t.v[2] ? g2[d] : 0.);
+  return f;
+}
+
+// The energy of the planar smooth_corner_angles() (cos^2 + 10 cos^4 of every corner, with the dead zone at the
+// quads of irregular vertices, and 0.1 times the squared length ratios of opposite edges at valence-4 vertices),
+// lowered on the surface by nonlinear Gauss-Seidel: each free vertex in turn takes a Gauss-Newton step of the terms
+// that involve it, in its tangent plane (2 unknowns: the 2 x 2 normal equations), halved until the point put back
+// on the surface lowers those terms, keeps its quads valid (no fold, no flip against `ref`) and keeps their
+// smallest eta at or above `eta_floor`. Sweeps in index order, only the vertices next to a move visited again, until
+// a sweep moves nothing or after `sweeps` sweeps. Returns the number of moves.
+template <class Project>
+std::size_t surface_corner_energy_sweeps(std::vector<P3>& x, const std::vector<std::array<std::size_t, 4> >& quads,
+                                         const std::vector<char>& border, const std::vector<char>& held,
+                                         const std::vector<P3>& ref, double eta_floor, int sweeps, const Project& onto_surface)
+{
+  namespace AS = internal::angle_smoothing;
+  const std::size_t nv = x.size();
+  std::vector<AS::Term> terms;
+  std::vector<int> valence(nv, 0);
+  for(const auto& q : quads) for(std::size_t v : q) ++valence[v];
+  for(const auto& q : quads)
+  { // as in the planar smoother: a quad at an interior vertex of valence k != 4 is capped at eta 1 - |4/k - 1|
+    double slack = 0.;
+    for(std::size_t v : q)
+      if(!border[v] && valence[v] != 4 && valence[v] > 0)
+        slack = (std::max)(slack, 0.5 * std::abs(std::cos(2. * CGAL_PI / double(valence[v]))));
+    for(int k = 0; k < 4; ++k)
+    {
+      AS::Term t{{{q[std::size_t(k)], q[std::size_t((k + 1) % 4)], q[std::size_t((k + 3) % 4)]}}, AS::CORNER, 10.};
+      t.slack = slack;
+      terms.push_back(t);
+    }
+  }
+  const std::vector<AS::Term> ratios = AS::ratio_terms(nv, quads, border, 0.1, 3.);
+  terms.insert(terms.end(), ratios.begin(), ratios.end());
+  std::vector<std::vector<std::size_t> > term_at(nv), inc(nv);
+  for(std::size_t i = 0; i < terms.size(); ++i)
+    for(int k = 0; k < 3; ++k)
+    {
+      auto& l = term_at[terms[i].v[std::size_t(k)]];
+      if(l.empty() || l.back() != i) l.push_back(i);
+    }
+  for(std::size_t q = 0; q < quads.size(); ++q) for(std::size_t v : quads[q]) inc[v].push_back(q);
+  auto energy_at = [&](std::size_t v, double grad[3], double H[3][3]) {
+    double E = 0.;
+    for(int a = 0; a < 3; ++a) { grad[a] = 0.; for(int b = 0; b < 3; ++b) H[a][b] = 0.; }
+    for(std::size_t i : term_at[v])
+    {
+      double g[3], gfac, hfac;
+      const double f = term_value_3(x, terms[i], v, g);
+      E += AS::term_energy(terms[i], f, gfac, hfac);
+      for(int a = 0; a < 3; ++a)
+      {
+        grad[a] += 2. * gfac * g[a];
+        for(int b = 0; b < 3; ++b) H[a][b] += 2. * hfac * g[a] * g[b];
+      }
+    }
+    return E;
+  };
+  auto valid_and_min = [&](std::size_t v) {
+    double mn = 1.;
+    for(std::size_t q : inc[v])
+    {
+      double worst, sum_sq;
+      if(!quad_deviations_3(x, quads[q], ref[q], worst, sum_sq)) return -1.;
+      mn = (std::min)(mn, 1. - worst / (0.5 * CGAL_PI));
+    }
+    return mn;
+  };
+  std::vector<char> dirty(nv, 1);
+  std::size_t moves = 0;
+  for(int sw = 0; sw < sweeps; ++sw)
+  {
+    std::size_t moved = 0;
+    for(std::size_t v = 0; v < nv; ++v)
+    {
+      if(held[v] || inc[v].empty() || !dirty[v]) continue;
+      dirty[v] = 0;
+      double grad[3], H[3][3];
+      const double E0 = energy_at(v, grad, H);
+      if(!(E0 > 0.)) continue;
+      // the tangent plane: the mean normal of the incident quads
+      P3 n = {{0., 0., 0.}};
+      for(std::size_t q : inc[v]) { const P3 a = newell_normal(x, quads[q]); for(int d = 0; d < 3; ++d) n[d] += a[d]; }
+      const double nn = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      if(!(nn > 0.)) continue;
+      for(int d = 0; d < 3; ++d) n[d] /= nn;
+      const int k = std::abs(n[0]) < 0.6 ? 0 : (std::abs(n[1]) < 0.6 ? 1 : 2);
+      P3 t1 = {{0., 0., 0.}};
+      t1[std::size_t(k)] = 1.;
+      const double tn = t1[0] * n[0] + t1[1] * n[1] + t1[2] * n[2];
+      for(int d = 0; d < 3; ++d) t1[d] -= tn * n[d];
+      const double l1 = std::sqrt(t1[0] * t1[0] + t1[1] * t1[1] + t1[2] * t1[2]);
+      for(int d = 0; d < 3; ++d) t1[d] /= l1;
+      const P3 t2 = {{n[1] * t1[2] - n[2] * t1[1], n[2] * t1[0] - n[0] * t1[2], n[0] * t1[1] - n[1] * t1[0]}};
+      // 2 x 2 normal equations in (t1, t2), damped by a thousandth of their trace
+      const P3* T[2] = {&t1, &t2};
+      double A[2][2], r[2];
+      for(int i = 0; i < 2; ++i)
+      {
+        r[i] = 0.;
+        for(int a = 0; a < 3; ++a) r[i] -= grad[a] * (*T[i])[std::size_t(a)];
+        for(int j = 0; j < 2; ++j)
+        {
+          A[i][j] = 0.;
+          for(int a = 0; a < 3; ++a) for(int b = 0; b < 3; ++b) A[i][j] += (*T[i])[std::size_t(a)] * H[a][b] * (*T[j])[std::size_t(b)];
+        }
+      }
+      const double damp = 1e-3 * (A[0][0] + A[1][1]);
+      A[0][0] += damp; A[1][1] += damp;
+      const double det = A[0][0] * A[1][1] - A[0][1] * A[1][0];
+      if(!(det > 0.)) continue;
+      const double s1 = (r[0] * A[1][1] - r[1] * A[0][1]) / det, s2 = (A[0][0] * r[1] - A[1][0] * r[0]) / det;
+      // no step longer than a quarter of the shortest edge at v
+      double shortest = std::numeric_limits<double>::infinity();
+      for(std::size_t q : inc[v])
+        for(int c = 0; c < 4; ++c)
+          if(quads[q][std::size_t(c)] == v)
+          {
+            shortest = (std::min)(shortest, dist3(x[v], x[quads[q][std::size_t((c + 1) % 4)]]));
+            shortest = (std::min)(shortest, dist3(x[v], x[quads[q][std::size_t((c + 3) % 4)]]));
+          }
+      double len = std::sqrt(s1 * s1 + s2 * s2);
+      const double scale = len > 0.25 * shortest ? 0.25 * shortest / len : 1.;
+      const P3 start = x[v];
+      for(double alpha = scale; alpha >= scale / 16.; alpha *= 0.5)
+      {
+        P3 trial;
+        for(int d = 0; d < 3; ++d) trial[std::size_t(d)] = start[std::size_t(d)] + alpha * (s1 * t1[std::size_t(d)] + s2 * t2[std::size_t(d)]);
+        x[v] = onto_surface(v, trial);
+        double g2[3], H2[3][3];
+        if(valid_and_min(v) >= eta_floor && energy_at(v, g2, H2) < E0 * (1. - 1e-6)) break; // a gain worth the visit
+        x[v] = start;
+      }
+      if(x[v] != start)
+      {
+        ++moved;
+        for(std::size_t q : inc[v]) for(std::size_t w : quads[q]) dirty[w] = 1;
+      }
+    }
+    moves += moved;
+    if(moved == 0) break;
+  }
+  return moves;
+}
+
+// Corner-angle finishing of the whole surface mesh (the surface counterpart of the planar smooth_corner_angles() and
+// optimize_corner_angles()). Block sides were fixed while each block was smoothed on its own, so the angles across
+// block sides, and at the singular nodes, are those of the arc-length placement; here every vertex moves except the
+// border and sharp-feature vertices (`fixed`), block-side and node vertices included, so the side nodes settle
+// where the quads on both sides are closest to square. Every move is put back on the surface (the closest point on
+// the triangles of the blocks around the vertex). First `sweeps` sweeps of surface_corner_energy_sweeps() (the
+// smooth corner energy, by local Gauss-Newton steps), then `compass_sweeps` sweeps of a compass search for the
+// smallest eta as in the planar optimize_corner_angles(): in the vertex's tangent plane, 8 directions, steps from
+// 0.2 down to 0.0125 times the mean length of its edges, the best candidate put back on the surface, a position
+// kept if it raises the smallest eta of the incident quads, or keeps it and lowers their summed squared
+// deviations. No quad may fold or flip (normal against its normal before the finishing), and no quad's eta may
+// fall below the smallest eta before the finishing, so neither validity nor the smallest eta can get worse.
+// Only vertices next to a move are visited again. Returns the number of accepted moves.
+template <class Point_3>
+std::size_t optimize_surface_corner_angles(Surface_quad_mesh& m, const std::vector<Chart<Point_3> >& charts,
+                                           const std::vector<char>& fixed, int sweeps, int compass_sweeps = 2)
+{
+  const std::size_t nv = m.points.size();
+  std::vector<std::vector<std::size_t> > inc(nv), nbr(nv), around(nv);
+  for(std::size_t q = 0; q < m.quads.size(); ++q)
+    for(int k = 0; k < 4; ++k)
+    {
+      const std::size_t v = m.quads[q][std::size_t(k)], w = m.quads[q][std::size_t((k + 1) % 4)];
+      inc[v].push_back(q);
+      nbr[v].push_back(w); nbr[w].push_back(v);
+      const std::size_t b = std::size_t(m.quad_block[q]);
+      if(std::find(around[v].begin(), around[v].end(), b) == around[v].end()) around[v].push_back(b);
+    }
+  std::vector<P3> ref;
+  ref.reserve(m.quads.size());
+  for(const auto& q : m.quads) ref.push_back(newell_normal(m.points, q));
+  // the closest point to p on the blocks around v, the search started from v's current position
+  auto onto_surface = [&](std::size_t v, const P3& p) {
+    const Point_3 query(p[0], p[1], p[2]), hint(m.points[v][0], m.points[v][1], m.points[v][2]);
+    P3 best = m.points[v];
+    double best_d = std::numeric_limits<double>::infinity();
+    for(std::size_t b : around[v])
+    {
+      const P3 c = to_p3(charts[b].tree3->closest_point(query, hint));
+      const double d = dist3(c, p);
+      if(d < best_d) { best_d = d; best = c; }
+    }
+    return best;
+  };
+  // the smooth energy first (most of the gain, at a few evaluations per move), then the compass search for the
+  // smallest eta; the floor of both is the smallest eta before the finishing
+  double eta_floor = 1.;
+  for(std::size_t q = 0; q < m.quads.size(); ++q) eta_floor = (std::min)(eta_floor, quad_quality_3({{m.points[m.quads[q][0]], m.points[m.quads[q][1]], m.points[m.quads[q][2]], m.points[m.quads[q][3]]}}));
+  std::size_t moves = surface_corner_energy_sweeps(m.points, m.quads, m.fixed, fixed, ref, eta_floor, sweeps, onto_surface);
+  std::vector<char> dirty(nv, 1);
+  for(int sw = 0; sw < compass_sweeps; ++sw)
+  {
+    std::size_t moved = 0;
+    for(std::size_t v = 0; v < nv; ++v)
+    {
+      if(fixed[v] || inc[v].empty() || !dirty[v]) continue;
+      dirty[v] = 0;
+      std::pair<double, double> cur = local_quality_3(m.points, m.quads, ref, inc[v]);
+      if(cur.first < 0.) continue;
+      // the tangent plane: the mean of the incident quads' normals, and an edge projected into it
+      P3 n = {{0., 0., 0.}};
+      for(std::size_t q : inc[v]) { const P3 a = newell_normal(m.points, m.quads[q]); for(int d = 0; d < 3; ++d) n[d] += a[d]; }
+      const double nn = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      if(!(nn > 0.)) continue;
+      for(int d = 0; d < 3; ++d) n[d] /= nn;
+      double r = 0.;
+      for(std::size_t w : nbr[v]) r += dist3(m.points[w], m.points[v]);
+      r /= double(nbr[v].size());
+      P3 t1 = m.points[nbr[v][0]];
+      for(int d = 0; d < 3; ++d) t1[d] -= m.points[v][d];
+      const double tn = t1[0] * n[0] + t1[1] * n[1] + t1[2] * n[2];
+      for(int d = 0; d < 3; ++d) t1[d] -= tn * n[d];
+      const double l1 = std::sqrt(t1[0] * t1[0] + t1[1] * t1[1] + t1[2] * t1[2]);
+      if(!(l1 > 0.)) continue;
+      for(int d = 0; d < 3; ++d) t1[d] /= l1;
+      const P3 t2 = {{n[1] * t1[2] - n[2] * t1[1], n[2] * t1[0] - n[0] * t1[2], n[0] * t1[1] - n[1] * t1[0]}};
+      const P3 start = m.points[v];
+      for(double step = 0.2 * r; step >= 0.0125 * r * 0.999; step *= 0.5)
+        for(int repeat = 0; repeat < 4; ++repeat)
+        {
+          const P3 base = m.points[v];
+          auto better = [&](const std::pair<double, double>& q, const std::pair<double, double>& than) {
+            return q.first >= 0. && (q.first > than.first + 1e-12 ||
+                                     (q.first >= than.first - 1e-15 && q.first >= cur.first && q.second < than.second - 1e-14));
+          };
+          // the candidates are compared in the tangent plane (a step of at most 0.2 r leaves the surface by
+          // O(r^2 curvature)); only the winner is put back on the surface, and kept if it is still better there
+          P3 best = base;
+          std::pair<double, double> best_q = cur;
+          for(int c = 0; c < 8; ++c)
+          {
+            const double a = std::cos(0.25 * CGAL_PI * c) * step, b = std::sin(0.25 * CGAL_PI * c) * step;
+            m.points[v] = {{base[0] + a * t1[0] + b * t2[0], base[1] + a * t1[1] + b * t2[1], base[2] + a * t1[2] + b * t2[2]}};
+            const std::pair<double, double> q = local_quality_3(m.points, m.quads, ref, inc[v]);
+            if(better(q, best_q)) { best = m.points[v]; best_q = q; }
+          }
+          m.points[v] = base;
+          if(best == base) break;
+          const P3 on = onto_surface(v, best);
+          m.points[v] = on;
+          const std::pair<double, double> q = local_quality_3(m.points, m.quads, ref, inc[v]);
+          if(!better(q, cur)) { m.points[v] = base; break; }
+          cur = q;
+        }
+      if(m.points[v] != start)
+      {
+        ++moved;
+        for(std::size_t q : inc[v]) for(std::size_t w : m.quads[q]) dirty[w] = 1;
+      }
+    }
+    moves += moved;
+    if(moved == 0) break;
+  }
+  return moves;
+}
+
 // the surface point at parameter `p`: barycentric coordinates in the uv triangle containing it (the nearest
 // one for a point on the border), applied to the triangle's 3D corners
 template <class Point_3>
@@ -735,7 +1081,19 @@ std::vector<int> surface_curve_minimum_segments(const Block_decomposition<Triang
  * `internal::tfi::interpolate`), then `winslow_smoothing()` of that block grid in the parameter plane with the
  * side nodes fixed (`np`: `smoothing_iterations`, `smoothing_tolerance`). Each interior node is mapped to the
  * surface through the barycentric coordinates of the parameter triangle that contains it, located with an AABB
- * tree of the chart drawn in the plane. Every node therefore lies on the triangulation.
+ * tree of the chart drawn in the plane. Every node therefore lies on the triangulation. Then Winslow again, block
+ * by block on the surface itself (Gauss–Seidel, each node put back on the block's triangles).
+ *
+ * <b>Finishing.</b> The corner angles of the whole mesh are improved, the surface counterpart of the planar
+ * `smooth_corner_angles()` and `optimize_corner_angles()`: every node but those on the border and on sharp-feature
+ * curves moves in its tangent plane and is put back on the closest point of the blocks around it, block-side and
+ * graph nodes included (the sides were fixed until then). First `finishing_sweeps` sweeps (default
+ * `surface_finishing_sweeps_default`; 0 turns the finishing off) of nonlinear Gauss–Seidel on the planar smoother's
+ * energy (\f$ \cos^2\alpha + 10\cos^4\alpha \f$ per corner, length ratios of opposite edges), one Gauss–Newton step per
+ * node, then 2 sweeps of a compass search that raises the smallest \f$ \eta \f$ around each node. No move folds or
+ * flips a quad or takes one below the smallest \f$ \eta \f$ before the finishing. The sides then no longer follow the
+ * separatrices exactly; the nodes stay on the surface. On the bench sphere \f$ \eta \f$ min / mean goes from
+ * 0.41 / 0.911 to 0.67 / 0.962.
  *
  * \param bd a valid decomposition whose `triangulation` has the curves as chains of its edges (every curve
  *        point is a vertex of it) and `face_block` for every face
@@ -990,6 +1348,19 @@ Surface_block_meshing_result mesh_surface_blocks(const Block_decomposition<Trian
     for(std::size_t k = 0; k < x.size(); ++k) if(!fixed[k]) m.points[G.vertices[k]] = x[k];
   }
   res.time_smoothing += secs(t0);
+  res.quality_surface_winslow = quad_qualities_3(m);
+  // ---- corner-angle finishing over the whole mesh: border and sharp-feature vertices stay where they are
+  t0 = Clock::now();
+  const int sweeps = parameters::choose_parameter(parameters::get_parameter(np, internal_np::finishing_sweeps), surface_finishing_sweeps_default);
+  if(sweeps < 0) throw Invalid_input("surface block meshing: finishing_sweeps must be non-negative");
+  if(sweeps > 0)
+  {
+    std::vector<char> held = m.fixed;
+    for(std::size_t c = 0; c < bd.curves.size(); ++c)
+      if(bd.curves[c].sharp_feature) for(std::size_t v : m.curve_vertices[c]) held[v] = 1;
+    res.finishing_moves = SB::optimize_surface_corner_angles(m, charts, held, sweeps);
+  }
+  res.time_finishing = secs(t0);
   res.quality = quad_qualities_3(m);
   // A one-to-one chart does not make a valid grid: a block with a side that folds back on itself (fandisk, before
   // the corner capture of the separatrices: a separatrix ran 0.0025 beside a crease to the corner past its end)
