@@ -77,7 +77,7 @@ struct Options
   double feature_angle = 30.0;
   double sharp_edge_angle = 60.0;
   double minimum_angle = 20.7;
-  int max_newton_iterations = 50;
+  int max_newton_iterations = 200;
   double newton_tolerance = 1e-8;
   double boundary_penalty = 0.0; // 0: the library's default
   bool quiet = false;
@@ -129,7 +129,7 @@ po::options_description make_option_descriptions(Options& o)
      "weight of the weak boundary penalty; 0 picks the library's default")
     ("sharp-edge-angle", po::value<double>(&o.sharp_edge_angle)->default_value(60.0),
      "on surfaces, edges whose dihedral angle exceeds this (degrees) are aligned like boundaries")
-    ("max-newton-iterations", po::value<int>(&o.max_newton_iterations)->default_value(50),
+    ("max-newton-iterations", po::value<int>(&o.max_newton_iterations)->default_value(200),
      "Newton iterations of the cross-field solve")
     ("smoothing-iterations", po::value<int>(&o.smoothing_iterations)->default_value(30),
      "mesh: Winslow (Picard) iterations; 0 keeps the transfinite-interpolation mesh")

@@ -149,11 +149,11 @@ Run run(const Mesh& m, Field field, const NP& np, const std::string& name, bool 
   return r;
 }
 
-// the default max_newton_iterations (50) is not always enough to reach 1e-8 (the sphere's
-// vortices travel for ~70 steps): the tests ask for convergence, so they allow more steps
+// the defaults, as users get them: the tests ask for convergence (the sphere's vortices travel for ~73 steps, the
+// torus's ~80, within the default max_newton_iterations of 200)
 Run run(const Mesh& m, Field field, const std::string& name)
 {
-  return run(m, field, CFQMP::max_newton_iterations(200), name);
+  return run(m, field, CFQMP::default_values(), name);
 }
 
 Field new_field(Mesh& m)

@@ -308,9 +308,11 @@ void compute_face_cross_directions(const TriangleMesh& tm, const EdgeCrossMap& c
  *   \cgalParamNBegin{max_newton_iterations}
  *     \cgalParamDescription{maximal number of Newton steps (0 returns the normalised naive start field,
  *                           without smoothing). Moving the singularities of the start to their places
- *                           takes about one step per core size \f$ \varepsilon \f$ travelled, so fine meshes may need more.}
+ *                           takes about one step per core size \f$ \varepsilon \f$ travelled, so fine meshes may need more; the
+ *                           bench sphere and torus need 73 and 80 (their singularities drift along nearly flat
+ *                           rotation modes). A solve that stops before the tolerance says so (`converged`).}
  *     \cgalParamType{int}
- *     \cgalParamDefault{50}
+ *     \cgalParamDefault{200}
  *   \cgalParamNEnd
  *   \cgalParamNBegin{newton_tolerance}
  *     \cgalParamDescription{stop when the gradient norm is below this fraction of its initial value}
@@ -357,7 +359,7 @@ Cross_field_result compute_cross_field(const TriangleMesh& tm, EdgeCrossMap cros
 
   const auto vpm = internal::cfqm_vertex_point_map(tm, np);
   const bool verbose = choose_parameter(get_parameter(np, internal_np::verbose), false);
-  const int max_iterations = choose_parameter(get_parameter(np, internal_np::max_newton_iterations), 50);
+  const int max_iterations = choose_parameter(get_parameter(np, internal_np::max_newton_iterations), 200);
   const double tolerance = choose_parameter(get_parameter(np, internal_np::newton_tolerance), 1e-8);
   const Boundary_condition bc = choose_parameter(get_parameter(np, internal_np::boundary_condition), Boundary_condition::STRONG);
   const double sharp_angle = choose_parameter(get_parameter(np, internal_np::sharp_edge_angle), 60.);
