@@ -1253,9 +1253,8 @@ int main()
       // singularity while two lines that circled the singularity ended at the corner, and the triangle repairs left
       // the eye's 270-degree corner without its separatrices (a reflex turn, invalid). The corner's separatrices now
       // start from the singularity's radial directions, and its ends are judged from the singularity (see
-      // trace_separatrices()): every block four-sided (checked by run() above). Not yet robust to the field's
-      // minimum: with the field of the solve without that floor (the singularity at the right eye) the same rule leaves
-      // a five-cornered block after the greedy triangle repairs (the old starts left that field's blocks valid)
+      // trace_separatrices()): every block four-sided (checked by run() above). The mirror-image minimum (the
+      // singularity at the right eye) is checked below
       if(in.first == "face.poly")
       {
         Field_map field = m.add_property_map<Edge_index, std::complex<double> >("e:cross", std::complex<double>(0., 0.)).first;
@@ -1290,6 +1289,64 @@ int main()
         check(beside == 1 && from_singularity == 1,
               "face.poly: the +1/4 singularity beside a 333-degree corner is merged with it, and the corner's separatrices "
               "start from the singularity's radial directions (" + std::to_string(from_singularity) + " of " + std::to_string(beside) + ")");
+        // Both field minima, as the pipeline runs them (first try, then retry_with_boundary_nodes()): at the default
+        // size (1/50 of the diagonal, 5.66) the field has the +1/4 singularity at the left eye's 333-degree corner; at
+        // 5.3 it has the mirror image, at the right eye's (the minimum the solver found at the default size before the
+        // forcing-term floor of 9ec5ee0; --epsilon 3.9 found it too until the factorised amplitude block of 5f23621).
+        // With that minimum the first try's 127-degree top corner, merged with a -1/4 singularity 0.8 edges below it
+        // (valence 2), can start its one separatrix along its own boundary edge: a sliver triangle that none of the
+        // repair sequences searched makes four-sided (removing the line leaves a five-cornered block, the greedy
+        // result). The second try starts that corner from the singularity's radial direction; it used to be kept only
+        // when some singularity became a boundary node, none does here. Each must be valid, every block four-sided,
+        // and every concave corner must get as many quads as its valence (the repairs did not strip it of separatrices)
+        for(const double size : { 0., 5.3 })
+        {
+          const std::string tag = size > 0. ? "face.poly (size 5.3, right-eye minimum)" : "face.poly (default size, left-eye minimum)";
+          Mesh m5;
+          if(size > 0.) CFQM::triangulate_planar_domain(CFQM::IO::read_poly<K>(in.second.string()), m5, CFQM::parameters::target_edge_length(size));
+          Mesh& mm = size > 0. ? m5 : m;
+          const auto dom2 = CFQM::analyze_domain(mm);
+          Field_map f2 = mm.add_property_map<Edge_index, std::complex<double> >("e:cross2", std::complex<double>(0., 0.)).first;
+          CFQM::compute_cross_field(mm, f2);
+          const auto s2 = CFQM::detect_singularities(mm, f2);
+          auto sp2 = CFQM::trace_separatrices(mm, f2, s2, dom2.corners);
+          BD bd2 = CFQM::build_block_decomposition(mm, sp2, s2, dom2.corners);
+          CFQM::retry_with_boundary_nodes(mm, f2, s2, dom2.corners, sp2, bd2);
+          int side = 0; // -1: the +1/4 singularity merged with the left eye's 333-degree corner, +1: the right eye's
+          for(std::size_t k = 0; k < s2.size(); ++k)
+          {
+            const int c = sp2.singularity_corner[k];
+            if(s2[k].index_quarters == 1 && c >= 0 && dom2.corners[std::size_t(c)].angle_degrees > 300.)
+              side = dom2.corners[std::size_t(c)].position.x() < 0. ? -1 : 1;
+          }
+          std::size_t four = 0, concave = 0, concave_kept = 0;
+          for(const auto& b : bd2.blocks) if(b.is_valid()) ++four;
+          // the quads a concave corner's vertex gets: 1 from a block that has it as a corner, 2 from one whose side
+          // passes through it (a T-junction: the left-eye corner keeps only the connection from the 224-degree corner,
+          // one block has it on a side), 3 from a reflex turn
+          std::vector<long> quads(bd2.nodes.size(), 0);
+          for(const auto& b : bd2.blocks)
+            for(std::size_t i = 0; i < b.boundary_nodes.size() && i < b.node_angles_degrees.size(); ++i)
+              quads[b.boundary_nodes[i]] += b.node_angles_degrees[i] < 150. ? 1 : b.node_angles_degrees[i] > BD::reflex_angle_degrees ? 3 : 2;
+          for(std::size_t n = 0; n < bd2.nodes.size(); ++n)
+          {
+            const int c = bd2.nodes[n].corner;
+            if(c < 0 || !(dom2.corners[std::size_t(c)].angle_degrees > 180.)) continue;
+            ++concave;
+            if(quads[n] == sp2.corner_valence[std::size_t(c)]) ++concave_kept;
+            else std::cout << "    concave corner " << c << " (" << dom2.corners[std::size_t(c)].angle_degrees << " degrees, valence "
+                           << sp2.corner_valence[std::size_t(c)] << ") gets " << quads[n] << " quads" << std::endl;
+          }
+          std::cout << "    " << tag << ": " << bd2.blocks.size() << " blocks, " << four << " four-sided, " << concave_kept << " of "
+                    << concave << " concave corners with as many quads as their valence, repairs " << bd2.stats.triangular_blocks_repaired
+                    << (bd2.stats.boundary_node_retry ? ", second try with " + std::to_string(std::count_if(sp2.singularity_boundary_blocks.begin(),
+                          sp2.singularity_boundary_blocks.end(), [](int n) { return n > 0; })) + " boundary nodes" : "") << (bd2.valid ? ", valid" : ": " + bd2.message) << std::endl;
+          check(side == (size > 0. ? 1 : -1), tag + ": the +1/4 singularity is merged with the " + (size > 0. ? "right" : "left") + " eye's 333-degree corner");
+          check(bd2.valid && four == bd2.blocks.size() && !bd2.blocks.empty(), tag + ": valid, every block four-sided (" + bd2.message + ")");
+          check(concave > 0 && concave_kept == concave, tag + ": every concave corner gets as many quads as its valence, none lost its separatrices to the repairs (" +
+                std::to_string(concave_kept) + " of " + std::to_string(concave) + ")");
+          check_structure("public " + tag, mm, bd2, true);
+        }
       }
       // A.poly (-1/4 singularities half an edge from its one-edge-thick serifs) and flatmesh.off (-1/4 singularities
       // on and next to its holes' walls): the second try with boundary nodes must leave fewer invalid blocks plus

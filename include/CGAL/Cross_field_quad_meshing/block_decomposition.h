@@ -15,7 +15,10 @@
 #include <CGAL/Cross_field_quad_meshing/separatrices.h>
 #include <CGAL/Surface_mesh.h>
 
+#include <algorithm>
 #include <array>
+#include <functional>
+#include <map>
 #include <limits>
 #include <string>
 #include <vector>
@@ -106,7 +109,7 @@ struct Block_decomposition
     std::size_t singularities_misplaced = 0;     ///< interior singularities that are not a corner of exactly 4 - k blocks (k/4 the index)
     std::size_t non_disk_cuts = 0;               ///< field lines added by the cut rule to make non-disk blocks disks
     /// `retry_with_boundary_nodes()` traced again with singularities next to the boundary made boundary nodes, and
-    /// kept that result (`Separatrix_set::singularity_boundary_blocks` lists them)
+    /// kept that result (`Separatrix_set::singularity_boundary_blocks` lists them; it may list none)
     bool boundary_node_retry = false;
   };
 
@@ -169,14 +172,22 @@ namespace Cross_field_quad_meshing {
  * (`reflex_angle_degrees`) is a reflex turn (`Block::reflex_nodes`, e.g. a concave domain corner whose separatrices
  * were all removed): the block is then invalid, a structured grid cannot turn inwards on a side.
  *
- * <b>Triangular blocks</b> (3 corners, paper §10) are repaired one at a time. For each separatrix on the block's
- * boundary, two repairs are tried: continuing its tracing past the singularity it ends at
- * (`Separatrix_set::continue_tracing`, the paper's re-propagation, Fig. 41), and removing it (Fig. 42). The graph
- * is rebuilt for each candidate and the one that leaves the fewest invalid blocks plus misplaced singularities
- * (`stats.singularities_misplaced`; a block with a reflex turn is invalid, so a repair that strips a concave corner
- * of its separatrices counts against itself) is applied (ties: continuations
- * first, then the highest id). Repairs are counted in `stats.triangular_blocks_repaired` (of which
- * `stats.separatrices_continued` continuations; the removed ids are in `removed_for_repair`).
+ * <b>Triangular blocks</b> (3 corners, paper §10) are repaired by a search over sequences of repairs. A repair of a
+ * triangular block is, for each separatrix on its boundary, continuing its tracing past the singularity it ends at
+ * (`Separatrix_set::continue_tracing`, the paper's re-propagation, Fig. 41) or removing it (Fig. 42); the graph is
+ * rebuilt for each, and the first triangular block of the graph it leaves is repaired next. A graph is judged by
+ * its invalid blocks plus misplaced singularities (`stats.singularities_misplaced`; a block with a reflex turn is
+ * invalid) and by the quads missing at concave corners (above 180 degrees: the corner's valence minus the quads its
+ * blocks give its vertex, 1 where it is a block corner, 2 where a block side passes through it; a convex corner can
+ * do with fewer). The search is depth first, the repairs of each block in the order fewest missing quads, then
+ * fewest invalid blocks plus misplaced singularities, then continuations first, then the highest id, so its first
+ * end (a graph without triangular block) is the one a choice of one repair at a time gives. That end is kept if it has
+ * no invalid block, no misplaced singularity and no more missing quads than before the repairs, or if a block is
+ * not a disk (the cut rule comes first), or if the chain is longer than 8 repairs (they are applied and the next
+ * round goes on); otherwise the sequences at most one repair longer are searched, within 200 graphs (1000 over all
+ * rounds), and the best end is applied (fewest invalid blocks plus misplaced singularities, then fewest missing quads; ties: the
+ * first found). Repairs are counted in `stats.triangular_blocks_repaired` (of which `stats.separatrices_continued`
+ * continuations; the removed ids are in `removed_for_repair`).
  *
  * <b>Cut rule</b> (planar domains, beyond the paper; internal/planar_cut_rule.h). Each time the graph is built, a
  * block with several boundary cycles — an annulus whose field has no singularity has no separatrix at all — is cut by field
@@ -209,7 +220,7 @@ namespace Cross_field_quad_meshing {
  * Following the field, a cut meets the boundary and the curves at about 90 degrees, so the pieces get four corners.
  * At most 4 rounds; `stats.non_disk_cuts` counts the cuts.
  *
- * Triangular blocks are repaired as above, with the number of trial graphs capped at 6 in all (each is a whole
+ * Triangular blocks are repaired one at a time (the greedy choice of one repair above, without the search), with the number of trial graphs capped at 6 in all (each is a whole
  * build): past that, every triangular block is repaired in the same round without trials (its highest-id separatrix
  * that can be continued, and was not continued before, is; else its highest-id one is removed), and at most 8 rounds are made. The round
  * with the fewest invalid blocks plus misplaced singularities is the result (a later, worse one is undone).
@@ -283,6 +294,7 @@ build_block_decomposition(const TriangleMesh& tm, Separatrix_set<TriangleMesh>& 
   std::size_t repaired = 0;
   std::vector<std::size_t> removed_ids;
   std::size_t continued_count = 0;
+  std::size_t spent = 0; // graphs built by the repair searches of all rounds
   for(std::size_t round = 0;; ++round)
   {
     std::vector<std::vector<internal::V2> > polylines;
@@ -302,56 +314,136 @@ build_block_decomposition(const TriangleMesh& tm, Separatrix_set<TriangleMesh>& 
     if(cut_rounds < 4)
       if(const std::size_t added = internal::add_planar_cuts(bd, separatrices)) { cuts += added; ++cut_rounds; continue; }
     if(!repair || triangular.empty() || round > separatrices.separatrices.size()) break;
-    // candidate repairs of the first triangular block, for each separatrix on its boundary: continue tracing it
-    // past the singularity it ends at (paper Fig. 41), or remove it (Fig. 42). The candidate that leaves the
-    // fewest invalid blocks wins; ties go to continuations first, then to the highest id.
-    auto count_invalid = [&](const std::vector<std::vector<internal::V2> >& pl, const std::vector<std::size_t>& pid) {
-      Block_decomposition<TriangleMesh> trial;
-      std::vector<std::vector<std::size_t> > tri2;
-      internal::build_block_graph(tr, pl, pid, spos, s_interior, s_quarters, s_wall, cpos, trial, tri2);
-      std::size_t invalid = 0;
-      for(const auto& b : trial.blocks) if(!b.is_valid()) ++invalid;
-      return invalid + trial.stats.singularities_misplaced;
-    };
-    std::size_t victim = triangular.front().back();
-    bool continue_victim = false;
-    Separatrix<TriangleMesh> continued;
-    std::size_t best_invalid = std::numeric_limits<std::size_t>::max();
-    if(separatrices.continue_tracing)
-      for(auto it = triangular.front().rbegin(); it != triangular.front().rend(); ++it)
-      {
-        Separatrix<TriangleMesh> copy = separatrices.separatrices[*it];
-        if(!separatrices.continue_tracing(copy)) continue;
-        std::vector<std::vector<internal::V2> > pl = polylines;
-        for(std::size_t i = 0; i < ids.size(); ++i)
-          if(ids[i] == *it)
-          {
-            pl[i].clear();
-            for(const auto& q : copy.points) pl[i].push_back(internal::V2(CGAL::to_double(q.x()), CGAL::to_double(q.y())));
-          }
-        const std::size_t invalid = count_invalid(pl, ids);
-        if(invalid < best_invalid) { best_invalid = invalid; victim = *it; continue_victim = true; continued = copy; }
-      }
-    for(auto it = triangular.front().rbegin(); it != triangular.front().rend(); ++it)
+    // candidate repairs of a triangular block, for each separatrix on its boundary: continue tracing it past the
+    // singularity it ends at (paper Fig. 41), or remove it (Fig. 42). A repair is judged by the graph it leaves, and
+    // a sequence of them by the graph at its end (depth-first search, see the documentation above)
+    struct Repair_step { std::size_t id; bool continued; Separatrix<TriangleMesh> line; };
+    struct Trial
     {
+      std::size_t bad = 0;      // invalid blocks plus misplaced singularities
+      std::size_t deficit = 0;  // quads missing at concave corners (concave_deficit())
+      bool non_disk = false;    // a block the cut rule will cut first
+      std::vector<std::size_t> next; // the separatrices around the first triangular block, if any
+    };
+    // quads missing at concave corners (above 180 degrees): corner_valence minus the quads the blocks give the corner's
+    // vertex, 1 for a block that has it as a corner, 2 for one whose side passes through it (a T-junction), 3 for a
+    // reflex turn. A convex corner can do with fewer (a 127-degree corner of valence 2 in one block), a concave
+    // one cannot: it loses its separatrices to the repairs
+    auto concave_deficit = [&](const Block_decomposition<TriangleMesh>& g) {
+      std::size_t deficit = 0;
+      if(separatrices.corner_valence.size() != corners.size()) return deficit;
+      std::vector<long> quads(g.nodes.size(), 0);
+      for(const auto& b : g.blocks)
+        for(std::size_t i = 0; i < b.boundary_nodes.size() && i < b.node_angles_degrees.size(); ++i)
+        {
+          const double a = b.node_angles_degrees[i];
+          quads[b.boundary_nodes[i]] += a < 150. ? 1 : a > Block_decomposition<TriangleMesh>::reflex_angle_degrees ? 3 : 2;
+        }
+      for(std::size_t n = 0; n < g.nodes.size(); ++n)
+      {
+        const int c = g.nodes[n].corner;
+        if(c < 0 || !(corners[std::size_t(c)].angle_degrees > 180.)) continue;
+        const long v = separatrices.corner_valence[std::size_t(c)];
+        if(quads[n] < v) deficit += std::size_t(v - quads[n]);
+      }
+      return deficit;
+    };
+    std::size_t trials = 0;
+    auto evaluate = [&](const std::vector<Repair_step>& path) {
+      std::map<std::size_t, const Repair_step*> last; // the path's last step on each separatrix
+      for(const auto& st : path) last[st.id] = &st;
       std::vector<std::vector<internal::V2> > pl;
       std::vector<std::size_t> pid;
       for(std::size_t i = 0; i < ids.size(); ++i)
-        if(ids[i] != *it) { pl.push_back(polylines[i]); pid.push_back(ids[i]); }
-      const std::size_t invalid = count_invalid(pl, pid);
-      if(invalid < best_invalid) { best_invalid = invalid; victim = *it; continue_victim = false; }
-    }
-    if(continue_victim)
+      {
+        const auto it = last.find(ids[i]);
+        if(it == last.end()) { pl.push_back(polylines[i]); pid.push_back(ids[i]); continue; }
+        if(!it->second->continued) continue;
+        pl.push_back(std::vector<internal::V2>());
+        for(const auto& q : it->second->line.points) pl.back().push_back(internal::V2(CGAL::to_double(q.x()), CGAL::to_double(q.y())));
+        pid.push_back(ids[i]);
+      }
+      ++trials;
+      Block_decomposition<TriangleMesh> trial;
+      std::vector<std::vector<std::size_t> > tri2;
+      internal::build_block_graph(tr, pl, pid, spos, s_interior, s_quarters, s_wall, cpos, trial, tri2);
+      Trial t;
+      for(const auto& b : trial.blocks) { if(!b.is_valid()) ++t.bad; if(!b.is_disk) t.non_disk = true; }
+      t.bad += trial.stats.singularities_misplaced;
+      t.deficit = concave_deficit(trial);
+      if(!tri2.empty()) t.next = tri2.front();
+      return t;
+    };
+    auto current_line = [&](const std::vector<Repair_step>& path, std::size_t id) {
+      for(auto it = path.rbegin(); it != path.rend(); ++it) if(it->id == id) return it->line;
+      return separatrices.separatrices[id];
+    };
+    // depth first, the candidates of each block in the order of preference of one repair (fewest quads missing at
+    // concave corners, then fewest invalid blocks plus misplaced singularities, then continuations before removals,
+    // then the highest id first); which end is kept: see the documentation above
+    const std::size_t max_trials = 200;
+    std::size_t max_depth = 8;
+    const std::size_t root_deficit = concave_deficit(bd);
+    std::vector<Repair_step> path, best_path;
+    std::pair<std::size_t, std::size_t> best_key(std::numeric_limits<std::size_t>::max(), 0);
+    bool done = false, first_end = true;
+    std::function<void(const std::vector<std::size_t>&)> search = [&](const std::vector<std::size_t>& block) {
+      std::vector<std::pair<Trial, Repair_step> > cands;
+      if(separatrices.continue_tracing)
+        for(auto it = block.rbegin(); it != block.rend(); ++it)
+        {
+          Repair_step st{*it, true, current_line(path, *it)};
+          if(!separatrices.continue_tracing(st.line)) continue;
+          path.push_back(st);
+          cands.push_back(std::make_pair(evaluate(path), st));
+          path.pop_back();
+        }
+      for(auto it = block.rbegin(); it != block.rend(); ++it)
+      {
+        path.push_back(Repair_step{*it, false, Separatrix<TriangleMesh>()});
+        cands.push_back(std::make_pair(evaluate(path), path.back()));
+        path.pop_back();
+      }
+      std::stable_sort(cands.begin(), cands.end(), [](const std::pair<Trial, Repair_step>& x, const std::pair<Trial, Repair_step>& y) {
+        return x.first.deficit < y.first.deficit || (x.first.deficit == y.first.deficit && x.first.bad < y.first.bad); });
+      for(const auto& c : cands)
+      {
+        path.push_back(c.second);
+        const bool end = c.first.next.empty() || c.first.non_disk;
+        if(end || path.size() >= max_depth || trials >= max_trials || spent + trials >= 5 * max_trials)
+        {
+          const std::pair<std::size_t, std::size_t> key(c.first.bad, c.first.deficit);
+          if(key < best_key) { best_key = key; best_path = path; }
+          if(first_end)
+          {
+            first_end = false;
+            done = !end || c.first.non_disk || (c.first.bad == 0 && c.first.deficit <= root_deficit);
+            max_depth = path.size() + 1;
+          }
+          else done = (c.first.bad == 0 && c.first.deficit <= root_deficit);
+          done = done || trials >= max_trials || spent + trials >= 5 * max_trials;
+        }
+        else search(c.first.next);
+        path.pop_back();
+        if(done) return;
+      }
+    };
+    search(triangular.front());
+    spent += trials;
+    for(const auto& st : best_path)
     {
-      separatrices.separatrices[victim] = continued;
-      ++continued_count;
+      if(st.continued)
+      {
+        separatrices.separatrices[st.id] = st.line;
+        ++continued_count;
+      }
+      else
+      {
+        separatrices.separatrices[st.id].removed = true;
+        removed_ids.push_back(st.id);
+      }
+      ++repaired;
     }
-    else
-    {
-      separatrices.separatrices[victim].removed = true;
-      removed_ids.push_back(victim);
-    }
-    ++repaired;
   }
   separatrices.update_counts();
   bd.stats.traced = separatrices.traced;
@@ -388,7 +480,10 @@ build_block_decomposition(const TriangleMesh& tm, const Separatrix_set<TriangleM
  * negative index closer to a smooth part of the boundary than its face's mean edge length becomes a node on the
  * boundary (see `trace_separatrices()`; the tracing then also resolves the
  * singularities' slots and starts corners merged with a -1/4 singularity from that singularity), builds the blocks again, and keeps the new pair when it has fewer invalid
- * blocks plus misplaced singularities (`stats.boundary_node_retry` is then set). Such singularities' separatrices
+ * blocks plus misplaced singularities (`stats.boundary_node_retry` is then set), whether or not a singularity became
+ * a boundary node: the corner starts can be what helps (Triangle's face.poly at size 5.3, whose 127-degree top
+ * corner, merged with a -1/4 singularity, starts along its own edge on the first try and cuts a sliver that no
+ * repair sequence searched makes four-sided). Such singularities' separatrices
  * that point to the wall reach it at once or run along it and cut sliver blocks (Triangle's A.poly, whose serifs are
  * one edge thick; Directional's flatmesh.off, whose holes have their four -1/4 singularities a third of an edge from
  * the wall). Valid decompositions, surfaces, and runs that gave `boundary_node_distance` > 0 are left as they are: the bench
@@ -414,9 +509,6 @@ bool retry_with_boundary_nodes(const TriangleMesh& tm, const EdgeCrossMap& field
   };
   const auto np2 = np.boundary_node_distance(internal::boundary_node_retry_distance);
   Separatrix_set<TriangleMesh> seps = trace_separatrices(tm, field, singularities, corners, np2);
-  bool any = false;
-  for(int n : seps.singularity_boundary_blocks) if(n > 0) any = true;
-  if(!any) return false;
   Block_decomposition<TriangleMesh> bd = build_block_decomposition(tm, seps, singularities, corners, np2);
   if(!(badness(bd) < badness(decomposition))) return false;
   bd.stats.boundary_node_retry = true;
