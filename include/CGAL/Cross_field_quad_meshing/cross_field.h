@@ -426,7 +426,10 @@ Cross_field_result compute_cross_field(const TriangleMesh& tm, EdgeCrossMap cros
     for(double e = 2. * eps; e <= std::sqrt(d.total_area) / (d.planar ? 10. : 20.); e *= 2.)
       stages.insert(stages.begin(), e);
   int stage_iterations = 0;
-  const int stage_budget = (std::max)(5, max_iterations / 8);
+  // each stage is a loose solve (1e-4) of at most 6 Newton steps (5 when max_iterations is below 48), the budget
+  // all the stage measurements above were made with (it was max_iterations / 8 under the old default of 50; it does
+  // not grow with max_iterations: a longer stage only moves the start of the final solve)
+  const int stage_budget = (std::max)(5, (std::min)(6, max_iterations / 8));
   for(double e : stages)
   {
     solver.set_epsilon(e);
