@@ -371,68 +371,69 @@ private:
     const int* perm = P.m_new_to_old.data();
     const float* La = a.m_values.data();
     const float* Lb = with_b ? b.m_values.data() : La;
-    Vector ya(n), yb(with_b ? n : 0);
-    for(int k = 0; k < n; ++k) ya[k] = ba[perm[k]];
-    if(with_b) for(int k = 0; k < n; ++k) yb[k] = bb[perm[k]];
-    if(with_b)
-      for(int j = 0; j < n; ++j) // L y' = y, both
+    // with b, both right-hand sides interleaved (y[2k], y[2k + 1]): each update of a row touches one cache line
+    constexpr int w = with_b ? 2 : 1;
+    Vector y(w * n);
+    for(int k = 0; k < n; ++k) y[w * k] = ba[perm[k]];
+    if(with_b) for(int k = 0; k < n; ++k) y[w * k + 1] = bb[perm[k]];
+    for(int j = 0; j < n; ++j) // L y' = y
+    {
+      const double yaj = y[w * j] * double(La[cs[j]]);
+      y[w * j] = yaj;
+      if(with_b)
       {
-        const double yaj = ya[j] * double(La[cs[j]]), ybj = yb[j] * double(Lb[cs[j]]);
-        ya[j] = yaj;
-        yb[j] = ybj;
+        const double ybj = y[w * j + 1] * double(Lb[cs[j]]);
+        y[w * j + 1] = ybj;
         for(std::int64_t q = cs[j] + 1; q < cs[j + 1]; ++q)
         {
-          const int r = row[q];
-          ya[r] -= double(La[q]) * yaj;
-          yb[r] -= double(Lb[q]) * ybj;
+          const int r = w * row[q];
+          y[r] -= double(La[q]) * yaj;
+          y[r + 1] -= double(Lb[q]) * ybj;
         }
       }
-    else
-      for(int j = 0; j < n; ++j)
-      {
-        const double yaj = ya[j] * double(La[cs[j]]);
-        ya[j] = yaj;
-        for(std::int64_t q = cs[j] + 1; q < cs[j + 1]; ++q) ya[row[q]] -= double(La[q]) * yaj;
-      }
+      else
+        for(std::int64_t q = cs[j] + 1; q < cs[j + 1]; ++q) y[row[q]] -= double(La[q]) * yaj;
+    }
     for(int j = n - 1; j >= 0; --j) // L^T y'' = y'
     {
       const std::int64_t e = cs[j + 1];
       std::int64_t q = cs[j] + 1;
-      double a0 = ya[j], a1 = 0., a2 = 0., a3 = 0.;
+      double a0 = y[w * j], a1 = 0., a2 = 0., a3 = 0.;
       if(with_b)
       {
-        double b0 = yb[j], b1 = 0., b2 = 0., b3 = 0.;
+        double b0 = y[w * j + 1], b1 = 0., b2 = 0., b3 = 0.;
         for(; q + 3 < e; q += 4)
         {
-          const int r0 = row[q], r1 = row[q + 1], r2 = row[q + 2], r3 = row[q + 3];
-          a0 -= double(La[q]) * ya[r0]; a1 -= double(La[q + 1]) * ya[r1];
-          a2 -= double(La[q + 2]) * ya[r2]; a3 -= double(La[q + 3]) * ya[r3];
-          b0 -= double(Lb[q]) * yb[r0]; b1 -= double(Lb[q + 1]) * yb[r1];
-          b2 -= double(Lb[q + 2]) * yb[r2]; b3 -= double(Lb[q + 3]) * yb[r3];
+          const int r0 = w * row[q], r1 = w * row[q + 1], r2 = w * row[q + 2], r3 = w * row[q + 3];
+          a0 -= double(La[q]) * y[r0]; a1 -= double(La[q + 1]) * y[r1];
+          a2 -= double(La[q + 2]) * y[r2]; a3 -= double(La[q + 3]) * y[r3];
+          b0 -= double(Lb[q]) * y[r0 + 1]; b1 -= double(Lb[q + 1]) * y[r1 + 1];
+          b2 -= double(Lb[q + 2]) * y[r2 + 1]; b3 -= double(Lb[q + 3]) * y[r3 + 1];
         }
-        for(; q < e; ++q) { a0 -= double(La[q]) * ya[row[q]]; b0 -= double(Lb[q]) * yb[row[q]]; }
-        ya[j] = ((a0 + a1) + (a2 + a3)) * double(La[cs[j]]);
-        yb[j] = ((b0 + b1) + (b2 + b3)) * double(Lb[cs[j]]);
+        for(; q < e; ++q) { a0 -= double(La[q]) * y[w * row[q]]; b0 -= double(Lb[q]) * y[w * row[q] + 1]; }
+        y[w * j] = ((a0 + a1) + (a2 + a3)) * double(La[cs[j]]);
+        y[w * j + 1] = ((b0 + b1) + (b2 + b3)) * double(Lb[cs[j]]);
       }
       else
       {
         for(; q + 3 < e; q += 4)
         {
-          a0 -= double(La[q]) * ya[row[q]]; a1 -= double(La[q + 1]) * ya[row[q + 1]];
-          a2 -= double(La[q + 2]) * ya[row[q + 2]]; a3 -= double(La[q + 3]) * ya[row[q + 3]];
+          a0 -= double(La[q]) * y[row[q]]; a1 -= double(La[q + 1]) * y[row[q + 1]];
+          a2 -= double(La[q + 2]) * y[row[q + 2]]; a3 -= double(La[q + 3]) * y[row[q + 3]];
         }
-        for(; q < e; ++q) a0 -= double(La[q]) * ya[row[q]];
-        ya[j] = ((a0 + a1) + (a2 + a3)) * double(La[cs[j]]);
+        for(; q < e; ++q) a0 -= double(La[q]) * y[row[q]];
+        y[j] = ((a0 + a1) + (a2 + a3)) * double(La[cs[j]]);
       }
     }
     xa.resize(n);
-    for(int k = 0; k < n; ++k) xa[perm[k]] = ya[k];
+    for(int k = 0; k < n; ++k) xa[perm[k]] = y[w * k];
     if(with_b)
     {
       xb.resize(n);
-      for(int k = 0; k < n; ++k) xb[perm[k]] = yb[k];
+      for(int k = 0; k < n; ++k) xb[perm[k]] = y[w * k + 1];
     }
   }
+
 
   const Cholesky_pattern& m_p;
   std::vector<float> m_values; // L by columns, except that the diagonal entry of each column holds 1 / L_jj
