@@ -1064,6 +1064,63 @@ int main()
     }
   }
 
+  // The motorcycle rule (build_block_decomposition() on surfaces, internal/surface_block_graph.h) on geometry-central's
+  // "bob" (closed, genus 1, 500 triangles; copied in data/public, MIT, see SOURCES.md). Its full traces cross each other
+  // hundreds of times: the first decomposition had 353 blocks (invalid). The rule stops each rider (a separatrix from
+  // its start, a connection from both ends) at its first crossing with a curve still there, in order of arrival.
+  // Checked on the rule's own output: every separatrix it stopped ends exactly at a point of a kept separatrix (its
+  // end_index), every singularity keeps its number of separatrix ends, the output is the same on a second run; and
+  // the decomposition keeps the retry (fewer invalid blocks plus misplaced singularities) with under 100 blocks.
+  {
+    Mesh m;
+    if(!CGAL::IO::read_polygon_mesh("data/public/bob_small.ply", m) || m.is_empty()) check(false, "bob_small.ply: read");
+    else
+    {
+      std::cout << "== public surface bob_small.ply (motorcycle rule)" << std::endl;
+      Field_map field = m.add_property_map<Edge_index, std::complex<double> >("e:cross", std::complex<double>(0., 0.)).first;
+      CFQM::compute_cross_field(m, field);
+      const auto sings = CFQM::detect_singularities(m, field);
+      const auto corners = CFQM::analyze_domain(m).corners;
+      const auto seps = CFQM::trace_separatrices(m, field, sings, corners);
+      const CGAL::Cross_field_quad_meshing::internal::Surface_tracer<Mesh, int, decltype(get(CGAL::vertex_point, m))>
+        tr(m, 0, get(CGAL::vertex_point, m), false);
+      auto ends_at = [&](const std::vector<CFQM::Separatrix<Mesh> >& all) {
+        std::vector<int> e(sings.size(), 0);
+        for(const auto& s : all)
+        {
+          if(!s.kept()) continue;
+          if(s.start_kind == CFQM::Separatrix_end_kind::SINGULARITY && s.start_index < e.size()) ++e[s.start_index];
+          if(s.end_kind == CFQM::Separatrix_end_kind::SINGULARITY && s.end_index < e.size()) ++e[s.end_index];
+        }
+        return e;
+      };
+      auto a = seps.separatrices, b = seps.separatrices;
+      CGAL::Cross_field_quad_meshing::internal::Surface_motorcycle_stats ma, mb;
+      const bool ok = CGAL::Cross_field_quad_meshing::internal::surface_motorcycle_rule(tr, a, ma);
+      CGAL::Cross_field_quad_meshing::internal::surface_motorcycle_rule(tr, b, mb);
+      std::size_t stopped = 0, on_host = 0;
+      for(const auto& s : a)
+      {
+        if(!s.kept() || s.end_kind != CFQM::Separatrix_end_kind::T_JUNCTION) continue;
+        ++stopped;
+        if(s.end_index >= a.size() || !a[s.end_index].kept()) continue;
+        for(const auto& q : a[s.end_index].points) if(q == s.points.back()) { ++on_host; break; }
+      }
+      bool same = a.size() == b.size();
+      for(std::size_t i = 0; same && i < a.size(); ++i) same = a[i].points == b[i].points && a[i].end_index == b[i].end_index;
+      check(ok && ma.cuts > 10 && stopped >= ma.cuts && on_host == stopped && ends_at(a) == ends_at(seps.separatrices) && same,
+            "bob: the motorcycle rule stops " + std::to_string(ma.cuts) + " riders (" + std::to_string(ma.crossings) +
+            " crossings, " + std::to_string(ma.same_family) + " of one family, " + std::to_string(ma.split) +
+            " connections split); " + std::to_string(on_host) + " of " + std::to_string(stopped) +
+            " T-junction ends lie on their kept host; singularity ends kept; deterministic");
+      auto seps2 = seps;
+      const auto bd = CFQM::build_block_decomposition(m, seps2, sings, corners);
+      check(bd.stats.motorcycle_retry && bd.blocks.size() < 100 && bd.stats.motorcycle_stops == ma.cuts,
+            "bob: the decomposition keeps the motorcycle retry: " + std::to_string(bd.blocks.size()) +
+            " blocks (353 with the full traces), valid " + std::to_string(int(bd.valid)));
+    }
+  }
+
   // ---------------------------------------------------------------- sharp tips
   // A dart: a 28-degree tip at the origin (edges to (2, +-0.5)), then a 1 x 1 box. The field puts its +1/4
   // singularity on the tip vertex (the boundary-aligned cross cannot turn by the tip's angle). Left there it starts

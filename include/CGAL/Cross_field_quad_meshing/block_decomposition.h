@@ -111,6 +111,11 @@ struct Block_decomposition
     /// `retry_with_boundary_nodes()` traced again with singularities next to the boundary made boundary nodes, and
     /// kept that result (`Separatrix_set::singularity_boundary_blocks` lists them; it may list none)
     bool boundary_node_retry = false;
+    /// surfaces: the first decomposition was invalid and the one kept stops the separatrices at their crossings
+    /// by the motorcycle rule (the later arrival stops on the earlier one, see `build_block_decomposition()`)
+    bool motorcycle_retry = false;
+    std::size_t motorcycle_stops = 0;              ///< separatrices the motorcycle rule stopped (T-junctions it made)
+    std::size_t motorcycle_same_family_stops = 0;  ///< ... of them at a crossing below 35 degrees (numerical drift of one field line onto another)
   };
 
   /// a block's interior angle at a node above this is a reflex turn (`Block::reflex_nodes`): within 20 degrees of

@@ -727,9 +727,241 @@ void build_surface_block_graph(const Tracer& tr, const std::vector<const Sep*>& 
   if(!bd.euler_relation_holds()) { bd.valid = false; bd.message += "Euler's relation does not hold; "; }
 }
 
+// ---- The motorcycle rule (beyond the paper; a retry of build_surface_block_decomposition() when the full traces
+// give an invalid decomposition). Separatrices traced to the length bound, or winding around the surface until a
+// singularity captures them, cross each other many times on a real surface (hundreds of small blocks, triangles
+// among them). Here every start of a kept separatrix is a rider growing along it at unit speed: a separatrix from
+// a singularity or corner to the boundary or to a T-junction has one, from its start; one that ends at a
+// singularity or a corner (a connection) has two, one from each end, which meet at its middle. At each
+// transversal crossing the rider that arrives later stops there (a T-junction on the other curve) if the other
+// rider is still alive at that point; the crossings are processed in increasing order of the later arrival (ties
+// by rider, then position), so a rider already stopped before a crossing neither stops another nor is stopped
+// again. A connection whose riders stop becomes two separatrices, each from its node to its T-junction (the
+// piece between is dropped), so every node keeps its curves. Crossings at a polyline's own end points are not
+// crossings. Same-family crossings (the two directions within `same_family_degrees` of each other modulo 90
+// degrees) are numerical drift of one field line onto another, not a crossing of the field's two families: they
+// are treated like the others (the later rider stops at its first such approach, so the two copies become one
+// line and a T-junction) and counted in `same_family`. Cut limit cycles (ends T_JUNCTION) keep their end: their
+// host is not stopped before it.
+struct Surface_motorcycle_stats
+{
+  std::size_t crossings = 0, cuts = 0, same_family = 0, split = 0;
+};
+
+template <class Tracer, class Sep>
+bool surface_motorcycle_rule(const Tracer& tr, std::vector<Sep>& seps, Surface_motorcycle_stats& st,
+                             double same_family_degrees = 35.)
+{
+  const std::size_t n = seps.size();
+  std::vector<std::vector<double> > pos(n);
+  std::vector<char> use(n, 0), two(n, 0);
+  for(std::size_t i = 0; i < n; ++i)
+  {
+    const Sep& s = seps[i];
+    if(!s.kept() || s.cut || s.points.size() < 2 || s.segment_faces.size() + 1 != s.points.size()) continue;
+    use[i] = 1;
+    two[i] = s.end_kind == Separatrix_end_kind::SINGULARITY || s.end_kind == Separatrix_end_kind::CORNER;
+    pos[i].assign(1, 0.);
+    for(std::size_t k = 0; k + 1 < s.points.size(); ++k) pos[i].push_back(pos[i].back() + (to_vec3(s.points[k + 1]) - to_vec3(s.points[k])).norm());
+  }
+  // a point of separatrix `sep` on segment `seg` at parameter t, arc length s from its start
+  struct Hit { std::size_t sep, seg; double t, s; };
+  struct Crossing { Hit a, b; std::size_t f; std::array<double, 3> w; bool same; };
+  auto make_hit = [&](std::size_t i, std::size_t k, double t) {
+    Hit h;
+    h.sep = i; h.seg = k; h.t = t;
+    h.s = pos[i][k] + t * (pos[i][k + 1] - pos[i][k]);
+    return h;
+  };
+  std::vector<Crossing> X;
+  {
+    std::map<std::size_t, std::vector<std::pair<std::size_t, std::size_t> > > by_face;
+    for(std::size_t i = 0; i < n; ++i)
+      if(use[i]) for(std::size_t k = 0; k + 1 < seps[i].points.size(); ++k) by_face[tr.face_index(seps[i].segment_faces[k])].push_back(std::make_pair(i, k));
+    const double cos_same = std::cos(same_family_degrees * CGAL_PI / 180.);
+    for(const auto& fl : by_face)
+    {
+      const std::size_t f = fl.first;
+      for(std::size_t x = 0; x < fl.second.size(); ++x)
+        for(std::size_t y = x + 1; y < fl.second.size(); ++y)
+        {
+          const std::size_t i = fl.second[x].first, a = fl.second[x].second, j = fl.second[y].first, b = fl.second[y].second;
+          if(i == j && (a > b ? a - b : b - a) < 2) continue;
+          const V2 A = tr.to_face(f, to_vec3(seps[i].points[a])), B = tr.to_face(f, to_vec3(seps[i].points[a + 1]));
+          const V2 C = tr.to_face(f, to_vec3(seps[j].points[b])), E = tr.to_face(f, to_vec3(seps[j].points[b + 1]));
+          double t, s;
+          if(!segment_intersection(A, B, C, E, t, s)) continue;
+          // not at an end point of either polyline, nor at a polyline point of both
+          if((a == 0 && t < 1e-6) || (a + 2 == seps[i].points.size() && t > 1. - 1e-6)) continue;
+          if((b == 0 && s < 1e-6) || (b + 2 == seps[j].points.size() && s > 1. - 1e-6)) continue;
+          if((t < 1e-9 || t > 1. - 1e-9) && (s < 1e-9 || s > 1. - 1e-9)) continue;
+          Crossing c;
+          c.a = make_hit(i, a, t);
+          c.b = make_hit(j, b, s);
+          c.f = f;
+          c.w = tr.bary(f, A + (B - A) * t);
+          Tracer::normalise(c.w);
+          const V2 u = unit(B - A), v = unit(E - C);
+          c.same = std::abs(dot(u, v)) > cos_same;
+          X.push_back(c);
+        }
+    }
+  }
+  st.crossings = X.size();
+  // Riders: 2 i from the start of separatrix i, 2 i + 1 from the end of a connection. A rider reaches position p
+  // at time p (from the start) or L - p (from the end); it covers p if it did not stop before and had not met its
+  // twin there: the twin, if it stopped earlier, at the twin's stop, else at the middle. The events: for each
+  // crossing and each pair of riders of its two curves, the later arrival (time, then rider, then position).
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> stop_time(2 * n, inf), stop_pos(2 * n, 0.);
+  std::vector<long> stop(2 * n, -1);
+  auto length = [&](std::size_t i) { return pos[i].back(); };
+  auto time_at = [&](std::size_t r, double p) { return r % 2 ? length(r / 2) - p : p; };
+  auto covers = [&](std::size_t r, double p) {
+    const std::size_t i = r / 2;
+    const double t = time_at(r, p);
+    if(stop_time[r] < t) return false;
+    if(!two[i]) return true;
+    const std::size_t twin = r ^ 1;
+    if(stop_time[twin] < t) return r % 2 ? p > stop_pos[twin] : p < stop_pos[twin];
+    return r % 2 ? p >= 0.5 * length(i) : p <= 0.5 * length(i);
+  };
+  struct Event { std::size_t x; bool a_late; std::size_t late, early; double time; double late_pos; };
+  std::vector<Event> events;
+  for(std::size_t k = 0; k < X.size(); ++k)
+  {
+    const Crossing& c = X[k];
+    for(int ra = 0; ra < (two[c.a.sep] ? 2 : 1); ++ra)
+      for(int rb = 0; rb < (two[c.b.sep] ? 2 : 1); ++rb)
+      {
+        const std::size_t A = 2 * c.a.sep + std::size_t(ra), B = 2 * c.b.sep + std::size_t(rb);
+        if(A == B) { /* the same rider twice: the later position is the later arrival */ }
+        const double ta = time_at(A, c.a.s), tb = time_at(B, c.b.s);
+        const bool a_late = ta != tb ? ta > tb : A != B ? A > B : c.a.s > c.b.s;
+        events.push_back(Event{ k, a_late, a_late ? A : B, a_late ? B : A, a_late ? ta : tb, a_late ? c.a.s : c.b.s });
+      }
+  }
+  std::sort(events.begin(), events.end(), [](const Event& p, const Event& q) {
+    if(p.time != q.time) return p.time < q.time;
+    if(p.late != q.late) return p.late < q.late;
+    if(p.early != q.early) return p.early < q.early;
+    return p.x < q.x;
+  });
+  // The T-junction ends of cut limit cycles: their host must still be there, so a rider does not stop before the
+  // farthest such junction on its part of the curve (protect[r]: the arc length it must reach, from its start).
+  std::vector<double> protect(2 * n, -1.);
+  for(std::size_t i = 0; i < n; ++i)
+  {
+    const Sep& s = seps[i];
+    if(!use[i] || s.end_kind != Separatrix_end_kind::T_JUNCTION || s.end_index >= n || !use[s.end_index]) continue;
+    const std::size_t h = s.end_index;
+    const Vec3 e = to_vec3(s.points.back());
+    double best = inf, at = 0.;
+    for(std::size_t k = 0; k < seps[h].points.size(); ++k)
+    {
+      const double d = (to_vec3(seps[h].points[k]) - e).norm();
+      if(d < best) { best = d; at = pos[h][k]; }
+    }
+    const bool back = two[h] && at > 0.5 * length(h);
+    const std::size_t r = 2 * h + (back ? 1 : 0);
+    protect[r] = (std::max)(protect[r], time_at(r, at));
+  }
+  for(const Event& ev : events)
+  {
+    if(stop_time[ev.late] < inf || !(ev.time > protect[ev.late])) continue;
+    const Crossing& c = X[ev.x];
+    const double early_pos = ev.a_late ? c.b.s : c.a.s;
+    if(!covers(ev.late, ev.late_pos) || !covers(ev.early, early_pos)) continue;
+    stop_time[ev.late] = ev.time; stop_pos[ev.late] = ev.late_pos;
+    stop[ev.late] = long(ev.x) * 2 + (ev.a_late ? 0 : 1);
+  }
+  // the stops as crossings oriented with a on the stopped curve
+  for(std::size_t r = 0; r < 2 * n; ++r)
+  {
+    if(stop[r] < 0) continue;
+    Crossing c = X[std::size_t(stop[r] / 2)];
+    if(stop[r] % 2) std::swap(c.a, c.b);
+    stop[r] = long(X.size());
+    X.push_back(c);
+  }
+  // ---- the new polylines: the points where riders stop on a curve are inserted into it
+  typedef std::pair<std::pair<std::size_t, double>, std::size_t> Insert; // ((segment, t), crossing)
+  std::vector<std::vector<Insert> > inserts(n);
+  for(std::size_t r = 0; r < 2 * n; ++r)
+  {
+    if(stop[r] < 0 || (two[r / 2] && stop[r ^ 1] < 0)) continue; // a connection with one stop stays whole
+    const Crossing& c = X[std::size_t(stop[r])];
+    inserts[c.b.sep].push_back(Insert(std::make_pair(c.b.seg, c.b.t), std::size_t(stop[r])));
+    ++st.cuts;
+    if(c.same) ++st.same_family;
+  }
+  typedef typename Sep::Point_3 Point_3;
+  // the piece of `old` from (seg0, t0) to (seg1, t1), with its inserts; from/to crossings -1: the polyline's ends
+  auto piece = [&](const Sep& old, std::vector<Insert>& ins, long from, long to, Sep& s) {
+    s.points.clear(); s.faces.clear(); s.barycentric.clear(); s.segment_faces.clear(); s.crossed_faces.clear();
+    auto add_crossing = [&](const Crossing& c) {
+      const Vec3 p = tr.point3(c.f, c.w);
+      s.points.push_back(Point_3(p.x(), p.y(), p.z())); s.faces.push_back(tr.face_of[c.f]); s.barycentric.push_back(c.w);
+    };
+    const std::pair<std::size_t, double> lo = from >= 0 ? std::make_pair(X[std::size_t(from)].a.seg, X[std::size_t(from)].a.t) : std::make_pair(std::size_t(0), -1.);
+    const std::pair<std::size_t, double> hi = to >= 0 ? std::make_pair(X[std::size_t(to)].a.seg, X[std::size_t(to)].a.t) : std::make_pair(old.segment_faces.size(), 2.);
+    if(from >= 0) add_crossing(X[std::size_t(from)]);
+    for(std::size_t k = lo.first; k <= hi.first && k < old.points.size(); ++k)
+    {
+      if(k > lo.first || from < 0)
+      {
+        if(k > lo.first) s.segment_faces.push_back(old.segment_faces[k - 1]);
+        s.points.push_back(old.points[k]); s.faces.push_back(old.faces[k]); s.barycentric.push_back(old.barycentric[k]);
+      }
+      if(k == old.segment_faces.size()) break;
+      for(const Insert& q : ins)
+        if(q.first.first == k && q.first > lo && q.first < hi) { s.segment_faces.push_back(old.segment_faces[k]); add_crossing(X[q.second]); }
+      if(k == hi.first) { s.segment_faces.push_back(old.segment_faces[k]); add_crossing(X[std::size_t(to)]); }
+    }
+    s.length = 0.;
+    for(std::size_t k = 0; k + 1 < s.points.size(); ++k) s.length += (to_vec3(s.points[k + 1]) - to_vec3(s.points[k])).norm();
+    for(const auto& f : s.segment_faces) if(s.crossed_faces.empty() || s.crossed_faces.back() != f) s.crossed_faces.push_back(f);
+  };
+  // the id of the end's piece of each connection stopped from both ends (appended in order)
+  std::vector<std::size_t> end_piece(n, 0);
+  for(std::size_t i = 0, next = n; i < n; ++i) if(use[i] && two[i] && stop[2 * i] >= 0 && stop[2 * i + 1] >= 0) end_piece[i] = next++;
+  // the separatrix that holds the point of c.b after the rule
+  auto host_of = [&](const Crossing& c) {
+    const std::size_t h = c.b.sep;
+    return end_piece[h] > 0 && c.b.s >= stop_pos[2 * h + 1] ? end_piece[h] : h;
+  };
+  for(std::size_t i = 0; i < n; ++i)
+  {
+    const long f = stop[2 * i], b = stop[2 * i + 1];
+    if(!use[i] || (f < 0 && b < 0 && inserts[i].empty())) continue;
+    std::sort(inserts[i].begin(), inserts[i].end());
+    const Sep old = seps[i];
+    // a connection with one rider stopped is whole: the other rider went on to that point (a crossing there)
+    if(two[i] ? (f < 0 || b < 0) : f < 0) { piece(old, inserts[i], -1, -1, seps[i]); continue; }
+    piece(old, inserts[i], -1, f, seps[i]);
+    seps[i].end_kind = Separatrix_end_kind::T_JUNCTION;
+    seps[i].end_index = host_of(X[std::size_t(f)]);
+    if(!two[i]) continue;
+    // a connection stopped from both ends: the end's piece, reversed, is a new separatrix from the end node
+    Sep e;
+    piece(old, inserts[i], b, -1, e);
+    std::reverse(e.points.begin(), e.points.end()); std::reverse(e.faces.begin(), e.faces.end());
+    std::reverse(e.barycentric.begin(), e.barycentric.end()); std::reverse(e.segment_faces.begin(), e.segment_faces.end());
+    std::reverse(e.crossed_faces.begin(), e.crossed_faces.end());
+    e.id = seps.size();
+    CGAL_assertion(e.id == end_piece[i]);
+    e.start_kind = old.end_kind; e.start_index = old.end_index;
+    e.end_kind = Separatrix_end_kind::T_JUNCTION; e.end_index = host_of(X[std::size_t(b)]);
+    e.limit_cycle = old.limit_cycle;
+    seps.push_back(e);
+    ++st.split;
+  }
+  return true;
+}
+
 // The surface version of `build_block_decomposition()`, see there.
 template <class TriangleMesh, class VPM, class BD>
-void build_surface_block_decomposition(const TriangleMesh& tm, const VPM& vpm, Separatrix_set<TriangleMesh>& separatrices,
+void build_surface_block_decomposition(const TriangleMesh& tm, const VPM& vpm, Separatrix_set<TriangleMesh>& input,
                                        const std::vector<Singularity<TriangleMesh> >& singularities,
                                        const std::vector<Domain_corner<TriangleMesh> >& corners, bool repair, BD& bd,
                                        const std::vector<char>& features = std::vector<char>(), double feature_angle = 30.)
@@ -742,8 +974,8 @@ void build_surface_block_decomposition(const TriangleMesh& tm, const VPM& vpm, S
   std::vector<int> s_quarters;
   // the singularities that are block corners: the tracing's own record (it also merges singularities with sharp
   // feature corners), or, for a hand-made set without it, the ones not measured on the border or a feature
-  const bool recorded = separatrices.singularity_interior.size() == singularities.size();
-  std::vector<char> s_interior = recorded ? separatrices.singularity_interior : std::vector<char>();
+  const bool recorded = input.singularity_interior.size() == singularities.size();
+  std::vector<char> s_interior = recorded ? input.singularity_interior : std::vector<char>();
   for(const auto& s : singularities)
   {
     spos.push_back(surface_singularity_point(tr, s));
@@ -759,7 +991,7 @@ void build_surface_block_decomposition(const TriangleMesh& tm, const VPM& vpm, S
   std::vector<std::size_t> cv;
   for(const auto& c : corners) cv.push_back(tr.vertex_index(c.vertex));
   const int chi = int(vertices(tm).size()) - int(edges(tm).size()) + int(faces(tm).size());
-  for(const auto& s : separatrices.separatrices)
+  for(const auto& s : input.separatrices)
     if(s.kept() && s.barycentric.size() != s.points.size())
       throw Invalid_input("blocks: a separatrix on a surface has no barycentric coordinates (trace it with trace_separatrices())");
 
@@ -785,6 +1017,7 @@ void build_surface_block_decomposition(const TriangleMesh& tm, const VPM& vpm, S
   // the graph (a T-junction, inserted into that curve) or themselves; a block without boundary gets a field line
   // closed into a loop first. Following the field, the cuts meet the boundary and the curves at about 90 degrees,
   // so the pieces get four corners. Repeated (at most 4 rounds) while some block is not a disk and a cut was made.
+  auto run = [&](Separatrix_set<TriangleMesh>& separatrices, BD& bd) {
   std::size_t cuts = 0;
   BD first; std::vector<std::vector<std::size_t> > first_tri;
   bool have_first = false;
@@ -974,6 +1207,31 @@ void build_surface_block_decomposition(const TriangleMesh& tm, const VPM& vpm, S
   bd.removed_for_repair = removed_ids;
   bd.stats.separatrices_continued = continued_count;
   bd.stats.non_disk_cuts = cuts;
+  };
+  // the first try: the separatrices as traced. If its decomposition is invalid, the motorcycle rule
+  // (surface_motorcycle_rule()) stops the separatrices at their crossings and the whole build runs again; the
+  // second result is kept if it is valid, or has fewer invalid blocks plus misplaced singularities.
+  Separatrix_set<TriangleMesh> original;
+  const bool may_retry = input.trace_cut != nullptr; // traced by trace_separatrices(), not a hand-made set
+  if(may_retry) original = input;
+  run(input, bd);
+  if(bd.valid || !may_retry) return;
+  Surface_motorcycle_stats ms;
+  if(!surface_motorcycle_rule(tr, original.separatrices, ms)) return;
+  original.update_counts();
+  BD second;
+  run(original, second);
+  auto defects = [](const BD& g) {
+    std::size_t invalid = g.stats.singularities_misplaced;
+    for(const auto& b : g.blocks) if(!b.is_valid()) ++invalid;
+    return invalid;
+  };
+  if(!(second.valid || defects(second) < defects(bd))) return;
+  second.stats.motorcycle_retry = true;
+  second.stats.motorcycle_stops = ms.cuts;
+  second.stats.motorcycle_same_family_stops = ms.same_family;
+  input = std::move(original);
+  bd = std::move(second);
 }
 
 } // namespace internal
