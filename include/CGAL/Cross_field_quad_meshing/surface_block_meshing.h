@@ -662,6 +662,27 @@ inline std::pair<double, double> local_quality_3(const std::vector<P3>& x, const
   return std::make_pair(mn, dev);
 }
 
+// The tangent plane of the surface mesh at vertex v for the finishing moves: `n` the normalised sum of the Newell
+// normals of its quads `inc`, `t1` the direction of `seed` projected into the plane, `t2` = n x t1. False when
+// either is degenerate.
+inline bool tangent_frame(const std::vector<P3>& x, const std::vector<std::array<std::size_t, 4> >& quads,
+                          const std::vector<std::size_t>& inc, const P3& seed, P3& t1, P3& t2)
+{
+  P3 n = {{0., 0., 0.}};
+  for(std::size_t q : inc) { const P3 a = newell_normal(x, quads[q]); for(int d = 0; d < 3; ++d) n[d] += a[d]; }
+  const double nn = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  if(!(nn > 0.)) return false;
+  for(int d = 0; d < 3; ++d) n[d] /= nn;
+  t1 = seed;
+  const double tn = t1[0] * n[0] + t1[1] * n[1] + t1[2] * n[2];
+  for(int d = 0; d < 3; ++d) t1[d] -= tn * n[d];
+  const double l1 = std::sqrt(t1[0] * t1[0] + t1[1] * t1[1] + t1[2] * t1[2]);
+  if(!(l1 > 0.)) return false;
+  for(int d = 0; d < 3; ++d) t1[d] /= l1;
+  t2 = {{n[1] * t1[2] - n[2] * t1[1], n[2] * t1[0] - n[0] * t1[2], n[0] * t1[1] - n[1] * t1[0]}};
+  return true;
+}
+
 // f of a term of the planar corner-angle energy (internal::angle_smoothing::Term: the cosine of a corner, or the
 // ratio (la - lb) / (la + lb) of two edges at a vertex, with the dead zone `slack`), measured in space, and its
 // gradient `g` with respect to the position of vertex `v` (zero if the term does not involve v)
@@ -734,31 +755,22 @@ std::size_t surface_corner_energy_sweeps(std::vector<P3>& x, const std::vector<s
       if(l.empty() || l.back() != i) l.push_back(i);
     }
   for(std::size_t q = 0; q < quads.size(); ++q) for(std::size_t v : quads[q]) inc[v].push_back(q);
-  auto energy_at = [&](std::size_t v, double grad[3], double H[3][3]) {
+  // the terms at v: their energy, and with `grad` the gradient and the Gauss-Newton matrix H
+  auto energy_at = [&](std::size_t v, double grad[3] = nullptr, double H[3][3] = nullptr) {
     double E = 0.;
-    for(int a = 0; a < 3; ++a) { grad[a] = 0.; for(int b = 0; b < 3; ++b) H[a][b] = 0.; }
+    if(grad) for(int a = 0; a < 3; ++a) { grad[a] = 0.; for(int b = 0; b < 3; ++b) H[a][b] = 0.; }
     for(std::size_t i : term_at[v])
     {
       double g[3], gfac, hfac;
       const double f = term_value_3(x, terms[i], v, g);
       E += AS::term_energy(terms[i], f, gfac, hfac);
-      for(int a = 0; a < 3; ++a)
+      if(grad) for(int a = 0; a < 3; ++a)
       {
         grad[a] += 2. * gfac * g[a];
         for(int b = 0; b < 3; ++b) H[a][b] += 2. * hfac * g[a] * g[b];
       }
     }
     return E;
-  };
-  auto valid_and_min = [&](std::size_t v) {
-    double mn = 1.;
-    for(std::size_t q : inc[v])
-    {
-      double worst, sum_sq;
-      if(!quad_deviations_3(x, quads[q], ref[q], worst, sum_sq)) return -1.;
-      mn = (std::min)(mn, 1. - worst / (0.5 * CGAL_PI));
-    }
-    return mn;
   };
   std::vector<char> dirty(nv, 1);
   std::size_t moves = 0;
@@ -772,20 +784,16 @@ std::size_t surface_corner_energy_sweeps(std::vector<P3>& x, const std::vector<s
       double grad[3], H[3][3];
       const double E0 = energy_at(v, grad, H);
       if(!(E0 > 0.)) continue;
-      // the tangent plane: the mean normal of the incident quads
-      P3 n = {{0., 0., 0.}};
-      for(std::size_t q : inc[v]) { const P3 a = newell_normal(x, quads[q]); for(int d = 0; d < 3; ++d) n[d] += a[d]; }
-      const double nn = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-      if(!(nn > 0.)) continue;
-      for(int d = 0; d < 3; ++d) n[d] /= nn;
-      const int k = std::abs(n[0]) < 0.6 ? 0 : (std::abs(n[1]) < 0.6 ? 1 : 2);
-      P3 t1 = {{0., 0., 0.}};
-      t1[std::size_t(k)] = 1.;
-      const double tn = t1[0] * n[0] + t1[1] * n[1] + t1[2] * n[2];
-      for(int d = 0; d < 3; ++d) t1[d] -= tn * n[d];
-      const double l1 = std::sqrt(t1[0] * t1[0] + t1[1] * t1[1] + t1[2] * t1[2]);
-      for(int d = 0; d < 3; ++d) t1[d] /= l1;
-      const P3 t2 = {{n[1] * t1[2] - n[2] * t1[1], n[2] * t1[0] - n[0] * t1[2], n[0] * t1[1] - n[1] * t1[0]}};
+      // the tangent plane, seeded by a coordinate axis not too close to the normal (the derivatives are in 3D)
+      P3 t1, t2, axis = {{0., 0., 0.}};
+      {
+        P3 n = {{0., 0., 0.}};
+        for(std::size_t q : inc[v]) { const P3 a = newell_normal(x, quads[q]); for(int d = 0; d < 3; ++d) n[d] += a[d]; }
+        const double nn = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        if(!(nn > 0.)) continue;
+        axis[std::abs(n[0] / nn) < 0.6 ? 0 : (std::abs(n[1] / nn) < 0.6 ? 1 : 2)] = 1.;
+      }
+      if(!tangent_frame(x, quads, inc[v], axis, t1, t2)) continue;
       // 2 x 2 normal equations in (t1, t2), damped by a thousandth of their trace
       const P3* T[2] = {&t1, &t2};
       double A[2][2], r[2];
@@ -821,8 +829,7 @@ std::size_t surface_corner_energy_sweeps(std::vector<P3>& x, const std::vector<s
         P3 trial;
         for(int d = 0; d < 3; ++d) trial[std::size_t(d)] = start[std::size_t(d)] + alpha * (s1 * t1[std::size_t(d)] + s2 * t2[std::size_t(d)]);
         x[v] = onto_surface(v, trial);
-        double g2[3], H2[3][3];
-        if(valid_and_min(v) >= eta_floor && energy_at(v, g2, H2) < E0 * (1. - 1e-6)) break; // a gain worth the visit
+        if(local_quality_3(x, quads, ref, inc[v]).first >= eta_floor && energy_at(v) < E0 * (1. - 1e-6)) break; // a gain worth the visit
         x[v] = start;
       }
       if(x[v] != start)
@@ -849,10 +856,11 @@ std::size_t surface_corner_energy_sweeps(std::vector<P3>& x, const std::vector<s
 // kept if it raises the smallest eta of the incident quads, or keeps it and lowers their summed squared
 // deviations. No quad may fold or flip (normal against its normal before the finishing), and no quad's eta may
 // fall below the smallest eta before the finishing, so neither validity nor the smallest eta can get worse.
-// Only vertices next to a move are visited again. Returns the number of accepted moves.
+// Only vertices next to a move are visited again. `eta_floor`: the smallest eta of m (quad_qualities_3()), which the
+// caller has. Returns the number of accepted moves.
 template <class Point_3>
 std::size_t optimize_surface_corner_angles(Surface_quad_mesh& m, const std::vector<Chart<Point_3> >& charts,
-                                           const std::vector<char>& fixed, int sweeps, int compass_sweeps = 2)
+                                           const std::vector<char>& fixed, int sweeps, double eta_floor, int compass_sweeps = 2)
 {
   const std::size_t nv = m.points.size();
   std::vector<std::vector<std::size_t> > inc(nv), nbr(nv), around(nv);
@@ -883,8 +891,6 @@ std::size_t optimize_surface_corner_angles(Surface_quad_mesh& m, const std::vect
   };
   // the smooth energy first (most of the gain, at a few evaluations per move), then the compass search for the
   // smallest eta; the floor of both is the smallest eta before the finishing
-  double eta_floor = 1.;
-  for(std::size_t q = 0; q < m.quads.size(); ++q) eta_floor = (std::min)(eta_floor, quad_quality_3({{m.points[m.quads[q][0]], m.points[m.quads[q][1]], m.points[m.quads[q][2]], m.points[m.quads[q][3]]}}));
   std::size_t moves = surface_corner_energy_sweeps(m.points, m.quads, m.fixed, fixed, ref, eta_floor, sweeps, onto_surface);
   std::vector<char> dirty(nv, 1);
   for(int sw = 0; sw < compass_sweeps; ++sw)
@@ -896,23 +902,13 @@ std::size_t optimize_surface_corner_angles(Surface_quad_mesh& m, const std::vect
       dirty[v] = 0;
       std::pair<double, double> cur = local_quality_3(m.points, m.quads, ref, inc[v]);
       if(cur.first < 0.) continue;
-      // the tangent plane: the mean of the incident quads' normals, and an edge projected into it
-      P3 n = {{0., 0., 0.}};
-      for(std::size_t q : inc[v]) { const P3 a = newell_normal(m.points, m.quads[q]); for(int d = 0; d < 3; ++d) n[d] += a[d]; }
-      const double nn = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-      if(!(nn > 0.)) continue;
-      for(int d = 0; d < 3; ++d) n[d] /= nn;
+      // the tangent plane, seeded by an edge of v
+      P3 t1, t2, edge = m.points[nbr[v][0]];
+      for(int d = 0; d < 3; ++d) edge[d] -= m.points[v][d];
+      if(!tangent_frame(m.points, m.quads, inc[v], edge, t1, t2)) continue;
       double r = 0.;
       for(std::size_t w : nbr[v]) r += dist3(m.points[w], m.points[v]);
       r /= double(nbr[v].size());
-      P3 t1 = m.points[nbr[v][0]];
-      for(int d = 0; d < 3; ++d) t1[d] -= m.points[v][d];
-      const double tn = t1[0] * n[0] + t1[1] * n[1] + t1[2] * n[2];
-      for(int d = 0; d < 3; ++d) t1[d] -= tn * n[d];
-      const double l1 = std::sqrt(t1[0] * t1[0] + t1[1] * t1[1] + t1[2] * t1[2]);
-      if(!(l1 > 0.)) continue;
-      for(int d = 0; d < 3; ++d) t1[d] /= l1;
-      const P3 t2 = {{n[1] * t1[2] - n[2] * t1[1], n[2] * t1[0] - n[0] * t1[2], n[0] * t1[1] - n[1] * t1[0]}};
       const P3 start = m.points[v];
       for(double step = 0.2 * r; step >= 0.0125 * r * 0.999; step *= 0.5)
         for(int repeat = 0; repeat < 4; ++repeat)
@@ -1358,7 +1354,9 @@ Surface_block_meshing_result mesh_surface_blocks(const Block_decomposition<Trian
     std::vector<char> held = m.fixed;
     for(std::size_t c = 0; c < bd.curves.size(); ++c)
       if(bd.curves[c].sharp_feature) for(std::size_t v : m.curve_vertices[c]) held[v] = 1;
-    res.finishing_moves = SB::optimize_surface_corner_angles(m, charts, held, sweeps);
+    const double eta_floor = res.quality_surface_winslow.empty() ? 0. :
+                             *std::min_element(res.quality_surface_winslow.begin(), res.quality_surface_winslow.end());
+    res.finishing_moves = SB::optimize_surface_corner_angles(m, charts, held, sweeps, eta_floor);
   }
   res.time_finishing = secs(t0);
   res.quality = quad_qualities_3(m);
