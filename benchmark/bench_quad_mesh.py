@@ -64,12 +64,14 @@ gmsh.option.setNumber("Mesh.RecombineAll", 1)
 if spec.get("recombination") is not None:
     gmsh.option.setNumber("Mesh.RecombinationAlgorithm", spec["recombination"])
 t = time.time()
+c = time.process_time()
 gmsh.model.mesh.generate(2)
+cpu = time.process_time() - c
 elapsed = time.time() - t
 gmsh.option.setNumber("Mesh.MshFileVersion", 4.1)
 gmsh.write(spec["out"])
 gmsh.finalize()
-print(json.dumps({"time": elapsed}))
+print(json.dumps({"time": elapsed, "cpu": cpu}))
 '''
 
 
@@ -107,7 +109,8 @@ def run_gmsh(name, h, algorithm, recombination, tmp):
     if r.returncode != 0 or not os.path.exists(out):
         return {"error": "gmsh failed (status %d)" % r.returncode}
     res = quadcheck(out) or {"error": "quadcheck failed"}
-    res["time"] = json.loads(r.stdout.strip().splitlines()[-1])["time"]
+    timing = json.loads(r.stdout.strip().splitlines()[-1])
+    res["time"], res["cpu"] = timing["time"], timing["cpu"]
     return res
 
 
@@ -142,6 +145,8 @@ def main():
     print("irr = interior vertices of valence != 4; ours: TFI -> Winslow -> global corner-angle smoothing (LM, 'angles')")
     print("     -> 2 sweeps of local corner-angle moves ('final'); boundary vertices slide on the boundary in both;")
     print("t/quad vs gmsh9 = (our total time / our quads) / (gmsh9 generate time / its quads), < 1: faster per quad;")
+    print("cpu/quad vs gmsh9: the same ratio of CPU times (ours: the whole process after start-up, triangulation")
+    print("     included; Gmsh: generate(2)); on a loaded machine the wall-clock ratio is noise, the CPU one is not;")
     print("gmsh9 = Mesh.Algorithm 9 + RecombineAll; gmsh6 = Algorithm 6 + RecombinationAlgorithm 3 + RecombineAll.")
     print("Our numbers are re-measured by quadcheck.py (qc) on the written .msh.\n")
     hdr = "%-13s %6s | %-8s %6s %5s %6s | %-19s | %-19s | %-19s | %-19s | %4s %4s | %s"
@@ -158,6 +163,8 @@ def main():
             g9 = r["gmsh9"]
             if "error" not in g9 and g9.get("quads"):
                 times += "; t/quad vs gmsh9 %.2f" % ((t["total"] / o["quads"]) / (g9["time"] / g9["quads"]))
+                if g9.get("cpu"):
+                    times += ", cpu/quad %.2f" % ((t["process_cpu"] / o["quads"]) / (g9["cpu"] / g9["quads"]))
             e0, e1, e2 = o["eta_tfi"], o["eta_winslow"], o["eta_angles"]
             print(hdr % (r["domain"], r["h"], "ours", o["quads"], fmt(qc.get("triangles"), "d"), o["blocks"],
                          "%.3f/%.3f/%.1f%%" % (e0["min"], e0["mean"], 100 * e0["frac_gt_0_9"]),
@@ -177,7 +184,7 @@ def main():
             print(hdr % ("", "", label, fmt(g.get("quads"), "d"), fmt(g.get("triangles"), "d"), "-", "-", "-", "-",
                          "%s/%s/%s%%" % (fmt(g.get("eta_min"), ".3f"), fmt(g.get("eta_mean"), ".3f"),
                                          fmt(100 * g["eta_09"] if g.get("eta_09") is not None else None, ".1f")),
-                         fmt(g.get("irregular"), "d"), "-", "generate(2) %.2f" % g["time"]))
+                         fmt(g.get("irregular"), "d"), "-", "generate(2) %.2f (cpu %.2f)" % (g["time"], g["cpu"])))
     return 0
 
 

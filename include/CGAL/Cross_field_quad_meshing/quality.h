@@ -47,8 +47,8 @@ inline double quad_quality(const std::array<std::array<double, 2>, 4>& p)
     const double ux = n[0] - a[0], uy = n[1] - a[1], vx = b[0] - a[0], vy = b[1] - a[1];
     const double cr = ux * vy - uy * vx, dt = ux * vx + uy * vy;
     if(!(cr > 0.)) return 0.;
-    const double alpha = std::atan2(cr, dt);
-    worst = (std::max)(worst, std::abs(half_pi - alpha));
+    // |pi/2 - alpha| with alpha = atan2(cr, dt) in (0, pi): |atan(dt / cr)|
+    worst = (std::max)(worst, std::abs(std::atan(dt / cr)));
   }
   return (std::max)(1. - worst / half_pi, 0.);
 }

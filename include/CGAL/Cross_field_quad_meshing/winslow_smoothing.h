@@ -347,7 +347,6 @@ inline std::pair<double, double> local_quality(const std::vector<std::array<doub
   const double half_pi = 0.5 * CGAL_PI;
   for(std::size_t q : set)
   {
-    if(!quad_is_valid(x, quads[q])) return std::make_pair(-1., 0.);
     double worst = 0.;
     for(int k = 0; k < 4; ++k)
     {
@@ -355,7 +354,12 @@ inline std::pair<double, double> local_quality(const std::vector<std::array<doub
       const auto& n = x[quads[q][(k + 1) % 4]];
       const auto& b = x[quads[q][(k + 3) % 4]];
       const double ux = n[0] - a[0], uy = n[1] - a[1], vx = b[0] - a[0], vy = b[1] - a[1];
-      const double d = half_pi - std::atan2(ux * vy - uy * vx, ux * vx + uy * vy);
+      const double cr = ux * vy - uy * vx;
+      // the test of quad_is_valid(), corner by corner
+      if(!(cr > 1e-12 * (ux * ux + uy * uy + vx * vx + vy * vy))) return std::make_pair(-1., 0.);
+      // pi/2 - atan2(cr, dot) is atan(dot / cr) for cr > 0: one division and a one-argument atan, half the
+      // cost of atan2, which took most of the compass sweeps' time
+      const double d = std::atan((ux * vx + uy * vy) / cr);
       worst = (std::max)(worst, std::abs(d));
       dev += 0.025 * d * d;
     }
