@@ -130,6 +130,54 @@ struct Surface_block_meshing_result
   double time_finishing = 0.;                   ///< seconds of the corner-angle finishing
 };
 
+namespace internal {
+namespace surface_blocks {
+
+// The Newell normal of a quad in space (the sum of the cross products of its edges: robust for warped quads).
+inline std::array<double, 3> newell_normal(const std::array<std::array<double, 3>, 4>& p)
+{
+  std::array<double, 3> n{{0., 0., 0.}};
+  for(int i = 0; i < 4; ++i)
+  {
+    const auto& a = p[std::size_t(i)];
+    const auto& b = p[std::size_t((i + 1) % 4)];
+    n[0] += (a[1] - b[1]) * (a[2] + b[2]);
+    n[1] += (a[2] - b[2]) * (a[0] + b[0]);
+    n[2] += (a[0] - b[0]) * (a[1] + b[1]);
+  }
+  return n;
+}
+
+// The one validity test and angle measure of every surface quad check (quad_quality_3(), the finishing's local
+// measure, the folding tests of the smoothers): the deviations |pi/2 - alpha_i| of the 3D corner angles, `worst`
+// the largest and `sum_sq` the sum of their squares. False when a corner is reflex or flipped (its edges' cross
+// product against `n`, the quad's Newell normal) or degenerate (scaled Jacobian not above 1e-12): eta = 0.
+inline bool corner_deviations_3(const std::array<std::array<double, 3>, 4>& p, const std::array<double, 3>& n,
+                                double& worst, double& sum_sq)
+{
+  worst = 0.; sum_sq = 0.;
+  for(int i = 0; i < 4; ++i)
+  {
+    const auto& c = p[std::size_t(i)];
+    const auto& nx = p[std::size_t((i + 1) % 4)];
+    const auto& pv = p[std::size_t((i + 3) % 4)];
+    const double e1[3] = {nx[0] - c[0], nx[1] - c[1], nx[2] - c[2]};
+    const double e2[3] = {pv[0] - c[0], pv[1] - c[1], pv[2] - c[2]};
+    const double cr[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    const double cn = std::sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
+    const double ll = std::sqrt((e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]) * (e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2]));
+    if(!(ll > 0.) || !(cr[0] * n[0] + cr[1] * n[1] + cr[2] * n[2] > 0.) || !(cn / ll > 1e-12)) return false;
+    // pi/2 - atan2(cn, dot) = atan(dot / cn) for cn > 0 (half the cost of atan2)
+    const double d = std::atan((e1[0] * e2[0] + e1[1] * e2[1] + e1[2] * e2[2]) / cn);
+    worst = (std::max)(worst, std::abs(d));
+    sum_sq += d * d;
+  }
+  return true;
+}
+
+} // namespace surface_blocks
+} // namespace internal
+
 /*!
  * \ingroup PkgCrossFieldQuadMeshingQuadMesh
  * \brief the corner-angle quality \f$ \eta \f$ (paper eq. 19) of a quadrilateral in space, as `quadcheck.py`
@@ -142,33 +190,9 @@ struct Surface_block_meshing_result
  */
 inline double quad_quality_3(const std::array<std::array<double, 3>, 4>& p)
 {
-  double n[3] = {0., 0., 0.};
-  for(int i = 0; i < 4; ++i)
-  {
-    const auto& a = p[i];
-    const auto& b = p[(i + 1) % 4];
-    n[0] += (a[1] - b[1]) * (a[2] + b[2]);
-    n[1] += (a[2] - b[2]) * (a[0] + b[0]);
-    n[2] += (a[0] - b[0]) * (a[1] + b[1]);
-  }
-  const double half_pi = 0.5 * CGAL_PI;
-  double worst = 0.;
-  for(int i = 0; i < 4; ++i)
-  {
-    const auto& c = p[i];
-    const auto& nx = p[(i + 1) % 4];
-    const auto& pv = p[(i + 3) % 4];
-    const double e1[3] = {nx[0] - c[0], nx[1] - c[1], nx[2] - c[2]};
-    const double e2[3] = {pv[0] - c[0], pv[1] - c[1], pv[2] - c[2]};
-    const double cr[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
-    const double cn = std::sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
-    const double dt = e1[0] * e2[0] + e1[1] * e2[1] + e1[2] * e2[2];
-    const double ll = std::sqrt((e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]) * (e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2]));
-    const double s = cr[0] * n[0] + cr[1] * n[1] + cr[2] * n[2];
-    if(!(ll > 0.) || !(s > 0.) || !(cn / ll > 1e-12)) return 0.;
-    worst = (std::max)(worst, std::abs(half_pi - std::atan2(cn, dt)));
-  }
-  return (std::max)(1. - worst / half_pi, 0.);
+  double worst, sum_sq;
+  if(!internal::surface_blocks::corner_deviations_3(p, internal::surface_blocks::newell_normal(p), worst, sum_sq)) return 0.;
+  return (std::max)(1. - worst / (0.5 * CGAL_PI), 0.);
 }
 
 /*!
@@ -505,18 +529,28 @@ void build_locator(Chart<Point_3>& ch)
   ch.tree3->accelerate_distance_queries();
 }
 
-inline P3 newell_normal(const std::vector<P3>& x, const std::array<std::size_t, 4>& q)
+inline std::array<P3, 4> quad_corners(const std::vector<P3>& x, const std::array<std::size_t, 4>& q)
 {
-  P3 n{{0., 0., 0.}};
-  for(int i = 0; i < 4; ++i)
-  {
-    const P3& a = x[q[std::size_t(i)]];
-    const P3& b = x[q[std::size_t((i + 1) % 4)]];
-    n[0] += (a[1] - b[1]) * (a[2] + b[2]);
-    n[1] += (a[2] - b[2]) * (a[0] + b[0]);
-    n[2] += (a[0] - b[0]) * (a[1] + b[1]);
-  }
-  return n;
+  return {{x[q[0]], x[q[1]], x[q[2]], x[q[3]]}};
+}
+
+inline P3 newell_normal(const std::vector<P3>& x, const std::array<std::size_t, 4>& q) { return newell_normal(quad_corners(x, q)); }
+
+// The corner deviations of quad q in space (corner_deviations_3()); false also when its normal turned against `ref`
+// (a quad flipped as a whole keeps positive corners around its own normal).
+inline bool quad_deviations_3(const std::vector<P3>& x, const std::array<std::size_t, 4>& q, const P3& ref,
+                              double& worst, double& sum_sq)
+{
+  const std::array<P3, 4> p = quad_corners(x, q);
+  const P3 n = newell_normal(p);
+  if(!(n[0] * ref[0] + n[1] * ref[1] + n[2] * ref[2] > 0.)) return false;
+  return corner_deviations_3(p, n, worst, sum_sq);
+}
+
+inline bool quad_is_valid_3(const std::vector<P3>& x, const std::array<std::size_t, 4>& q, const P3& ref)
+{
+  double worst, sum_sq;
+  return quad_deviations_3(x, q, ref, worst, sum_sq);
 }
 
 // quads that are not valid on the surface: a corner with eta = 0 (quad_quality_3), or a normal that turned
@@ -527,11 +561,7 @@ inline std::size_t count_invalid_3(const std::vector<P3>& x, const std::vector<s
   std::size_t bad = 0;
   for(std::size_t i = 0; i < quads.size(); ++i)
   {
-    const auto& q = quads[i];
-    const P3 n = newell_normal(x, q);
-    if(!(n[0] * ref[i][0] + n[1] * ref[i][1] + n[2] * ref[i][2] > 0.) ||
-       quad_quality_3({{x[q[0]], x[q[1]], x[q[2]], x[q[3]]}}) <= 0.)
-      ++bad;
+    if(!quad_is_valid_3(x, quads[i], ref[i])) ++bad;
   }
   return bad;
 }
@@ -568,13 +598,7 @@ int surface_winslow(const Chart<Point_3>& ch, std::vector<P3>& x, const std::vec
   for(const auto& q : quads) ref.push_back(newell_normal(x, q));
   auto valid_around = [&](std::size_t v) {
     for(std::size_t q : incident[v])
-    {
-      const auto& Q = quads[q];
-      const P3 n = newell_normal(x, Q);
-      if(!(n[0] * ref[q][0] + n[1] * ref[q][1] + n[2] * ref[q][2] > 0.) ||
-         quad_quality_3({{x[Q[0]], x[Q[1]], x[Q[2]], x[Q[3]]}}) <= 0.)
-        return false;
-    }
+      if(!quad_is_valid_3(x, quads[q], ref[q])) return false;
     return true;
   };
   int sweep = 0;
@@ -616,33 +640,6 @@ int surface_winslow(const Chart<Point_3>& ch, std::vector<P3>& x, const std::vec
     if(move <= tol * h) break;
   }
   return sweep;
-}
-
-// The corner deviations of a quad in space, measured as quad_quality_3() does (3D angles, oriented by the quad's
-// Newell normal): `worst` the largest |pi/2 - alpha|, `sum_sq` the sum of the four squares. False when a corner is
-// reflex, flipped or degenerate (eta = 0), or when the normal turned against `ref` (a quad flipped as a whole).
-inline bool quad_deviations_3(const std::vector<P3>& x, const std::array<std::size_t, 4>& q, const P3& ref,
-                              double& worst, double& sum_sq)
-{
-  const P3 n = newell_normal(x, q);
-  if(!(n[0] * ref[0] + n[1] * ref[1] + n[2] * ref[2] > 0.)) return false;
-  worst = 0.; sum_sq = 0.;
-  for(int i = 0; i < 4; ++i)
-  {
-    const P3& c = x[q[std::size_t(i)]];
-    const P3& nx = x[q[std::size_t((i + 1) % 4)]];
-    const P3& pv = x[q[std::size_t((i + 3) % 4)]];
-    const double e1[3] = {nx[0] - c[0], nx[1] - c[1], nx[2] - c[2]};
-    const double e2[3] = {pv[0] - c[0], pv[1] - c[1], pv[2] - c[2]};
-    const double cr[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
-    const double cn = std::sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
-    const double ll = std::sqrt((e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]) * (e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2]));
-    if(!(ll > 0.) || !(cr[0] * n[0] + cr[1] * n[1] + cr[2] * n[2] > 0.) || !(cn / ll > 1e-12)) return false;
-    const double d = 0.5 * CGAL_PI - std::atan2(cn, e1[0] * e2[0] + e1[1] * e2[1] + e1[2] * e2[2]);
-    worst = (std::max)(worst, std::abs(d));
-    sum_sq += d * d;
-  }
-  return true;
 }
 
 // The local measure of optimize_surface_corner_angles(), as in the planar optimize_corner_angles(): the smallest
