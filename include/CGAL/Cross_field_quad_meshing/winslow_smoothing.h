@@ -49,34 +49,18 @@ struct Winslow_result
 namespace internal {
 namespace winslow {
 
+// the planar validity test (a corner's cross product clearly positive) is the corner-angle smoother's
+using internal::angle_smoothing::corner_is_valid;
+using internal::angle_smoothing::quad_is_valid;
+
 // number of quads with a corner whose cross product is not clearly positive
 inline std::size_t count_invalid(const std::vector<std::array<double, 2> >& x,
                                  const std::vector<std::array<std::size_t, 4> >& quads)
 {
   std::size_t bad = 0;
   for(const auto& q : quads)
-    for(int k = 0; k < 4; ++k)
-    {
-      const auto& a = x[q[k]];
-      const auto& n = x[q[(k + 1) % 4]];
-      const auto& b = x[q[(k + 3) % 4]];
-      const double ux = n[0] - a[0], uy = n[1] - a[1], vx = b[0] - a[0], vy = b[1] - a[1];
-      if(!(ux * vy - uy * vx > 1e-12 * (ux * ux + uy * uy + vx * vx + vy * vy))) { ++bad; break; }
-    }
+    if(!quad_is_valid(x, q)) ++bad;
   return bad;
-}
-
-inline bool quad_is_valid(const std::vector<std::array<double, 2> >& x, const std::array<std::size_t, 4>& q)
-{
-  for(int k = 0; k < 4; ++k)
-  {
-    const auto& a = x[q[k]];
-    const auto& n = x[q[(k + 1) % 4]];
-    const auto& b = x[q[(k + 3) % 4]];
-    const double ux = n[0] - a[0], uy = n[1] - a[1], vx = b[0] - a[0], vy = b[1] - a[1];
-    if(!(ux * vy - uy * vx > 1e-12 * (ux * ux + uy * uy + vx * vx + vy * vy))) return false;
-  }
-  return true;
 }
 
 // Preconditioner (Eigen's IterativeSolver interface) that applies the LU factors of an earlier Picard
@@ -354,9 +338,8 @@ inline std::pair<double, double> local_quality(const std::vector<std::array<doub
       const auto& n = x[quads[q][(k + 1) % 4]];
       const auto& b = x[quads[q][(k + 3) % 4]];
       const double ux = n[0] - a[0], uy = n[1] - a[1], vx = b[0] - a[0], vy = b[1] - a[1];
+      if(!corner_is_valid(a, n, b)) return std::make_pair(-1., 0.);
       const double cr = ux * vy - uy * vx;
-      // the test of quad_is_valid(), corner by corner
-      if(!(cr > 1e-12 * (ux * ux + uy * uy + vx * vx + vy * vy))) return std::make_pair(-1., 0.);
       // pi/2 - atan2(cr, dot) is atan(dot / cr) for cr > 0: one division and a one-argument atan, half the
       // cost of atan2, which took most of the compass sweeps' time
       const double d = std::atan((ux * vx + uy * vy) / cr);
