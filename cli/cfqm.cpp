@@ -77,6 +77,7 @@ struct Options
   double feature_angle = 30.0;
   double sharp_edge_angle = 60.0;
   double minimum_angle = 20.7;
+  double cut_sharp_corners = 42.0;
   int max_newton_iterations = 200;
   double newton_tolerance = 1e-8;
   double boundary_penalty = 0.0; // 0: the library's default
@@ -122,6 +123,9 @@ po::options_description make_option_descriptions(Options& o)
      "node on the boundary (an irregular boundary vertex); 0: only when the blocks are invalid otherwise, at 1")
     ("min-angle", po::value<double>(&o.minimum_angle)->default_value(20.7),
      "smallest triangle angle asked of the triangulation (degrees, at most 20.7)")
+    ("cut-sharp-corners", po::value<double>(&o.cut_sharp_corners)->default_value(42.0),
+     "mesh, polygon inputs: corners of the domain sharper than this (degrees) are cut off 0.08 h from the tip, where "
+     "no quad could reach eta 0.47 (eta <= angle / 90); 0 keeps every tip")
     ("epsilon", po::value<double>(), "Ginzburg-Landau coherence length; default: mean edge length")
     ("boundary", po::value<std::string>(&o.boundary)->default_value("strong"),
      "boundary alignment of the cross field: strong (Dirichlet) or weak (penalty)")
@@ -188,6 +192,8 @@ bool parse_command_line(int argc, char** argv, Options& o)
     throw Usage_error("--boundary must be 'strong' or 'weak', got '" + o.boundary + "'");
   if(!(o.feature_angle >= 0 && o.feature_angle < 180)) throw Usage_error("--feature-angle must be in [0, 180)");
   if(!(o.minimum_angle > 0 && o.minimum_angle <= 20.7)) throw Usage_error("--min-angle must be in (0, 20.7]");
+  if(!(o.cut_sharp_corners >= 0 && o.cut_sharp_corners < 180))
+    throw Usage_error("--cut-sharp-corners must be in [0, 180)");
   if(!(o.boundary_node_distance >= 0 && std::isfinite(o.boundary_node_distance)))
     throw Usage_error("--boundary-node-distance must be a finite number >= 0");
   if(o.max_newton_iterations < 0) throw Usage_error("--max-newton-iterations must be >= 0");
@@ -257,6 +263,7 @@ struct Domain
   bool from_polygon = false;
   std::optional<CFQM::Plane_frame<K> > frame; // set when a planar mesh was moved into z = 0
   double size = 0; // the target edge length in force
+  std::vector<std::array<double, 3> > cut_corners; // mesh of a polygon: (x, y, angle) of the tips cut off
 };
 
 std::vector<std::vector<Point_2> > boundary_polylines_2(const Mesh& m)
@@ -298,8 +305,17 @@ Domain load_domain(const Options& o, json& report, const Progress& progress, jso
     if(o.stage == Stage::MESH && d.size > bbox_diag)
       throw CFQM::Invalid_input(o.input + ": size " + std::to_string(d.size) +
                                 " is larger than the domain's bounding box (diagonal " + std::to_string(bbox_diag) + ")");
+    // quads at tips sharper than about 42 degrees cannot reach the paper's eta floor: the mesh stage cuts them
+    // off within the h/10 of boundary fidelity (Sharp_corner_truncation); the other stages keep the polygon
+    CFQM::Sharp_corner_truncation truncation;
+    if(o.stage == Stage::MESH) {
+      truncation.max_angle = o.cut_sharp_corners;
+      truncation.depth = 0.08 * d.size;
+      truncation.cut = &d.cut_corners;
+    }
     CFQM::triangulate_planar_domain(pslg, d.mesh,
-                                    QMP::target_edge_length(triangle_size).minimum_angle(o.minimum_angle));
+                                    QMP::target_edge_length(triangle_size).minimum_angle(o.minimum_angle)
+                                       .sharp_corner_truncation(truncation));
     d.planar = true;
     d.from_polygon = true;
     timings["triangulate"] = tri_clock.seconds();
@@ -845,6 +861,12 @@ int run(const Options& o, json& report, Written_outputs& written)
   const CFQM::Domain_analysis<Mesh> analysis =
     CFQM::analyze_domain(d.mesh, QMP::feature_angle(o.feature_angle));
   report["input"] = analysis_json(o, d, analysis);
+  if(o.stage == Stage::MESH && d.from_polygon) {
+    json cut = json::array();
+    for(const auto& c : d.cut_corners)
+      cut.push_back({{"position", {c[0], c[1]}}, {"angle_degrees", c[2]}, {"depth", 0.08 * d.size}});
+    report["input"]["cut_corners"] = cut;
+  }
   // `mesh` on a planar domain meshes each connected component on its own (quad_mesh_planar_domain()) and
   // `triangulate` just writes the triangulation (the sweep's quadcheck reference for a .poly); field and
   // blocks, and every stage on a surface, compute one field on one connected mesh

@@ -236,14 +236,29 @@ if [ -n "$shared" ] && [ -f "$shared/tools/quadcheck.py" ] && [ -f "$work/q_bnod
     ok "quadcheck.py: square_small_hole.poly with boundary nodes meets every criterion, 4 boundary irregular vertices"
   else fail "quadcheck.py on square_small_hole.poly with boundary nodes: $verdict, boundary irregular $(json_get "$work/qc_bnodes.json" "r['irregular']['boundary_irregular']")"; fi
 fi
-# --- mesh with a sharp tip: handmade/dart.poly's 28-degree tip, where the field puts its one +1/4 singularity on the
-# tip vertex. trace_separatrices() makes it a tip node (an interior node of 3 blocks on the tip's bisector): valid
-# blocks, the singularity interior and a tip node of the tip corner, and the quad mesh's one irregular interior vertex
-# (valence 3) is it; without the rule the blocks are invalid (a 3-cornered block)
-expect_success "mesh dart.poly (sharp tip)" mesh "$data/handmade/dart.poly" --size 0.1 -o "$work/q_dart.msh" --report "$work/q_dart.json" --quiet
-if [ "$(json_get "$work/q_dart.json" "r['blocks']['valid'] and len(r['singularities']) == 1 and not r['singularities'][0]['on_boundary'] and r['input']['corners'][r['singularities'][0]['tip_node_corner']]['position'][:2] == [0.0, 0.0] and r['quad_mesh']['irregular_interior_vertices'] == 1 == r['quad_mesh']['interior_singularities']")" = "True" ]; then
-  ok "dart.poly: the +1/4 singularity on the 28-degree tip is a tip node; valid blocks, one irregular interior vertex"
-else fail "dart.poly: $(json_get "$work/q_dart.json" "(r.get('singularities'), r.get('blocks'), r.get('quad_mesh'), r.get('error'))" 2>&1 | head -c 600)"; fi
+# --- mesh with a sharp tip: handmade/dart.poly's 28-degree tip. Kept (--cut-sharp-corners 0), the field puts its one
+# +1/4 singularity on the tip vertex and trace_separatrices() makes it a tip node (an interior node of 3 blocks on the
+# tip's bisector): valid blocks, the singularity interior and a tip node of the tip corner, and the quad mesh's one
+# irregular interior vertex (valence 3) is it; without the rule the blocks are invalid (a 3-cornered block). No quad at
+# a 28-degree tip reaches eta 28/90 = 0.31. By default `mesh` cuts the tip off 0.08 h from it (Sharp_corner_truncation):
+# two 104-degree corners, no singularity, eta above the paper's floor, and quadcheck finds the boundary within h/10 of
+# the uncut dart
+expect_success "mesh dart.poly (sharp tip kept)" mesh "$data/handmade/dart.poly" --size 0.1 --cut-sharp-corners 0 -o "$work/q_dart.msh" --report "$work/q_dart.json" --quiet
+if [ "$(json_get "$work/q_dart.json" "r['blocks']['valid'] and len(r['singularities']) == 1 and not r['singularities'][0]['on_boundary'] and r['input']['corners'][r['singularities'][0]['tip_node_corner']]['position'][:2] == [0.0, 0.0] and r['quad_mesh']['irregular_interior_vertices'] == 1 == r['quad_mesh']['interior_singularities'] and r['input']['cut_corners'] == [] and r['quad_mesh']['quality']['min'] < 28. / 90. + 1e-9")" = "True" ]; then
+  ok "dart.poly, tip kept: the +1/4 singularity on the 28-degree tip is a tip node; valid blocks, one irregular interior vertex"
+else fail "dart.poly, tip kept: $(json_get "$work/q_dart.json" "(r.get('singularities'), r.get('blocks'), r.get('quad_mesh'), r.get('error'))" 2>&1 | head -c 600)"; fi
+expect_success "mesh dart.poly (sharp tip cut)" mesh "$data/handmade/dart.poly" --size 0.1 -o "$work/q_dartc.msh" --report "$work/q_dartc.json" --quiet
+if [ "$(json_get "$work/q_dartc.json" "len(r['input']['cut_corners']) == 1 and r['input']['cut_corners'][0]['position'] == [0.0, 0.0] and r['blocks']['valid'] and r['quad_mesh']['interior_singularities'] == 0 == r['quad_mesh']['irregular_interior_vertices'] and r['quad_mesh']['quality']['min'] >= 0.47")" = "True" ]; then
+  ok "dart.poly, tip cut: one corner cut, valid blocks, no singularity, eta min >= 0.47"
+else fail "dart.poly, tip cut: $(json_get "$work/q_dartc.json" "(r['input'].get('cut_corners'), r.get('singularities'), r.get('quad_mesh', {}).get('quality'), r.get('error'))" 2>&1 | head -c 600)"; fi
+if [ -n "$shared" ] && [ -f "$shared/tools/quadcheck.py" ] && [ -f "$work/q_dartc.msh" ]; then
+  "$cfqm" triangulate "$data/handmade/dart.poly" -o "$work/dom_dart.off" --size 0.1 --quiet
+  python3 "$shared/tools/quadcheck.py" "$work/q_dartc.msh" --domain "$work/dom_dart.off" --json "$work/qc_dartc.json" >/dev/null 2>&1
+  verdict=$(planar_quadcheck_verdict "$work/qc_dartc.json" "$work/q_dartc.json" corners_and_tfi)
+  if [ "$verdict" = "ok" ]; then ok "quadcheck.py: dart.poly with its tip cut meets every criterion against the uncut dart"
+  else fail "quadcheck.py on dart.poly with its tip cut: $verdict"; fi
+fi
+expect_error "bad --cut-sharp-corners" "cut-sharp-corners must be in" "$work/x.msh" mesh "$data/handmade/dart.poly" --cut-sharp-corners -5 -o "$work/x.msh" --quiet
 expect_error "negative --boundary-node-distance" "boundary-node-distance must be a finite number >= 0" "$work/x.msh" mesh "$data/handmade/square_small_hole.poly" --boundary-node-distance -1 -o "$work/x.msh" --quiet
 
 for pub in double_hex3; do

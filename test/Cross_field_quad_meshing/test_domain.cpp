@@ -465,6 +465,63 @@ void test_pslg_features()
   }
 }
 
+// Sharp_corner_truncation: a kite with a 30-degree tip (cut) and a 56-degree one (kept), around a triangular hole
+// whose 20-degree tip points into the domain (a 340-degree corner of the domain: kept).
+void test_sharp_corner_truncation()
+{
+  std::cout << "== triangulate_planar_domain: sharp corners cut off" << std::endl;
+  const double t15 = std::tan(15. * CGAL_PI / 180.);
+  CFQM::Planar_domain<K> d;
+  d.points = {Point_2(0, 0), Point_2(2, -2 * t15), Point_2(3, 0), Point_2(2, 2 * t15),
+              Point_2(1.2, 0), Point_2(1.8, -0.1), Point_2(1.8, 0.1)};
+  d.segments = {{{0, 1}}, {{1, 2}}, {{2, 3}}, {{3, 0}}, {{4, 5}}, {{5, 6}}, {{6, 4}}};
+  Polygon_2 kite, hole;
+  for(std::size_t i = 0; i < 4; ++i) kite.push_back(d.points[i]);
+  for(std::size_t i = 4; i < 7; ++i) hole.push_back(d.points[i]);
+  const double area = std::abs(kite.area()) - std::abs(hole.area());
+  const double depth = 0.02;
+  auto has_vertex_at = [](const Mesh& m, double x, double y) {
+    for(auto v : m.vertices())
+      if(std::abs(m.point(v).x() - x) < 1e-12 && std::abs(m.point(v).y() - y) < 1e-12) return true;
+    return false;
+  };
+
+  Mesh kept;
+  CFQM::triangulate_planar_domain(d, kept, QMP::target_edge_length(0.05));
+  check(has_vertex_at(kept, 0, 0) && close_rel(CFQM::analyze_domain(kept).area, area, 1e-12),
+        "without the parameter the 30-degree tip is a vertex and the area is the polygon's");
+
+  std::vector<std::array<double, 3> > cut;
+  CFQM::Sharp_corner_truncation truncation;
+  truncation.max_angle = 42.;
+  truncation.depth = depth;
+  truncation.cut = &cut;
+  Mesh m;
+  CFQM::triangulate_planar_domain(d, m, QMP::target_edge_length(0.05).sharp_corner_truncation(truncation));
+  check(cut.size() == 1 && std::abs(cut[0][0]) < 1e-15 && std::abs(cut[0][1]) < 1e-15 && std::abs(cut[0][2] - 30.) < 1e-9,
+        "one corner cut: the 30-degree tip at (0, 0) (" + std::to_string(cut.size()) + " cut)");
+  check(!has_vertex_at(m, 0, 0) && has_vertex_at(m, 3, 0) && has_vertex_at(m, 1.2, 0),
+        "the tip is gone; the 56-degree corner and the hole's 20-degree tip (340 degrees of domain) stay");
+  double min_x = 1e300;
+  for(auto v : m.vertices()) min_x = (std::min)(min_x, m.point(v).x());
+  check(std::abs(min_x - depth) < 1e-12, "the cut is perpendicular to the bisector at the depth: min x " + fmt(min_x));
+  const auto a = CFQM::analyze_domain(m);
+  // the lost triangle: base 2 depth tan(15), height depth
+  check(close_rel(a.area, area - depth * depth * t15, 1e-9) && a.boundary_loops == 2 && a.euler_characteristic == 0,
+        "area = polygon's minus the tip triangle " + fmt(a.area) + "; 2 loops, chi 0");
+  int new_corners = 0;
+  for(const auto& c : a.corners)
+    if(std::abs(c.position.x() - depth) < 1e-12 && std::abs(std::abs(c.position.y()) - depth * t15) < 1e-12 &&
+       std::abs(c.angle_degrees - 105.) < 1e-6 && c.ideal_valence == 1)
+      ++new_corners;
+  check(new_corners == 2, "two corners of 90 + 30/2 = 105 degrees, one quad each, at the ends of the cut (" +
+                             std::to_string(new_corners) + ")");
+  Mesh again;
+  CFQM::triangulate_planar_domain(d, again, QMP::target_edge_length(0.05).sharp_corner_truncation(truncation));
+  check(again.number_of_vertices() == m.number_of_vertices() && again.number_of_faces() == m.number_of_faces() &&
+        cut.size() == 2, "deterministic: the same mesh again (and the same corner reported)");
+}
+
 void test_bench_meshes()
 {
   std::cout << "== analyze_domain on the bench small meshes" << std::endl;
@@ -731,6 +788,7 @@ int main()
 {
   test_bench_triangulations();
   test_pslg_features();
+  test_sharp_corner_truncation();
   test_bench_meshes();
   test_invalid_inputs();
   test_detect_plane();

@@ -42,7 +42,8 @@
   X(smoothing_tolerance_t,   smoothing_tolerance,   smoothing_tolerance)     \
   X(finishing_sweeps_t,      finishing_sweeps,      finishing_sweeps)         \
   X(finishing_iterations_t,  finishing_iterations,  finishing_iterations)  \
-  X(boundary_area_tolerance_t, boundary_area_tolerance, boundary_area_tolerance)
+  X(boundary_area_tolerance_t, boundary_area_tolerance, boundary_area_tolerance) \
+  X(sharp_corner_truncation_t, sharp_corner_truncation, sharp_corner_truncation)
 
 namespace CGAL {
 namespace Cross_field_quad_meshing {

@@ -252,6 +252,124 @@ bool is_finite_point(const Point_2& p)
 
 /*!
  * \ingroup PkgCrossFieldQuadMeshingDomain
+ * \brief what `triangulate_planar_domain()` does with the sharp corners of the domain (named parameter
+ * `sharp_corner_truncation`).
+ *
+ * A quad at a corner of interior angle \f$ \theta \f$ has \f$ \eta \le \theta / 90^\circ \f$ (eq. 19): below about
+ * 42 degrees no quad mesh that keeps the tip reaches the paper's floor \f$ \eta_{min} \ge 0.47 \f$. Cutting the tip
+ * off by a short segment at distance `depth` from it, perpendicular to the corner's bisector, replaces it by two
+ * corners of \f$ 90^\circ + \theta/2 \f$, one quad each: the strip of quads along the corner then has corners of
+ * \f$ 90^\circ \pm \theta/2 \f$ (\f$ \eta = 1 - \theta/180^\circ \f$), and the +1/4 singularity that the cross field puts near
+ * a sharp tip (the tip and that singularity have the index of the two new corners together) is gone. The domain loses
+ * the tip's triangle, whose points are within `depth` of the input boundary: `cfqm mesh` cuts at 0.08 times the quad
+ * size, inside the h/10 that boundary fidelity allows.
+ */
+struct Sharp_corner_truncation
+{
+  double max_angle = 0.; ///< corners whose interior angle (degrees) is below this are cut; 0: none
+  double depth = 0.;     ///< distance from the tip to the cut (capped at 45 % of the tip's shorter edge piece)
+  /// if not null, receives one (x, y, interior angle in degrees) per corner cut, in the order of the input points
+  std::vector<std::array<double, 3> >* cut = nullptr;
+};
+
+namespace internal {
+
+// Cuts off the sharp corners of a constrained triangulation whose faces are marked in or out of the domain
+// (Sharp_corner_truncation): a tip is an input point with exactly two constrained edges, to a and b, whose domain
+// faces make a wedge of angle below t.max_angle, the other side being out of the domain (domain and not-domain
+// change only across constraints, so both kinds of faces around it mean one wedge of each). Its constraints give way
+// to a -> p1 -> p2 -> b with p1, p2 on them at the same distance from the tip, and the tip is removed. A tip is kept
+// when another vertex lies in the triangle it would lose (an input point, a dangling segment's end) or when its
+// neighbour along a constraint was itself cut. Returns whether anything was cut: the caller marks the domain again
+// (the lost triangle joins the region outside).
+template <class CDT>
+bool truncate_sharp_corners(CDT& cdt, const std::vector<typename CDT::Vertex_handle>& input,
+                            const Sharp_corner_truncation& t)
+{
+  typedef typename CDT::Vertex_handle Vertex_handle;
+  typedef typename CDT::Face_handle Face_handle;
+  typedef typename CDT::Point Point;
+  auto xy = [](const Point& p) { return std::array<double, 2>{{CGAL::to_double(p.x()), CGAL::to_double(p.y())}}; };
+  struct Tip { Vertex_handle v, a, b; double angle; };
+  std::vector<Tip> tips;
+  std::vector<Vertex_handle> listed;
+  for(const Vertex_handle v : input)
+  {
+    if(std::find(listed.begin(), listed.end(), v) != listed.end()) continue; // a repeated input point
+    listed.push_back(v);
+    std::vector<Vertex_handle> ends;
+    typename CDT::Edge_circulator ec = cdt.incident_edges(v), edone = ec;
+    do
+      if(cdt.is_constrained(*ec))
+      {
+        const Vertex_handle o = ec->first->vertex(CDT::cw(ec->second)) == v ? ec->first->vertex(CDT::ccw(ec->second))
+                                                                            : ec->first->vertex(CDT::cw(ec->second));
+        ends.push_back(o);
+      }
+    while(++ec != edone);
+    if(ends.size() != 2) continue;
+    double inside = 0.;
+    bool outside = false;
+    typename CDT::Face_circulator fc = cdt.incident_faces(v), fdone = fc;
+    do
+    {
+      const Face_handle f = fc;
+      if(cdt.is_infinite(f) || !f->is_in_domain()) { outside = true; continue; }
+      const int k = f->index(v);
+      const std::array<double, 2> c = xy(v->point()), p = xy(f->vertex(CDT::ccw(k))->point()),
+                                  q = xy(f->vertex(CDT::cw(k))->point());
+      const double ux = p[0] - c[0], uy = p[1] - c[1], wx = q[0] - c[0], wy = q[1] - c[1];
+      inside += std::atan2(std::abs(ux * wy - uy * wx), ux * wx + uy * wy);
+    }
+    while(++fc != fdone);
+    const double degrees = inside * 180. / CGAL_PI;
+    if(outside && inside > 0. && degrees < t.max_angle) tips.push_back(Tip{v, ends[0], ends[1], degrees});
+  }
+  std::vector<Vertex_handle> removed;
+  bool changed = false;
+  for(const Tip& tip : tips)
+  {
+    if(std::find(removed.begin(), removed.end(), tip.a) != removed.end() ||
+       std::find(removed.begin(), removed.end(), tip.b) != removed.end())
+      continue;
+    const std::array<double, 2> c = xy(tip.v->point()), a = xy(tip.a->point()), b = xy(tip.b->point());
+    const double la = std::hypot(a[0] - c[0], a[1] - c[1]), lb = std::hypot(b[0] - c[0], b[1] - c[1]);
+    // at distance s along both edges the cut is t.depth from the tip
+    const double s = (std::min)({t.depth / std::cos(0.5 * tip.angle * CGAL_PI / 180.), 0.45 * la, 0.45 * lb});
+    const Point p1(c[0] + s * (a[0] - c[0]) / la, c[1] + s * (a[1] - c[1]) / la);
+    const Point p2(c[0] + s * (b[0] - c[0]) / lb, c[1] + s * (b[1] - c[1]) / lb);
+    bool blocked = false;
+    for(const Vertex_handle w : cdt.finite_vertex_handles())
+    {
+      if(w == tip.v) continue;
+      const Point& q = w->point();
+      const CGAL::Orientation o1 = CGAL::orientation(tip.v->point(), p1, q), o2 = CGAL::orientation(p1, p2, q),
+                              o3 = CGAL::orientation(p2, tip.v->point(), q);
+      const bool all_left = o1 != CGAL::RIGHT_TURN && o2 != CGAL::RIGHT_TURN && o3 != CGAL::RIGHT_TURN;
+      const bool all_right = o1 != CGAL::LEFT_TURN && o2 != CGAL::LEFT_TURN && o3 != CGAL::LEFT_TURN;
+      if(all_left || all_right) { blocked = true; break; }
+    }
+    if(blocked) continue;
+    Face_handle f;
+    int i;
+    if(cdt.is_edge(tip.v, tip.a, f, i)) cdt.remove_constrained_edge(f, i);
+    if(cdt.is_edge(tip.v, tip.b, f, i)) cdt.remove_constrained_edge(f, i);
+    cdt.remove(tip.v);
+    removed.push_back(tip.v);
+    const Vertex_handle w1 = cdt.insert(p1), w2 = cdt.insert(p2);
+    cdt.insert_constraint(tip.a, w1);
+    cdt.insert_constraint(w1, w2);
+    cdt.insert_constraint(w2, tip.b);
+    if(t.cut) t.cut->push_back(std::array<double, 3>{{c[0], c[1], tip.angle}});
+    changed = true;
+  }
+  return changed;
+}
+
+} // namespace internal
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingDomain
  *
  * \brief triangulates a planar domain given as a planar straight-line graph with a refined constrained
  * Delaunay triangulation (CGAL Mesh_2), and writes the triangles that cover the domain to `out`.
@@ -299,6 +417,14 @@ bool is_finite_point(const Point_2& p)
  *     \cgalParamDefault{20.7}
  *     \cgalParamExtra{values above 20.7 degrees are clamped to it, the largest bound for which Mesh_2
  *                     guarantees termination (a bound of 0.125 on the squared sine of the smallest angle)}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{sharp_corner_truncation}
+ *     \cgalParamDescription{which sharp corners of the domain to cut off, and how deep (`Sharp_corner_truncation`):
+ *                           an input point with exactly two segments whose domain side is one wedge of angle below
+ *                           `max_angle`, with nothing else of the input within the cut-off triangle, is replaced
+ *                           by two points on its segments; that input point is then no vertex of the result}
+ *     \cgalParamType{`Sharp_corner_truncation`}
+ *     \cgalParamDefault{no corner is cut}
  *   \cgalParamNEnd
  * \cgalNamedParamsEnd
  *
@@ -425,96 +551,108 @@ void triangulate_planar_domain(const Planar_domain<K>& domain,
     fail("unclosed polygon: no bounded region (all points are collinear)");
 
   // ---- domain marking -----------------------------------------------------------------------
-  // Regions: connected components of faces across unconstrained edges (face info = region id).
-  for(Face_handle f : cdt.all_face_handles()) f->info() = -1;
-  int n_regions = 0;
-  {
-    std::vector<Face_handle> stack;
-    for(Face_handle f : cdt.all_face_handles())
+  // (a lambda: it runs again after sharp corners are cut)
+  auto mark_domain = [&]() {
+    // Regions: connected components of faces across unconstrained edges (face info = region id).
+    for(Face_handle f : cdt.all_face_handles()) f->info() = -1;
+    int n_regions = 0;
     {
-      if(f->info() >= 0) continue;
-      f->info() = n_regions;
-      stack.push_back(f);
-      while(!stack.empty())
+      std::vector<Face_handle> stack;
+      for(Face_handle f : cdt.all_face_handles())
       {
-        Face_handle g = stack.back();
-        stack.pop_back();
-        for(int i = 0; i < 3; ++i)
+        if(f->info() >= 0) continue;
+        f->info() = n_regions;
+        stack.push_back(f);
+        while(!stack.empty())
         {
-          Face_handle nb = g->neighbor(i);
-          if(nb->info() < 0 && !g->is_constrained(i))
+          Face_handle g = stack.back();
+          stack.pop_back();
+          for(int i = 0; i < 3; ++i)
           {
-            nb->info() = n_regions;
-            stack.push_back(nb);
+            Face_handle nb = g->neighbor(i);
+            if(nb->info() < 0 && !g->is_constrained(i))
+            {
+              nb->info() = n_regions;
+              stack.push_back(nb);
+            }
           }
         }
+        ++n_regions;
       }
-      ++n_regions;
     }
-  }
-  const int outer_region = cdt.infinite_face()->info();
-  std::vector<char> region_in_domain(n_regions, 0);
-  if(!domain.hole_seeds.empty())
-  {
-    // Triangle's rule: every bounded region, minus the regions of the seeds
-    std::fill(region_in_domain.begin(), region_in_domain.end(), 1);
-    region_in_domain[outer_region] = 0;
-    for(std::size_t i = 0; i < domain.hole_seeds.size(); ++i)
+    const int outer_region = cdt.infinite_face()->info();
+    std::vector<char> region_in_domain(n_regions, 0);
+    if(!domain.hole_seeds.empty())
     {
-      const Point_2& p = domain.hole_seeds[i];
-      typename CDT::Locate_type lt;
-      int li;
-      Face_handle f = cdt.locate(p, lt, li);
-      const std::string where = "hole seed " + std::to_string(i) + " at " +
-                                internal::format_xy(CGAL::to_double(p.x()), CGAL::to_double(p.y()));
-      if(lt == CDT::VERTEX || (lt == CDT::EDGE && f->is_constrained(li)))
-        fail(where + " lies on a segment or an input point");
-      if(cdt.is_infinite(f) || f->info() == outer_region)
-        fail(where + " lies outside every region");
-      region_in_domain[f->info()] = 0;
+      // Triangle's rule: every bounded region, minus the regions of the seeds
+      std::fill(region_in_domain.begin(), region_in_domain.end(), 1);
+      region_in_domain[outer_region] = 0;
+      for(std::size_t i = 0; i < domain.hole_seeds.size(); ++i)
+      {
+        const Point_2& p = domain.hole_seeds[i];
+        typename CDT::Locate_type lt;
+        int li;
+        Face_handle f = cdt.locate(p, lt, li);
+        const std::string where = "hole seed " + std::to_string(i) + " at " +
+                                  internal::format_xy(CGAL::to_double(p.x()), CGAL::to_double(p.y()));
+        if(lt == CDT::VERTEX || (lt == CDT::EDGE && f->is_constrained(li)))
+          fail(where + " lies on a segment or an input point");
+        if(cdt.is_infinite(f) || f->info() == outer_region)
+          fail(where + " lies outside every region");
+        region_in_domain[f->info()] = 0;
+      }
     }
-  }
-  else
-  {
-    // nesting parity: breadth-first search over regions, one level per boundary crossed
-    std::vector<std::vector<int> > adjacent(n_regions);
+    else
+    {
+      // nesting parity: breadth-first search over regions, one level per boundary crossed
+      std::vector<std::vector<int> > adjacent(n_regions);
+      for(Face_handle f : cdt.all_face_handles())
+        for(int i = 0; i < 3; ++i)
+          if(f->is_constrained(i) && f->neighbor(i)->info() != f->info())
+            adjacent[f->info()].push_back(f->neighbor(i)->info());
+      std::vector<int> level(n_regions, -1);
+      std::deque<int> queue(1, outer_region);
+      level[outer_region] = 0;
+      while(!queue.empty())
+      {
+        const int r = queue.front();
+        queue.pop_front();
+        for(int q : adjacent[r])
+          if(level[q] < 0)
+          {
+            level[q] = level[r] + 1;
+            queue.push_back(q);
+          }
+      }
+      for(int r = 0; r < n_regions; ++r)
+        region_in_domain[r] = (level[r] % 2 == 1) ? 1 : 0;
+    }
+    bool any_in_domain = false;
     for(Face_handle f : cdt.all_face_handles())
-      for(int i = 0; i < 3; ++i)
-        if(f->is_constrained(i) && f->neighbor(i)->info() != f->info())
-          adjacent[f->info()].push_back(f->neighbor(i)->info());
-    std::vector<int> level(n_regions, -1);
-    std::deque<int> queue(1, outer_region);
-    level[outer_region] = 0;
-    while(!queue.empty())
     {
-      const int r = queue.front();
-      queue.pop_front();
-      for(int q : adjacent[r])
-        if(level[q] < 0)
-        {
-          level[q] = level[r] + 1;
-          queue.push_back(q);
-        }
+      const bool in = !cdt.is_infinite(f) && region_in_domain[f->info()] != 0;
+      f->set_in_domain(in);
+      any_in_domain = any_in_domain || in;
     }
-    for(int r = 0; r < n_regions; ++r)
-      region_in_domain[r] = (level[r] % 2 == 1) ? 1 : 0;
-  }
-  bool any_in_domain = false;
-  for(Face_handle f : cdt.all_face_handles())
-  {
-    const bool in = !cdt.is_infinite(f) && region_in_domain[f->info()] != 0;
-    f->set_in_domain(in);
-    any_in_domain = any_in_domain || in;
-  }
-  if(!any_in_domain)
-  {
-    bool bounded_region = false;
-    for(Face_handle f : cdt.finite_face_handles())
-      bounded_region = bounded_region || f->info() != outer_region;
-    if(bounded_region && !domain.hole_seeds.empty())
-      fail("empty domain: every bounded region contains a hole seed");
-    fail("unclosed polygon: no bounded region");
-  }
+    if(!any_in_domain)
+    {
+      bool bounded_region = false;
+      for(Face_handle f : cdt.finite_face_handles())
+        bounded_region = bounded_region || f->info() != outer_region;
+      if(bounded_region && !domain.hole_seeds.empty())
+        fail("empty domain: every bounded region contains a hole seed");
+      fail("unclosed polygon: no bounded region");
+    }
+
+  };
+  mark_domain();
+
+  // ---- sharp corners cut off (Sharp_corner_truncation) ----------------------------------------
+  const Sharp_corner_truncation truncation =
+    choose_parameter(get_parameter(np, internal_np::sharp_corner_truncation), Sharp_corner_truncation());
+  if(truncation.max_angle > 0. && truncation.depth > 0. &&
+     internal::truncate_sharp_corners(cdt, vh, truncation))
+    mark_domain();
 
   // ---- refinement (keeps the marks: new faces inherit the mark of the face they split) --------
   CGAL::refine_Delaunay_mesh_2(cdt, CGAL::Delaunay_mesh_size_criteria_2<CDT>(aspect_bound, h), true);
