@@ -524,7 +524,9 @@ public:
         set_hessian(H, base, slots, x, mu);
         const double eta = forcing_term(1e-2, g.norm(), g0, tolerance);
         const auto tc = Clock::now();
-        ok = preconditioned_cg(H, solver, g, d, eta, 30);
+        int cg_iterations = 0;
+        ok = preconditioned_cg(H, solver, g, d, eta, 30, cg_iterations);
+        rep.cg_iterations += cg_iterations;
         rep.cg_seconds += std::chrono::duration<double>(Clock::now() - tc).count();
         if(ok)
         {
@@ -833,9 +835,11 @@ private:
 
   // conjugate gradients on H d = -g, preconditioned by a factorisation of a nearby Hessian;
   // false on negative curvature or when |H d + g| <= eta |g| is not reached in maxit iterations
+  // (iterations: how many were done, whatever the outcome)
   static bool preconditioned_cg(const Sp_matrix& H, const Sparse_spd_solver& P, const Vector& g, Vector& d,
-                                double eta, int maxit)
+                                double eta, int maxit, int& iterations)
   {
+    iterations = 0;
     d = Vector::Zero(g.size());
     Vector r = -g;
     const double stop = eta * r.norm();
@@ -850,6 +854,7 @@ private:
       const double a = rz / pHp;
       d += a * p;
       r -= a * Hp;
+      ++iterations;
       if(r.norm() <= stop) return true;
       z = P.solve(r);
       const double rz_new = r.dot(z);
