@@ -149,8 +149,8 @@ Run run(const Mesh& m, Field field, const NP& np, const std::string& name, bool 
   return r;
 }
 
-// the defaults, as users get them: the tests ask for convergence (the sphere's vortices travel for ~73 steps, the
-// torus's ~80, within the default max_newton_iterations of 200)
+// the defaults, as users get them: the tests ask for convergence (the sphere's vortices travel for ~70 steps, the
+// torus's ~65, within the default max_newton_iterations of 200)
 Run run(const Mesh& m, Field field, const std::string& name)
 {
   return run(m, field, CFQMP::default_values(), name);
@@ -603,6 +603,40 @@ void test_energy_change()
           std::string(strong ? "strong" : "weak") + " alignment: the term-by-term energy change equals E(y) - E(x) to 1e-6");
   }
 }
+// The general (surface) Newton path on the bench torus, as compute_cross_field() runs it (eps = mean edge length,
+// no continuation stage on this mesh, 20 diffusion steps): the energy never increases, the solve converges, the
+// steps by conjugate gradients count their iterations, and the Levenberg-Marquardt shift (driven by the ratio of
+// actual to predicted decrease) with the two-step subspace takes fewer steps and factorisations than the shift rule
+// it replaced: 80 steps and 37 factorisations (the shift went down by 10 after every full step and back up after the
+// damped step that followed); now about 66 and 18 (the bounds leave room for another backend's rounding).
+void test_surface_newton()
+{
+  std::cout << "== surface Newton (general path)" << std::endl;
+  const Mesh m = read_mesh(data_dir + "surfaces/torus/small.off");
+  const auto d = CFQM::internal::build_cr_mesh_data(m, m.points());
+  const std::vector<char> fixed(d.n_edges, 0);
+  const std::vector<double> penalty(d.n_edges, 0.);
+  const std::vector<std::complex<double> > target(d.n_edges, 0.);
+  CFQM::internal::Sp_matrix A = CFQM::internal::real_connection_laplacian(d);
+  const double eps = d.mean_edge_length;
+  CFQM::internal::Ginzburg_landau_solver solver(A, d.edge_mass, fixed, penalty, target, eps, false);
+  Eigen::VectorXd x = solver.initial_guess(false);
+  solver.mbo_smoothing(x, 20, 10. * eps * eps);
+  const CFQM::internal::Gl_report rep = solver.newton(x, 200, 1e-8, false);
+  std::cout << "  " << rep.iterations << " Newton steps, " << rep.factorizations << " factorisations, " << rep.inexact_steps
+            << " steps by CG (" << rep.cg_iterations << " CG iterations), E " << rep.energy << ", residual " << rep.residual
+            << std::endl;
+  bool monotone = true;
+  for(std::size_t i = 1; i < rep.history.size(); ++i)
+    if(rep.history[i] > rep.history[i - 1]) monotone = false;
+  CHECK(monotone && rep.history.size() == std::size_t(rep.iterations) + 1, "torus: the energy never increases");
+  CHECK(rep.converged && rep.residual <= 1e-8, "torus: converged to 1e-8");
+  CHECK(std::abs(rep.energy - solver.energy(x)) <= 1e-12 * rep.energy, "torus: the reported energy is E(x)");
+  CHECK(rep.inexact_steps > 0 && rep.cg_iterations >= rep.inexact_steps, "torus: the CG steps count their iterations");
+  CHECK(rep.iterations <= 75 && rep.factorizations <= 30,
+        "torus: at most 75 Newton steps and 30 factorisations (the old shift rule: 80 and 37)");
+}
+
 // The single-precision Cholesky factors of the planar solver (Compact_cholesky): a solve is the inverse of
 // the factorised matrix up to the factor's rounding (relative residual ~1e-7), and solve_pair(), which runs
 // two substitutions (two factors of one pattern, or one factor and two right-hand sides) in one pass, gives
@@ -651,6 +685,7 @@ int main()
   test_invalid_input();
   test_energy_change();
   test_compact_cholesky();
+  test_surface_newton();
   test_square();
   test_disk();
   test_planar_bench();

@@ -253,7 +253,12 @@ void compute_face_cross_directions(const TriangleMesh& tm, const EdgeCrossMap& c
  * form) drops below `newton_tolerance` times \f$ g_0 = \max(|g(u_{start})|, (\sum_e m_e^2/\varepsilon^4)^{1/2}) \f$
  * (the second term is the gradient scale of the potential; it keeps a start that is already the solution,
  * e.g. the constant field of a square, from chasing rounding errors); `Cross_field_result::residual` is that ratio.
- * A step factorises one sparse matrix of fixed pattern (symbolic analysis done once) with CHOLMOD when
+ * On curved surfaces a step is a Levenberg–Marquardt step: it solves with the Hessian plus
+ * \f$ \mu\, m_e/\varepsilon^2 \f$ on its diagonal, \f$ \mu \f$ lowered after a step whose actual decrease of \f$ E \f$ matches the
+ * quadratic model's prediction and raised after a poor one, and the step is the minimiser of that model over the
+ * span of the new direction and the previous step (the singularities drift along nearly flat modes for many
+ * steps in a row). It factorises one sparse matrix of fixed pattern (symbolic analysis done once per solve,
+ * continuation stages included) with CHOLMOD when
  * `CGAL_CFQM_USE_CHOLMOD` is defined, Eigen's `SimplicialLDLT` otherwise; after a full step, the next one
  * first tries conjugate gradients preconditioned by that factorisation (inexact Newton), and factorises
  * again only when they fail. On a planar mesh (real operator) the Newton steps are truncated-Newton
@@ -309,8 +314,8 @@ void compute_face_cross_directions(const TriangleMesh& tm, const EdgeCrossMap& c
  *     \cgalParamDescription{maximal number of Newton steps (0 returns the normalised naive start field,
  *                           without smoothing). Moving the singularities of the start to their places
  *                           takes about one step per core size \f$ \varepsilon \f$ travelled, so fine meshes may need more; the
- *                           bench sphere and torus need 73 and 80 (their singularities drift along nearly flat
- *                           rotation modes). A solve that stops before the tolerance says so (`converged`).}
+ *                           bench sphere and torus need 69 and 65, the 47k-triangle sphere 159 (their singularities
+ *                           drift along nearly flat rotation modes). A solve that stops before the tolerance says so (`converged`).}
  *     \cgalParamType{int}
  *     \cgalParamDefault{200}
  *   \cgalParamNEnd

@@ -193,6 +193,21 @@ struct Gl_planar_options
   std::size_t radial_sweep_min_unknowns = 60000;
 };
 
+// Tuning of the general (surface) Newton path, see Ginzburg_landau_solver::newton_general(). Measured on the bench
+// surfaces (3.5k triangles) and the 47k-triangle sphere: mu_down 10 (the old rule's factor) or 2 and mu_up 2 take
+// as many steps or more; a looser CG (max_forcing 0.1) takes more steps (sphere at 47k: 175 instead of 159).
+struct Gl_general_options
+{
+  double rho_good = 0.75;    // actual / predicted decrease above which the shift is lowered (after a full step)
+  double rho_bad = 0.25;     // ... below which it is raised
+  double mu_down = 3.;
+  double mu_up = 4.;
+  double mu_zero = 1e-6;     // a shift below this goes to 0 on its next decrease
+  double max_forcing = 1e-2; // CG steps with the last factor: cap of the forcing term (see forcing_term())
+  int max_cg_iterations = 30;
+  bool two_step_subspace = true; // the step minimises the model over span{Newton direction, previous step}
+};
+
 class Ginzburg_landau_solver
 {
 public:
@@ -492,52 +507,75 @@ public:
       if(verbose) std::cerr << "[cross field] planar path gave up, general Newton from here\n";
     }
 
-    Sp_matrix H = free_block_of_A();
-    add_penalty_to_diagonal(H, 1.);
-    ensure_diagonal_blocks(H);
-    const std::vector<double> base(H.valuePtr(), H.valuePtr() + H.nonZeros());
-    const std::vector<std::array<int, 4> > slots = block_slots(H);
-    Sparse_spd_solver solver;
-    solver.analyze(H);
+    newton_general(x, E, g, g0, max_iterations, tolerance, verbose, rep);
+    rep.energy = E;
+    rep.residual = g.norm() / g0;
+    rep.converged = rep.residual <= tolerance;
+    return rep;
+  }
 
-    // Levenberg-style shift mu (dimensionless, relative to the potential's scale m_e/eps^2):
-    // H(mu) = H + mu (m_e/eps^2) I. The exact Hessian (mu = 0) keeps Newton's quadratic convergence
-    // near the minimiser; mu = 1 makes every potential block positive semi-definite, so the
-    // factorisation of H(1) cannot fail (A_ff is positive definite with at least one aligned edge
-    // per component, or thanks to the potential otherwise).
-    double mu = 0.;
-    // Inexact Newton: while the steps are full, the Hessian changes little from one step to the
-    // next, so the last factorisation preconditions conjugate gradients on the new Hessian (a few
-    // solves instead of a factorisation). CG stops on negative curvature or when it does not reach
-    // the forcing tolerance; the step then falls back to a fresh factorisation.
-    bool stale_factor_usable = false;
+  void set_general_options(const Gl_general_options& o) { m_general_options = o; }
+
+private:
+  // General (surface) Newton: Levenberg-Marquardt on the exact Hessian. A step solves
+  // H(mu) d = -g with H(mu) = H + mu (m_e/eps^2) I (mu dimensionless, relative to the potential's
+  // scale; mu = 1 makes every potential block positive semi-definite, so H(1) can be factorised).
+  // The shift follows the ratio rho of the actual decrease of E to the decrease predicted by the
+  // quadratic model with the exact Hessian, -(g.d + d.H d / 2): a step that the model predicted
+  // well (rho > rho_good) lowers mu by mu_down, a poor one (rho < rho_bad) raises it by mu_up, and
+  // mu stays as it is in between. A poor step is backtracked (Armijo) before it is taken, so E never
+  // increases. The rule this replaces (mu down by 10 after every full step, up by 10 after a damped
+  // one) alternated between a shift that worked and one ten times smaller whose step had to be halved,
+  // the gradient growing tenfold each time: bench sphere 73 steps and 36 factorisations, torus 80 and
+  // 37 (now 69 and 22, 65 and 19). While the steps are full, the last factorisation preconditions
+  // conjugate gradients on the current H(mu) (a few solves instead of a factorisation). The symbolic
+  // analysis of the Hessian's pattern is done once per solver object: the continuation stages share it.
+  bool newton_general(Vector& x, double& E, Vector& g, double g0, int max_iterations, double tolerance,
+                      bool verbose, Gl_report& rep) const
+  {
     typedef std::chrono::steady_clock Clock;
-    for(int it = rep.iterations; it < max_iterations; ++it)
+    const Gl_general_options& o = m_general_options;
+    if(m_hessian_slots.empty())
     {
-      if(g.norm() <= tolerance * g0)
-        break;
-      Vector d;
+      m_hessian = free_block_of_A();
+      add_penalty_to_diagonal(m_hessian, 1.);
+      ensure_diagonal_blocks(m_hessian);
+      m_hessian_base.assign(m_hessian.valuePtr(), m_hessian.valuePtr() + m_hessian.nonZeros());
+      m_hessian_slots = block_slots(m_hessian);
+      m_hessian_solver.analyze(m_hessian);
+    }
+    Sp_matrix& H = m_hessian;
+    Sparse_spd_solver& solver = m_hessian_solver;
+    const std::size_t nf = m_free_edges.size();
+    Vector c(2 * nf); // the shift's diagonal, m_e/eps^2 on both components
+    for(std::size_t k = 0; k < nf; ++k) c[2 * k] = c[2 * k + 1] = m_mass[m_free_edges[k]] * m_inv_eps2;
+    double mu = 0.;
+    bool stale_factor_usable = false;
+    Vector d, xt, Hd, s_prev;
+    while(rep.iterations < max_iterations)
+    {
+      const double gn = g.norm();
+      if(gn <= tolerance * g0) break;
+      set_hessian(H, m_hessian_base, m_hessian_slots, x, mu);
       double slope = 0.;
-      bool ok = false;
+      bool ok = false, inexact = false;
       if(stale_factor_usable)
       {
-        set_hessian(H, base, slots, x, mu);
-        const double eta = forcing_term(1e-2, g.norm(), g0, tolerance);
+        const double eta = forcing_term(o.max_forcing, gn, g0, tolerance);
         const auto tc = Clock::now();
-        int cg_iterations = 0;
-        ok = preconditioned_cg(H, solver, g, d, eta, 30, cg_iterations);
-        rep.cg_iterations += cg_iterations;
+        int k = 0;
+        ok = preconditioned_cg(H, solver, g, d, eta, o.max_cg_iterations, k);
+        rep.cg_iterations += k;
         rep.cg_seconds += std::chrono::duration<double>(Clock::now() - tc).count();
         if(ok)
         {
           slope = g.dot(d);
           ok = std::isfinite(slope) && slope < 0.;
         }
-        if(ok) ++rep.inexact_steps;
+        inexact = ok;
       }
       while(!ok)
       {
-        set_hessian(H, base, slots, x, mu);
         const auto tf = Clock::now();
         ok = solver.factorize(H);
         rep.factor_seconds += std::chrono::duration<double>(Clock::now() - tf).count();
@@ -551,59 +589,91 @@ public:
         if(!ok)
         {
           if(mu >= 1.) break;
-          mu = (std::min)(1., mu == 0. ? mu_first() : mu_up() * mu);
+          mu = (std::min)(1., mu == 0. ? mu_first() : o.mu_up * mu);
+          set_hessian(H, m_hessian_base, m_hessian_slots, x, mu);
         }
       }
       if(!ok)
       {
-        if(verbose) std::cerr << "[cross field] no descent direction at iteration " << it << "\n";
-        break;
+        if(verbose) std::cerr << "[cross field] no descent direction at iteration " << rep.iterations << "\n";
+        return false;
       }
+      if(inexact) ++rep.inexact_steps;
       if(mu > 0.) ++rep.modified_hessian_steps;
-      // Armijo backtracking
-      double t = 1.;
-      Vector xt = x;
-      double Et = E;
+      // predicted decrease with the exact Hessian: d.H(0) d = d.H(mu) d - mu sum c |d|^2
+      Hd = H * d;
+      double dHd = d.dot(Hd) - mu * d.cwiseAbs2().dot(c);
+      double predicted = -(slope + 0.5 * dHd);
+      // The singularities drift along nearly flat modes for many steps in a row, each step limited by the shift: the
+      // step taken is the minimiser of the exact quadratic model over span{d, previous step} (two more products with
+      // H), when that model is convex there and predicts more decrease than d alone. Bench sphere at 47k triangles:
+      // 195 -> 159 Newton steps, CPU 60 -> 47 s (3 previous steps instead of 1: 160 steps, 50 s).
+      if(o.two_step_subspace && s_prev.size() == d.size())
+      {
+        const Vector Hs = H * s_prev - mu * c.cwiseProduct(s_prev);
+        const double a11 = dHd, a12 = s_prev.dot(Hd) - mu * s_prev.dot(c.cwiseProduct(d)), a22 = s_prev.dot(Hs);
+        const double b1 = slope, b2 = g.dot(s_prev);
+        const double det = a11 * a22 - a12 * a12;
+        if(a11 > 0. && a22 > 0. && det > 1e-12 * a11 * a22)
+        {
+          const double al = -(a22 * b1 - a12 * b2) / det, be = -(a11 * b2 - a12 * b1) / det;
+          const double predicted2 = -0.5 * (al * b1 + be * b2);
+          if(predicted2 > predicted && al > 0.)
+          {
+            Vector dn = al * d + be * s_prev;
+            const double sl = g.dot(dn);
+            if(std::isfinite(sl) && sl < 0.)
+            {
+              d.swap(dn);
+              slope = sl;
+              predicted = predicted2;
+            }
+          }
+        }
+      }
+      const auto tl = Clock::now();
+      double t = 1., Et = E, rho = 0.;
       bool accepted = false;
       for(int ls = 0; ls < 40; ++ls)
       {
         xt = x;
         add_free(xt, d, t);
-        Et = energy(xt);
-        if(Et <= E + 1e-4 * t * slope)
+        // E(x + t d) - E(x) term by term: it keeps its accuracy near the rounding floor of E
+        const double dE = energy_change(x, xt);
+        if(ls == 0) rho = predicted > 0. ? -dE / predicted : 0.;
+        if(dE <= 1e-4 * t * slope)
         {
+          Et = energy(xt);
+          if(!(Et <= E)) Et = E + dE; // rounding of the sums: the change itself is the better value
           accepted = true;
           break;
         }
         t *= 0.5;
       }
-      if(!accepted || !(Et <= E))
+      rep.line_search_seconds += std::chrono::duration<double>(Clock::now() - tl).count();
+      if(!accepted)
       {
-        if(verbose) std::cerr << "[cross field] line search failed at iteration " << it << "\n";
-        break;
+        if(verbose) std::cerr << "[cross field] line search failed at iteration " << rep.iterations << "\n";
+        return false;
       }
       const double used_mu = mu;
+      if(t == 1. && rho > o.rho_good) mu = (mu < o.mu_zero) ? 0. : mu / o.mu_down;
+      else if(t < 1. || rho < o.rho_bad) mu = (std::min)(1., (std::max)(mu_first(), o.mu_up * mu));
       stale_factor_usable = (t == 1.);
-      // trust the quadratic model more after a full step, less after a damped one
-      if(t == 1.) mu = (mu < 1e-6) ? 0. : mu / mu_down();
-      else mu = (std::min)(1., (std::max)(mu_first(), mu_up() * mu));
+      s_prev = t * d;
       x.swap(xt);
       E = Et;
       g = gradient(x);
       ++rep.iterations;
       rep.history.push_back(E);
       if(verbose)
-        std::cerr << "[cross field] Newton " << rep.iterations << ": E = " << E << ", |g|/|g0| = "
-                  << g.norm() / g0 << ", step " << t << ", shift " << used_mu << ", factorisations " << rep.factorizations
-                  << ", inexact steps " << rep.inexact_steps << "\n";
+        std::cerr << "[cross field] Newton " << rep.iterations << ": E = " << E << ", |g|/|g0| = " << g.norm() / g0
+                  << ", step " << t << ", rho " << rho << ", shift " << used_mu << ", factorisations "
+                  << rep.factorizations << ", inexact steps " << rep.inexact_steps << ", CG " << rep.cg_iterations << "\n";
     }
-    rep.energy = E;
-    rep.residual = g.norm() / g0;
-    rep.converged = rep.residual <= tolerance;
-    return rep;
+    return true;
   }
 
-private:
   // Planar truncated Newton. On a planar mesh the Hessian is H = K (x) I_2 + D, K the real CR
   // Laplacian of the free edges (+ the weak penalty) shared by both components and D the potential's
   // 2x2 blocks, (m/eps^2) [(|w|^2 - 1) I + 2 w w^T]: in the frame of w_e (radial, tangential) D_e is
@@ -835,7 +905,6 @@ private:
 
   // conjugate gradients on H d = -g, preconditioned by a factorisation of a nearby Hessian;
   // false on negative curvature or when |H d + g| <= eta |g| is not reached in maxit iterations
-  // (iterations: how many were done, whatever the outcome)
   static bool preconditioned_cg(const Sp_matrix& H, const Sparse_spd_solver& P, const Vector& g, Vector& d,
                                 double eta, int maxit, int& iterations)
   {
@@ -970,11 +1039,8 @@ private:
     }
   }
 
-  // shift schedule: first non-zero shift, growth on a failed factorisation (or a damped step),
-  // decrease after a full step
+  // the first non-zero shift (general path)
   static double mu_first() { return 1e-3; }
-  static double mu_up() { return 10.; }
-  static double mu_down() { return 10.; }
   // A restricted to the free variables
   Sp_matrix free_block_of_A() const
   {
@@ -1135,6 +1201,13 @@ private:
   bool m_real; // A has no coupling between Re and Im (planar meshes)
   bool m_scalar_A; // m_A is the n x n operator of each component
   Gl_planar_options m_planar_options;
+  Gl_general_options m_general_options;
+  // general path: the Hessian's pattern (A_ff + P + the 2x2 diagonal blocks), its values without
+  // the potential, the positions of the diagonal blocks and the analysed solver, built on first use
+  mutable Sp_matrix m_hessian;
+  mutable std::vector<double> m_hessian_base;
+  mutable std::vector<std::array<int, 4> > m_hessian_slots;
+  mutable Sparse_spd_solver m_hessian_solver;
   Sp_matrix m_K; // planar: scalar block of A_ff + P (n_free x n_free)
   // planar: m_A is freed, the energy uses m_K, (A x_c)_f and x_c^T A_cc x_c / 2 (see keep_only_free_block())
   bool m_free_block_only = false;
