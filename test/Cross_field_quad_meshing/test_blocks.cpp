@@ -1113,11 +1113,26 @@ int main()
             " crossings, " + std::to_string(ma.same_family) + " of one family, " + std::to_string(ma.split) +
             " connections split); " + std::to_string(on_host) + " of " + std::to_string(stopped) +
             " T-junction ends lie on their kept host; singularity ends kept; deterministic");
+      // the rule's output crosses itself only where two parts that must stay whole (hosts of cut limit cycles' ends,
+      // there from the start) cross: running it again finds few crossings (45 of 437 when those hosts crossed freely)
+      auto again = a;
+      CGAL::Cross_field_quad_meshing::internal::Surface_motorcycle_stats m2;
+      CGAL::Cross_field_quad_meshing::internal::surface_motorcycle_rule(tr, again, m2);
+      check(m2.crossings < 15, "bob: the motorcycle rule's output has " + std::to_string(m2.crossings) + " crossings left (of " +
+                               std::to_string(ma.crossings) + ")");
       auto seps2 = seps;
       const auto bd = CFQM::build_block_decomposition(m, seps2, sings, corners);
-      check(bd.stats.motorcycle_retry && bd.blocks.size() < 100 && bd.stats.motorcycle_stops == ma.cuts,
+      std::size_t invalid = 0;
+      for(const auto& b : bd.blocks) if(!b.is_valid()) ++invalid;
+      const double area = surface_area(m);
+      // the retry drops duplicate curves at nodes first (a connection arriving along a slot another separatrix of the
+      // node leaves by), so no singularity has a curve too many: 12 invalid blocks and 6 misplaced singularities before
+      check(bd.stats.motorcycle_retry && bd.blocks.size() < 100 && bd.stats.motorcycle_stops == ma.cuts && invalid <= 8 &&
+              bd.stats.singularities_misplaced <= 2 && std::abs(bd.area - area) < 1e-9 * area,
             "bob: the decomposition keeps the motorcycle retry: " + std::to_string(bd.blocks.size()) +
-            " blocks (353 with the full traces), valid " + std::to_string(int(bd.valid)));
+            " blocks (353 with the full traces), " + std::to_string(invalid) + " invalid, " +
+            std::to_string(bd.stats.singularities_misplaced) + " singularities misplaced, block areas sum to the surface's, valid " +
+            std::to_string(int(bd.valid)));
     }
   }
 

@@ -760,7 +760,11 @@ bool surface_motorcycle_rule(const Tracer& tr, std::vector<Sep>& seps, Surface_m
     const Sep& s = seps[i];
     if(!s.kept() || s.cut || s.points.size() < 2 || s.segment_faces.size() + 1 != s.points.size()) continue;
     use[i] = 1;
-    two[i] = s.end_kind == Separatrix_end_kind::SINGULARITY || s.end_kind == Separatrix_end_kind::CORNER;
+    // a connection into a corner from a singularity has one rider, from the singularity: the corner (where curves
+    // that reach the border or a feature edge next to it are snapped) needs no curve there, and two riders from one
+    // corner within a few degrees of each other would make a sliver block
+    two[i] = s.end_kind == Separatrix_end_kind::SINGULARITY ||
+             (s.end_kind == Separatrix_end_kind::CORNER && s.start_kind != Separatrix_end_kind::SINGULARITY);
     pos[i].assign(1, 0.);
     for(std::size_t k = 0; k + 1 < s.points.size(); ++k) pos[i].push_back(pos[i].back() + (to_vec3(s.points[k + 1]) - to_vec3(s.points[k])).norm());
   }
@@ -816,7 +820,29 @@ bool surface_motorcycle_rule(const Tracer& tr, std::vector<Sep>& seps, Surface_m
   std::vector<double> stop_time(2 * n, inf), stop_pos(2 * n, 0.);
   std::vector<long> stop(2 * n, -1);
   auto length = [&](std::size_t i) { return pos[i].back(); };
-  auto time_at = [&](std::size_t r, double p) { return r % 2 ? length(r / 2) - p : p; };
+  auto run_time = [&](std::size_t r, double p) { return r % 2 ? length(r / 2) - p : p; };
+  // The T-junction ends of cut limit cycles: their host must still be there, so a rider does not stop before the
+  // farthest such junction on its part of the curve (protect[r]: the arc length it must reach, from its start).
+  std::vector<double> protect(2 * n, -1.);
+  for(std::size_t i = 0; i < n; ++i)
+  {
+    const Sep& s = seps[i];
+    if(!use[i] || s.end_kind != Separatrix_end_kind::T_JUNCTION || s.end_index >= n || !use[s.end_index]) continue;
+    const std::size_t h = s.end_index;
+    const Vec3 e = to_vec3(s.points.back());
+    double best = inf, at = 0.;
+    for(std::size_t k = 0; k < seps[h].points.size(); ++k)
+    {
+      const double d = (to_vec3(seps[h].points[k]) - e).norm();
+      if(d < best) { best = d; at = pos[h][k]; }
+    }
+    const bool back = two[h] && at > 0.5 * length(h);
+    const std::size_t r = 2 * h + (back ? 1 : 0);
+    protect[r] = (std::max)(protect[r], run_time(r, at));
+  }
+  // a rider's part up to its protected point is there from the start (time 0), like the boundary: every rider that
+  // crosses it later stops there, so the host of a cut limit cycle's end is whole up to it and crosses nothing there
+  auto time_at = [&](std::size_t r, double p) { const double t = run_time(r, p); return t <= protect[r] ? 0. : t; };
   auto covers = [&](std::size_t r, double p) {
     const std::size_t i = r / 2;
     const double t = time_at(r, p);
@@ -847,30 +873,12 @@ bool surface_motorcycle_rule(const Tracer& tr, std::vector<Sep>& seps, Surface_m
     if(p.early != q.early) return p.early < q.early;
     return p.x < q.x;
   });
-  // The T-junction ends of cut limit cycles: their host must still be there, so a rider does not stop before the
-  // farthest such junction on its part of the curve (protect[r]: the arc length it must reach, from its start).
-  std::vector<double> protect(2 * n, -1.);
-  for(std::size_t i = 0; i < n; ++i)
-  {
-    const Sep& s = seps[i];
-    if(!use[i] || s.end_kind != Separatrix_end_kind::T_JUNCTION || s.end_index >= n || !use[s.end_index]) continue;
-    const std::size_t h = s.end_index;
-    const Vec3 e = to_vec3(s.points.back());
-    double best = inf, at = 0.;
-    for(std::size_t k = 0; k < seps[h].points.size(); ++k)
-    {
-      const double d = (to_vec3(seps[h].points[k]) - e).norm();
-      if(d < best) { best = d; at = pos[h][k]; }
-    }
-    const bool back = two[h] && at > 0.5 * length(h);
-    const std::size_t r = 2 * h + (back ? 1 : 0);
-    protect[r] = (std::max)(protect[r], time_at(r, at));
-  }
   for(const Event& ev : events)
   {
-    if(stop_time[ev.late] < inf || !(ev.time > protect[ev.late])) continue;
     const Crossing& c = X[ev.x];
     const double early_pos = ev.a_late ? c.b.s : c.a.s;
+    // a late rider there from the start: two protected parts cross (left as a crossing)
+    if(stop_time[ev.late] < inf || !(ev.time > 0.) || !(run_time(ev.late, ev.late_pos) > protect[ev.late])) continue;
     if(!covers(ev.late, ev.late_pos) || !covers(ev.early, early_pos)) continue;
     stop_time[ev.late] = ev.time; stop_pos[ev.late] = ev.late_pos;
     stop[ev.late] = long(ev.x) * 2 + (ev.a_late ? 0 : 1);
@@ -957,6 +965,83 @@ bool surface_motorcycle_rule(const Tracer& tr, std::vector<Sep>& seps, Surface_m
     ++st.split;
   }
   return true;
+}
+
+// Duplicate curves at a node (beyond the paper; part of the motorcycle retry, before the rule). A singularity or
+// corner starts one separatrix per slot (its start directions), and a separatrix that arrives at it should come in
+// along a slot whose own separatrix is gone (the same field line traced from the other end). When a node ends more
+// kept separatrices than it started, the closest two (their chords to the first polyline point two mean edge
+// lengths away, under `degrees` apart) are one field line traced twice: a connection that arrived along a slot
+// whose own separatrix went on past its far end (the capture tolerances matched the arrival to another slot), or
+// two connections into one slot of a corner. Left in, the two run side by side into a sliver block with a corner
+// of a few degrees, and the node has a curve too many. One of the pair becomes redundant: the one whose other end is
+// not a singularity (a corner, the boundary, a T-junction, the length bound), else the longer one; two whose other
+// ends are both singularities are left alone (either would take a curve from it). Repeated until the node has as
+// many curves as slots or no two are that close. Returns the number made redundant.
+template <class Tracer, class Sep>
+std::size_t surface_drop_duplicate_curves(const Tracer& tr, std::vector<Sep>& seps, double degrees = 45.)
+{
+  auto is_node = [](Separatrix_end_kind k) { return k == Separatrix_end_kind::SINGULARITY || k == Separatrix_end_kind::CORNER; };
+  const double r = 2. * tr.mean_edge_length, cos_max = std::cos(degrees * CGAL_PI / 180.);
+  typedef std::pair<int, std::size_t> Node; // (kind, index)
+  struct Leave { std::size_t sep; Vec3 dir; };
+  std::map<Node, std::vector<Leave> > at;
+  std::map<Node, std::size_t> slots;
+  // the separatrix's other end (from `node`) is a singularity
+  auto far_singular = [&](std::size_t i, const Node& node) {
+    const Sep& s = seps[i];
+    const bool from_start = int(s.start_kind) == node.first && s.start_index == node.second;
+    return (from_start ? s.end_kind : s.start_kind) == Separatrix_end_kind::SINGULARITY;
+  };
+  for(std::size_t i = 0; i < seps.size(); ++i)
+  {
+    const Sep& s = seps[i];
+    if(s.cut) continue;
+    if(is_node(s.start_kind)) ++slots[Node(int(s.start_kind), s.start_index)];
+    if(!s.kept() || s.points.size() < 2) continue;
+    for(int end = 0; end < 2; ++end)
+    {
+      const Separatrix_end_kind k = end ? s.end_kind : s.start_kind;
+      if(!is_node(k)) continue;
+      const std::size_t m = s.points.size();
+      const Vec3 o = to_vec3(s.points[end ? m - 1 : 0]);
+      Vec3 q = to_vec3(s.points[end ? 0 : m - 1]);
+      for(std::size_t j = 1; j < m; ++j)
+      {
+        const Vec3 p = to_vec3(s.points[end ? m - 1 - j : j]);
+        if((p - o).norm() >= r) { q = p; break; }
+      }
+      if(!((q - o).norm() > 0.)) continue;
+      at[Node(int(k), end ? s.end_index : s.start_index)].push_back(Leave{ i, (q - o).normalized() });
+    }
+  }
+  std::size_t dropped = 0;
+  for(const auto& node : at)
+  {
+    const std::vector<Leave>& L = node.second;
+    for(;;)
+    {
+      std::size_t count = 0;
+      for(const Leave& l : L) if(seps[l.sep].kept()) ++count;
+      if(count <= slots[node.first]) break;
+      long best_a = -1, best_b = -1; double best = cos_max;
+      for(std::size_t a = 0; a < L.size(); ++a)
+        for(std::size_t b = a + 1; b < L.size(); ++b)
+        {
+          if(L[a].sep == L[b].sep || !seps[L[a].sep].kept() || !seps[L[b].sep].kept()) continue;
+          if(far_singular(L[a].sep, node.first) && far_singular(L[b].sep, node.first)) continue; // either would take a curve from a singularity
+          const double c = L[a].dir.dot(L[b].dir);
+          if(c > best) { best = c; best_a = long(a); best_b = long(b); }
+        }
+      if(best_a < 0) break;
+      const std::size_t i = L[std::size_t(best_a)].sep, j = L[std::size_t(best_b)].sep;
+      const bool ci = far_singular(i, node.first), cj = far_singular(j, node.first);
+      const std::size_t loser = ci != cj ? (ci ? j : i) : (seps[j].length < seps[i].length ? i : j);
+      seps[loser].redundant = true;
+      ++dropped;
+    }
+  }
+  return dropped;
 }
 
 // The surface version of `build_block_decomposition()`, see there.
@@ -1217,6 +1302,7 @@ void build_surface_block_decomposition(const TriangleMesh& tm, const VPM& vpm, S
   run(input, bd);
   if(bd.valid || !may_retry) return;
   Surface_motorcycle_stats ms;
+  surface_drop_duplicate_curves(tr, original.separatrices);
   if(!surface_motorcycle_rule(tr, original.separatrices, ms)) return;
   original.update_counts();
   BD second;
