@@ -1120,6 +1120,11 @@ int main()
       CGAL::Cross_field_quad_meshing::internal::surface_motorcycle_rule(tr, again, m2);
       check(m2.crossings < 15, "bob: the motorcycle rule's output has " + std::to_string(m2.crossings) + " crossings left (of " +
                                std::to_string(ma.crossings) + ")");
+      // the retry's rule runs on the traces with the duplicate curves at nodes dropped
+      auto dedup = seps.separatrices;
+      CGAL::Cross_field_quad_meshing::internal::Surface_motorcycle_stats md;
+      const std::size_t duplicates = CGAL::Cross_field_quad_meshing::internal::surface_drop_duplicate_curves(tr, dedup);
+      CGAL::Cross_field_quad_meshing::internal::surface_motorcycle_rule(tr, dedup, md);
       auto seps2 = seps;
       const auto bd = CFQM::build_block_decomposition(m, seps2, sings, corners);
       std::size_t invalid = 0;
@@ -1127,9 +1132,9 @@ int main()
       const double area = surface_area(m);
       // the retry drops duplicate curves at nodes first (a connection arriving along a slot another separatrix of the
       // node leaves by), so no singularity has a curve too many: 12 invalid blocks and 6 misplaced singularities before
-      check(bd.stats.motorcycle_retry && bd.blocks.size() < 100 && bd.stats.motorcycle_stops == ma.cuts && invalid <= 8 &&
+      check(bd.stats.motorcycle_retry && bd.blocks.size() < 100 && duplicates > 0 && bd.stats.motorcycle_stops == md.cuts && invalid <= 8 &&
               bd.stats.singularities_misplaced <= 2 && std::abs(bd.area - area) < 1e-9 * area,
-            "bob: the decomposition keeps the motorcycle retry: " + std::to_string(bd.blocks.size()) +
+            "bob: the decomposition keeps the motorcycle retry (" + std::to_string(duplicates) + " duplicate curves dropped): " + std::to_string(bd.blocks.size()) +
             " blocks (353 with the full traces), " + std::to_string(invalid) + " invalid, " +
             std::to_string(bd.stats.singularities_misplaced) + " singularities misplaced, block areas sum to the surface's, valid " +
             std::to_string(int(bd.valid)));
