@@ -516,6 +516,18 @@ void test_sharp_corner_truncation()
       ++new_corners;
   check(new_corners == 2, "two corners of 90 + 30/2 = 105 degrees, one quad each, at the ends of the cut (" +
                              std::to_string(new_corners) + ")");
+  {
+    // an input point inside the triangle the tip would lose (an isolated point at 0.01 from it): the tip stays
+    CFQM::Planar_domain<K> dp = d;
+    dp.points.push_back(Point_2(0.01, 0.));
+    std::vector<std::array<double, 3> > none;
+    CFQM::Sharp_corner_truncation tp = truncation;
+    tp.cut = &none;
+    Mesh mp;
+    CFQM::triangulate_planar_domain(dp, mp, QMP::target_edge_length(0.05).sharp_corner_truncation(tp));
+    check(none.empty() && has_vertex_at(mp, 0, 0) && has_vertex_at(mp, 0.01, 0),
+          "a point inside the tip's triangle keeps the tip (" + std::to_string(none.size()) + " cut)");
+  }
   Mesh again;
   CFQM::triangulate_planar_domain(d, again, QMP::target_edge_length(0.05).sharp_corner_truncation(truncation));
   check(again.number_of_vertices() == m.number_of_vertices() && again.number_of_faces() == m.number_of_faces() &&

@@ -24,6 +24,7 @@
 #include <CGAL/Polygon_with_holes_2.h>
 #include <CGAL/box_intersection_d.h>
 #include <CGAL/Kernel_traits.h>
+#include <CGAL/intersections.h>
 #include <CGAL/boost/graph/Euler_operations.h>
 #include <CGAL/boost/graph/helpers.h>
 #include <CGAL/boost/graph/properties.h>
@@ -35,6 +36,7 @@
 #include <cstdio>
 #include <deque>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -292,11 +294,10 @@ bool truncate_sharp_corners(CDT& cdt, const std::vector<typename CDT::Vertex_han
   auto xy = [](const Point& p) { return std::array<double, 2>{{CGAL::to_double(p.x()), CGAL::to_double(p.y())}}; };
   struct Tip { Vertex_handle v, a, b; double angle; };
   std::vector<Tip> tips;
-  std::vector<Vertex_handle> listed;
+  std::set<Vertex_handle> listed; // membership only: the tips come in input order
   for(const Vertex_handle v : input)
   {
-    if(std::find(listed.begin(), listed.end(), v) != listed.end()) continue; // a repeated input point
-    listed.push_back(v);
+    if(!listed.insert(v).second) continue; // a repeated input point
     std::vector<Vertex_handle> ends;
     typename CDT::Edge_circulator ec = cdt.incident_edges(v), edone = ec;
     do
@@ -338,16 +339,26 @@ bool truncate_sharp_corners(CDT& cdt, const std::vector<typename CDT::Vertex_han
     const double s = (std::min)({t.depth / std::cos(0.5 * tip.angle * CGAL_PI / 180.), 0.45 * la, 0.45 * lb});
     const Point p1(c[0] + s * (a[0] - c[0]) / la, c[1] + s * (a[1] - c[1]) / la);
     const Point p2(c[0] + s * (b[0] - c[0]) / lb, c[1] + s * (b[1] - c[1]) / lb);
+    // another vertex in the triangle the tip would lose: search the faces that meet it, from the tip's fan outwards
+    // (the triangle is small: a few faces, not the whole triangulation)
+    const typename CDT::Geom_traits::Triangle_2 lost(tip.v->point(), p1, p2);
     bool blocked = false;
-    for(const Vertex_handle w : cdt.finite_vertex_handles())
+    std::set<Face_handle> seen;
+    std::vector<Face_handle> todo;
+    typename CDT::Face_circulator fc = cdt.incident_faces(tip.v), fdone = fc;
+    do if(!cdt.is_infinite(fc)) { seen.insert(fc); todo.push_back(fc); } while(++fc != fdone);
+    while(!todo.empty() && !blocked)
     {
-      if(w == tip.v) continue;
-      const Point& q = w->point();
-      const CGAL::Orientation o1 = CGAL::orientation(tip.v->point(), p1, q), o2 = CGAL::orientation(p1, p2, q),
-                              o3 = CGAL::orientation(p2, tip.v->point(), q);
-      const bool all_left = o1 != CGAL::RIGHT_TURN && o2 != CGAL::RIGHT_TURN && o3 != CGAL::RIGHT_TURN;
-      const bool all_right = o1 != CGAL::LEFT_TURN && o2 != CGAL::LEFT_TURN && o3 != CGAL::LEFT_TURN;
-      if(all_left || all_right) { blocked = true; break; }
+      const Face_handle f = todo.back();
+      todo.pop_back();
+      for(int i = 0; i < 3; ++i)
+      {
+        const Vertex_handle w = f->vertex(i);
+        if(w != tip.v && !lost.has_on_unbounded_side(w->point())) { blocked = true; break; }
+        const Face_handle nb = f->neighbor(i);
+        if(cdt.is_infinite(nb) || seen.count(nb)) continue;
+        if(CGAL::do_intersect(lost, cdt.triangle(nb))) { seen.insert(nb); todo.push_back(nb); }
+      }
     }
     if(blocked) continue;
     Face_handle f;
