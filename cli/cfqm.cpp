@@ -264,6 +264,7 @@ struct Domain
   std::optional<CFQM::Plane_frame<K> > frame; // set when a planar mesh was moved into z = 0
   double size = 0; // the target edge length in force
   std::vector<std::array<double, 3> > cut_corners; // mesh of a polygon: (x, y, angle) of the tips cut off
+  double cut_depth = 0.;                            // ... and how far from the tip
 };
 
 std::vector<std::vector<Point_2> > boundary_polylines_2(const Mesh& m)
@@ -310,7 +311,7 @@ Domain load_domain(const Options& o, json& report, const Progress& progress, jso
     CFQM::Sharp_corner_truncation truncation;
     if(o.stage == Stage::MESH) {
       truncation.max_angle = o.cut_sharp_corners;
-      truncation.depth = 0.08 * d.size;
+      truncation.depth = d.cut_depth = 0.08 * d.size;
       truncation.cut = &d.cut_corners;
     }
     CFQM::triangulate_planar_domain(pslg, d.mesh,
@@ -864,7 +865,7 @@ int run(const Options& o, json& report, Written_outputs& written)
   if(o.stage == Stage::MESH && d.from_polygon) {
     json cut = json::array();
     for(const auto& c : d.cut_corners)
-      cut.push_back({{"position", {c[0], c[1]}}, {"angle_degrees", c[2]}, {"depth", 0.08 * d.size}});
+      cut.push_back({{"position", {c[0], c[1]}}, {"angle_degrees", c[2]}, {"depth", d.cut_depth}});
     report["input"]["cut_corners"] = cut;
   }
   // `mesh` on a planar domain meshes each connected component on its own (quad_mesh_planar_domain()) and

@@ -659,17 +659,23 @@ inline std::pair<double, double> local_quality_3(const std::vector<P3>& x, const
   return std::make_pair(mn, dev);
 }
 
-// The tangent plane of the surface mesh at vertex v for the finishing moves: `n` the normalised sum of the Newell
-// normals of its quads `inc`, `t1` the direction of `seed` projected into the plane, `t2` = n x t1. False when
-// either is degenerate.
-inline bool tangent_frame(const std::vector<P3>& x, const std::vector<std::array<std::size_t, 4> >& quads,
-                          const std::vector<std::size_t>& inc, const P3& seed, P3& t1, P3& t2)
+// The unit normal of the surface mesh at a vertex for the finishing moves: the normalised sum of the Newell normals
+// of its quads `inc`. False when it is degenerate.
+inline bool mean_quad_normal(const std::vector<P3>& x, const std::vector<std::array<std::size_t, 4> >& quads,
+                             const std::vector<std::size_t>& inc, P3& n)
 {
-  P3 n = {{0., 0., 0.}};
+  n = {{0., 0., 0.}};
   for(std::size_t q : inc) { const P3 a = newell_normal(x, quads[q]); for(int d = 0; d < 3; ++d) n[d] += a[d]; }
   const double nn = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
   if(!(nn > 0.)) return false;
   for(int d = 0; d < 3; ++d) n[d] /= nn;
+  return true;
+}
+
+// The tangent plane at a vertex of unit normal `n`: `t1` the direction of `seed` projected into it, `t2` = n x t1.
+// False when the projection is degenerate.
+inline bool tangent_frame(const P3& n, const P3& seed, P3& t1, P3& t2)
+{
   t1 = seed;
   const double tn = t1[0] * n[0] + t1[1] * n[1] + t1[2] * n[2];
   for(int d = 0; d < 3; ++d) t1[d] -= tn * n[d];
@@ -782,15 +788,10 @@ std::size_t surface_corner_energy_sweeps(std::vector<P3>& x, const std::vector<s
       const double E0 = energy_at(v, grad, H);
       if(!(E0 > 0.)) continue;
       // the tangent plane, seeded by a coordinate axis not too close to the normal (the derivatives are in 3D)
-      P3 t1, t2, axis = {{0., 0., 0.}};
-      {
-        P3 n = {{0., 0., 0.}};
-        for(std::size_t q : inc[v]) { const P3 a = newell_normal(x, quads[q]); for(int d = 0; d < 3; ++d) n[d] += a[d]; }
-        const double nn = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-        if(!(nn > 0.)) continue;
-        axis[std::abs(n[0] / nn) < 0.6 ? 0 : (std::abs(n[1] / nn) < 0.6 ? 1 : 2)] = 1.;
-      }
-      if(!tangent_frame(x, quads, inc[v], axis, t1, t2)) continue;
+      P3 n, t1, t2, axis = {{0., 0., 0.}};
+      if(!mean_quad_normal(x, quads, inc[v], n)) continue;
+      axis[std::abs(n[0]) < 0.6 ? 0 : (std::abs(n[1]) < 0.6 ? 1 : 2)] = 1.;
+      if(!tangent_frame(n, axis, t1, t2)) continue;
       // 2 x 2 normal equations in (t1, t2), damped by a thousandth of their trace
       const P3* T[2] = {&t1, &t2};
       double A[2][2], r[2];
@@ -900,9 +901,9 @@ std::size_t optimize_surface_corner_angles(Surface_quad_mesh& m, const std::vect
       std::pair<double, double> cur = local_quality_3(m.points, m.quads, ref, inc[v]);
       if(cur.first < 0.) continue;
       // the tangent plane, seeded by an edge of v
-      P3 t1, t2, edge = m.points[nbr[v][0]];
+      P3 n, t1, t2, edge = m.points[nbr[v][0]];
       for(int d = 0; d < 3; ++d) edge[d] -= m.points[v][d];
-      if(!tangent_frame(m.points, m.quads, inc[v], edge, t1, t2)) continue;
+      if(!mean_quad_normal(m.points, m.quads, inc[v], n) || !tangent_frame(n, edge, t1, t2)) continue;
       double r = 0.;
       for(std::size_t w : nbr[v]) r += dist3(m.points[w], m.points[v]);
       r /= double(nbr[v].size());
