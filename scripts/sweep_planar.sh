@@ -135,8 +135,9 @@ done
 if [ "$QUICK" != "--quick" ]; then
   if command -v gmsh >/dev/null; then
     for e in e071 e095; do for lc in 0.025 0.015; do
-      gmsh -2 "$BENCH/ellipse_$e/ellipse_$e.geo" -setnumber lc $lc -format msh41 -o "$OUT/ellipse_${e}_lc$lc.msh" >/dev/null 2>&1 &&
-        run "$OUT/ellipse_${e}_lc$lc.msh" - ellipse_${e}_lc$lc
+      # the input gets its own name: run() removes $OUT/TAG.msh, its output, before meshing
+      gmsh -2 "$BENCH/ellipse_$e/ellipse_$e.geo" -setnumber lc $lc -format msh41 -o "$OUT/input_ellipse_${e}_lc$lc.msh" >/dev/null 2>&1 &&
+        run "$OUT/input_ellipse_${e}_lc$lc.msh" - ellipse_${e}_lc$lc
     done; done
   fi
   for g in $BENCH/*/; do run "$g/large.msh" - $(basename "$g")_large; done
