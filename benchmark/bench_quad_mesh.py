@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Quad-mesh benchmark: our pipeline (bench_quad_mesh) against Gmsh on the paper's planar domains.
 
-usage: bench_quad_mesh.py BENCH_BINARY [--quick]
+usage: bench_quad_mesh.py BENCH_BINARY [--quick] [--only DOMAIN,DOMAIN...]
 
 For every domain and size h:
   * ours: `bench_quad_mesh DOMAIN h --tri-size T --msh F` (cross field on a triangulation of size T,
@@ -34,6 +34,10 @@ DOMAINS = {
     "plate7holes": (("rect", 0, 0, 6, 3), [(0.80, 0.80, .35), (0.90, 2.15, .30), (2.10, 1.40, .45), (3.30, 0.65, .30),
                                            (3.40, 2.30, .35), (4.60, 1.50, .40), (5.40, 0.55, .25)], 0.1, (0.05, 0.025)),
     "lshape": (("poly", [(0, 0), (2, 0), (2, 1), (1, 1), (1, 2), (0, 2)]), [], 0.1, (0.05, 0.025)),
+    # the other bench domains, as bench_quad_mesh builds them (the square with a hole at half the scale of the bench's
+    # [-1,1]^2 with r = 0.4, hence half its sizes)
+    "square": (("rect", 0, 0, 1, 1), [], 0.08, (0.05, 0.025)),
+    "square_hole": (("rect", 0, 0, 1, 1), [(0.5, 0.5, 0.2)], 0.04, (0.025, 0.0125)),
 }
 
 GMSH_JOB = r'''
@@ -126,7 +130,16 @@ def main():
     quick = "--quick" in sys.argv
     tmp = tempfile.mkdtemp(prefix="cfqm_bench_quad_")
     rows = []
+    only = None
+    if "--only" in sys.argv:
+        only = sys.argv[sys.argv.index("--only") + 1].split(",")
+        unknown = [n for n in only if n not in DOMAINS]
+        if unknown:
+            sys.stderr.write("bench_quad_mesh.py: unknown domain(s) %s; known: %s\n" % (", ".join(unknown), ", ".join(DOMAINS)))
+            return 2
     for name, (outer, holes, tri, sizes) in DOMAINS.items():
+        if only is not None and name not in only:
+            continue
         for h in (sizes[:1] if quick else sizes):
             msh = os.path.join(tmp, "%s_%g_ours.msh" % (name, h))
             t = time.time()
