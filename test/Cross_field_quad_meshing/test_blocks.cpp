@@ -597,12 +597,54 @@ static void folded_feature_spurs()
   check(f == crease_and(1), "spurs: edges the caller marked are not dropped");
 }
 
+// face.poly triangulated at size 5.8 (as `cfqm blocks --size 5.8` does): the field puts a -1/4 singularity 5 below the
+// 127-degree top corner, 1.25 coherence lengths (the mean edge length) but 1.5 of its own face's sizes (the mesh is
+// finer at the corner), so it was not merged with the corner: its curves to the two walls beside the corner cut
+// three-cornered blocks and it touched 4 blocks. The merge radius is 1.5 coherence lengths at least: the singularity
+// is merged (the corner gets valence 2), and the pipeline's decomposition (first try, then the boundary-node retry)
+// must be valid, every block four-sided, tiling the domain
+static void face_top_corner_merge()
+{
+  std::cout << "== face.poly at size 5.8 (top corner's singularity)" << std::endl;
+  Mesh m;
+  CFQM::triangulate_planar_domain(CFQM::IO::read_poly<K>("data/public/face.poly"), m, CFQM::parameters::target_edge_length(5.8));
+  Field_map field = m.add_property_map<Edge_index, std::complex<double> >("e:cross", std::complex<double>(0., 0.)).first;
+  CFQM::compute_cross_field(m, field);
+  const auto sings = CFQM::detect_singularities(m, field);
+  const auto dom = CFQM::analyze_domain(m);
+  int top = -1;
+  for(std::size_t c = 0; c < dom.corners.size(); ++c)
+    if(std::abs(dom.corners[c].angle_degrees - 127.) < 2. && (top < 0 || dom.corners[c].position.y() > dom.corners[std::size_t(top)].position.y()))
+      top = int(c);
+  check(top >= 0, "face.poly 5.8: the 127-degree top corner is found");
+  if(top < 0) return;
+  auto seps = CFQM::trace_separatrices(m, field, sings, dom.corners);
+  BD bd = CFQM::build_block_decomposition(m, seps, sings, dom.corners);
+  CFQM::retry_with_boundary_nodes(m, field, sings, dom.corners, seps, bd);
+  int near = -1; double dn = 0.;
+  for(std::size_t k = 0; k < sings.size(); ++k)
+  {
+    if(sings[k].index_quarters != -1) continue;
+    const double d = std::sqrt(CGAL::squared_distance(sings[k].position, dom.corners[std::size_t(top)].position));
+    if(near < 0 || d < dn) { near = int(k); dn = d; }
+  }
+  check(near >= 0, "face.poly 5.8: a -1/4 singularity below the top corner");
+  if(near < 0) return;
+  std::cout << "    -1/4 singularity " << near << " at " << dn << " from the top corner (patch radius "
+            << seps.patch_radius[std::size_t(near)] << "), corner valence " << seps.corner_valence[std::size_t(top)] << "; "
+            << bd.blocks.size() << " blocks" << (bd.stats.boundary_node_retry ? " (second try)" : "") << (bd.valid ? ", valid" : ": " + bd.message) << std::endl;
+  check(seps.singularity_corner[std::size_t(near)] == top && seps.corner_valence[std::size_t(top)] == 2,
+        "face.poly 5.8: the -1/4 singularity below the top corner is merged with it (valence 2)");
+  check_structure("face.poly 5.8", m, bd, true);
+}
+
 int main()
 {
   std::cout << std::boolalpha;
   const auto t_start = std::chrono::steady_clock::now();
   dipole_cancellation();
   folded_feature_spurs();
+  face_top_corner_merge();
 
   // ---------------------------------------------------------------- basic domains
   std::cout << "== unit square" << std::endl;

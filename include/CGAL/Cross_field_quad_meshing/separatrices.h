@@ -504,7 +504,8 @@ struct Tracing_context
 // singularity of the field right next to it (within its critical patch): the pair acts as one corner of valence
 // n - k (n its ideal valence, k/4 the singularity's index), e.g. a 240-degree corner of ideal valence 3 with a
 // +1/4 singularity beside it is a corner where 2 blocks meet. Tracing from such a singularity would cut slivers
-// off the corner and leave it on a block side. Each singularity closer to a corner than its patch radius is
+// off the corner and leave it on a block side. Each singularity closer to a corner than `radius` (its patch radius,
+// at least 1.5 coherence lengths: see trace_separatrices()) is
 // merged with the nearest one when n - k stays at least 1 and within 1 of angle / 90 degrees: it becomes
 // inactive (no start, and a step that enters its patch ends at the corner). Returns the corner of each
 // singularity (-1: not merged); `valence` gets the corners' valences after the merges.
@@ -983,8 +984,11 @@ namespace Cross_field_quad_meshing {
  * says so; woody.obj's 214-degree crotch corner, whose valence a merged -1/4 singularity raised to 3).
  *
  * <b>Singularities merged with a corner.</b> A corner whose angle lies between two multiples of 90 degrees often
- * gets a singularity right next to it. A singularity of index \f$ k/4 \f$ closer to a corner of valence \f$ n \f$
- * than its critical patch radius \f$ r \f$ is merged with it when \f$ n - k \geq 1 \f$ and
+ * gets a singularity right next to it, about the field's coherence length \f$ \varepsilon \f$ from it (named parameter
+ * `coherence_length`, default the mean edge length, as for `compute_cross_field()`). A singularity of index \f$ k/4 \f$
+ * closer to a corner of valence \f$ n \f$ than the larger of its critical patch radius \f$ r \f$ and \f$ 1.5\varepsilon \f$
+ * (only \f$ r \f$ when `patch_radius` is given; the mesh is often finer at a corner than elsewhere, and \f$ r \f$ follows
+ * the local triangles) is merged with it when \f$ n - k \geq 1 \f$ and
  * \f$ |\alpha/90^\circ - (n - k)| < 1 \f$ (\f$ \alpha \f$ the corner angle): the corner gets valence \f$ n - k \f$,
  * no separatrix starts from the singularity, and a separatrix that enters its patch ends at the corner
  * (`singularity_corner`, `singularity_interior`). A merge that would turn a corner of ideal valence 2 into one of
@@ -1133,6 +1137,12 @@ namespace Cross_field_quad_meshing {
  *     \cgalParamType{double}
  *     \cgalParamDefault{1.5 times the mean edge length of the face holding the singularity, at most half its distance to the boundary}
  *   \cgalParamNEnd
+ *   \cgalParamNBegin{coherence_length}
+ *     \cgalParamDescription{planar domains: the \f$ \varepsilon \f$ the field was computed with (give the value
+ *       `compute_cross_field()` was given); a singularity closer to a corner than 1.5 times it may be merged with the corner}
+ *     \cgalParamType{double}
+ *     \cgalParamDefault{the mean edge length (`compute_cross_field()`'s default)}
+ *   \cgalParamNEnd
  *   \cgalParamNBegin{boundary_node_distance}
  *     \cgalParamDescription{planar domains: singularities of negative index closer to the boundary than this many
  *       times their face's mean edge length become boundary nodes (see above); `retry_with_boundary_nodes()` uses 1}
@@ -1235,8 +1245,15 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   out.patch_radius = capture;
   std::vector<V2> cpos;
   for(const auto& c : corners) cpos.push_back(to_v2(c.position));
+  // a corner's singularity lies about the field's coherence length from it (the size of a singularity's core, where
+  // the field turns by the corner's excess angle), not a local triangle size: the mesh is finer at the corner than
+  // elsewhere (face.poly at size 5.8: a -1/4 singularity 1.25 coherence lengths below the 127-degree top corner, 1.5
+  // of its face sizes, was not merged and its curves to the two walls cut three-cornered blocks)
+  const double eps = choose_parameter(get_parameter(np, internal_np::coherence_length), tr.mean_edge_length);
+  std::vector<double> merge_radius = capture;
+  if(!(fixed_patch > 0.)) for(double& m : merge_radius) m = (std::max)(m, 1.5 * eps);
   std::vector<int> anchored;
-  const std::vector<int> merged = merge_singularities_with_corners(singularities, corners, spos, cpos, capture, active,
+  const std::vector<int> merged = merge_singularities_with_corners(singularities, corners, spos, cpos, merge_radius, active,
                                                                    out.corner_valence, anchored);
   out.singularity_corner = merged;
   out.cancelled_pairs = cancel_boundary_dipoles(singularities, spos, capture, merged, active);
