@@ -7,6 +7,10 @@
 //   max_triangles  default 150000: larger targets are skipped; min_triangles (default 0): smaller ones too
 //   domain         "all" (default), "disk" or "plate4holes"; verbose: any fourth argument prints the solver's log
 // environment: CFQM_BENCH_TARGET=N runs only meshes of about N triangles (e.g. 30000 for quick experiments).
+//              CFQM_BENCH_DUMP=FILE appends each field's energy and singularities (index, position) to FILE, full
+//              precision, to compare two builds' minimisers.
+// usage: bench_cross_field --mesh FILE [repeats [verbose]]: the field of a triangle mesh (OFF file) (e.g. the small
+//   bench meshes), repeats times (default 5), the median process CPU time; also dumps (CFQM_BENCH_DUMP).
 // Wall times suffer when other processes share the cores: the cpu columns (process CPU time, std::clock)
 // and their ratio are the steadier comparison then.
 
@@ -23,6 +27,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <algorithm>
 #include <map>
 #include <string>
 #include <vector>
@@ -88,8 +93,52 @@ double floor_time(const Mesh& m)
   return s;
 }
 
+// appends the energy and the singularities of a field to $CFQM_BENCH_DUMP (if set)
+template <class Sing>
+void dump(const std::string& name, const CFQM::Cross_field_result& r, const Sing& sing)
+{
+  const char* file = std::getenv("CFQM_BENCH_DUMP");
+  if(!file) return;
+  std::ofstream out(file, std::ios::app);
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "%s energy %.17g newton %d residual %.3e singularities %zu\n", name.c_str(), r.energy,
+                r.newton_iterations, r.residual, sing.size());
+  out << buf;
+  for(const auto& s : sing)
+  {
+    std::snprintf(buf, sizeof buf, "  %d %.17g %.17g\n", s.index_quarters, s.position.x(), s.position.y());
+    out << buf;
+  }
+}
+
+int mesh_file_mode(int argc, char** argv)
+{
+  Mesh m;
+  std::ifstream in(argv[2]); // OFF
+  if(!(in >> m) || num_faces(m) == 0) { std::cerr << "cannot read " << argv[2] << "\n"; return EXIT_FAILURE; }
+  const int repeats = argc > 3 ? std::atoi(argv[3]) : 5;
+  const bool verbose = argc > 4;
+  std::vector<double> cpu;
+  CFQM::Cross_field_result r;
+  auto field = m.add_property_map<Mesh::Edge_index, std::complex<double> >("e:cross_field").first;
+  for(int i = 0; i < repeats; ++i)
+  {
+    const std::clock_t c0 = std::clock();
+    r = CFQM::compute_cross_field(m, field, CFQMP::max_newton_iterations(200).verbose(verbose && i == 0));
+    cpu.push_back(cpu_seconds_since(c0));
+  }
+  std::sort(cpu.begin(), cpu.end());
+  const auto sing = CFQM::detect_singularities(m, field);
+  std::printf("%s faces %zu newton %d conv %s energy %.15g cpu_median %.4f cpu_min %.4f singular %zu\n", argv[2],
+              std::size_t(num_faces(m)), r.newton_iterations, r.converged ? "yes" : "no", r.energy, cpu[cpu.size() / 2],
+              cpu[0], sing.size());
+  dump(argv[2], r, sing);
+  return EXIT_SUCCESS;
+}
+
 int main(int argc, char** argv)
 {
+  if(argc > 2 && std::string(argv[1]) == "--mesh") return mesh_file_mode(argc, argv);
   const long max_triangles = argc > 1 ? std::atol(argv[1]) : 150000;
   const long min_triangles = argc > 2 ? std::atol(argv[2]) : 0;
   const std::string only = argc > 3 ? argv[3] : "all";
@@ -126,6 +175,7 @@ int main(int argc, char** argv)
                     field_cpu_s / floor_cpu_s, peak / 1024.,
                     double(peak) / double(num_faces(m)), sing.size());
       std::cout << line << std::flush;
+      dump(c.name + "_" + std::to_string(target), r, sing);
     }
   }
   return EXIT_SUCCESS;
