@@ -637,6 +637,54 @@ void test_surface_newton()
         "torus: at most 75 Newton steps and 30 factorisations (the old shift rule: 80 and 37)");
 }
 
+// The coarse correction of the planar preconditioner (the singularities' translation modes, see
+// Ginzburg_landau_solver::build_coarse_space()) changes the inexact Newton steps, not the minimiser: on the e071
+// ellipse (where the final solve's last steps crawl: its four singularities drift along the major axis), the solve as
+// compute_cross_field() runs it (one continuation stage at 2 eps, without it, then eps) with and without it ends at the same
+// energy (1e-10 relative) and the same field (1e-5), both converged, and the final solve takes fewer CG iterations with
+// it (106 against 210 when it was introduced).
+void test_coarse_correction()
+{
+  std::cout << "== coarse correction of the planar preconditioner" << std::endl;
+  const Mesh m = read_mesh(data_dir + "planar/ellipse_e071/small.off");
+  const auto d = CFQM::internal::build_cr_mesh_data(m, m.points());
+  const std::vector<double> mid = CFQM::internal::planar_edge_midpoints(m, m.points(), d);
+  std::vector<char> fixed(d.n_edges, 0);
+  const std::vector<double> penalty(d.n_edges, 0.);
+  std::vector<std::complex<double> > target(d.n_edges, 0.);
+  for(std::size_t e = 0; e < d.n_edges; ++e)
+    if(d.edge_on_border[e]) { fixed[e] = 1; target[e] = std::polar(1., 4. * d.edge_gauge_angle[e]); }
+  const double eps = d.mean_edge_length;
+  Eigen::VectorXd x[2];
+  CFQM::internal::Gl_report rep[2];
+  for(int with = 0; with < 2; ++with)
+  {
+    CFQM::internal::Sp_matrix A = CFQM::internal::cr_laplacian(d);
+    CFQM::internal::Ginzburg_landau_solver solver(A, d.edge_mass, fixed, penalty, target, eps, true);
+    solver.set_planar_geometry(d.face_edges, mid);
+    CFQM::internal::Gl_planar_options o = solver.planar_options();
+    o.coarse_correction = false; // the stages never use it
+    solver.set_planar_options(o);
+    x[with] = solver.initial_guess(false);
+    solver.set_epsilon(2. * eps);
+    solver.mbo_smoothing(x[with], 20, 40. * eps * eps);
+    solver.newton(x[with], 6, 1e-4, false);
+    solver.set_epsilon(eps);
+    o.coarse_correction = with == 1;
+    solver.set_planar_options(o);
+    rep[with] = solver.newton(x[with], 194, 1e-8, false);
+    std::cout << "  " << (with ? "with" : "without") << " the coarse correction: " << rep[with].iterations << " Newton steps, "
+              << rep[with].cg_iterations << " CG iterations, E = " << rep[with].energy << std::endl;
+  }
+  double diff = 0.;
+  for(Eigen::Index i = 0; i < x[0].size(); ++i) diff = (std::max)(diff, std::abs(x[0][i] - x[1][i]));
+  std::cout << "  max |w - w'| = " << diff << std::endl;
+  CHECK(rep[0].converged && rep[1].converged, "e071: both solves converge");
+  CHECK(std::abs(rep[0].energy - rep[1].energy) <= 1e-10 * rep[0].energy, "e071: the same energy to 1e-10");
+  CHECK(diff <= 1e-5, "e071: the same field to 1e-5 (6e-7 when it was introduced)");
+  CHECK(rep[1].cg_iterations < rep[0].cg_iterations, "e071: fewer CG iterations in the final solve with the coarse correction");
+}
+
 // The single-precision Cholesky factors of the planar solver (Compact_cholesky): a solve is the inverse of
 // the factorised matrix up to the factor's rounding (relative residual ~1e-7), and solve_pair(), which runs
 // two substitutions (two factors of one pattern, or one factor and two right-hand sides) in one pass, gives
@@ -685,6 +733,7 @@ int main()
   test_invalid_input();
   test_energy_change();
   test_compact_cholesky();
+  test_coarse_correction();
   test_surface_newton();
   test_square();
   test_disk();

@@ -106,6 +106,26 @@ inline std::complex<double> cr_interpolate(const std::array<std::complex<double>
   return U[0] * (1. - 2. * w[2]) + U[1] * (1. - 2. * w[0]) + U[2] * (1. - 2. * w[1]);
 }
 
+// Planar meshes: the midpoint of each edge (in the order of edges(tm), that of the dense edge indices) in an
+// orthonormal frame of the plane, 2 coordinates per edge (Ginzburg_landau_solver::set_planar_geometry()).
+template <class TM, class VPM>
+std::vector<double> planar_edge_midpoints(const TM& tm, const VPM& vpm, const Cr_mesh_data& d)
+{
+  const Vec3 n = d.plane_normal;
+  const Vec3 axis = std::abs(n.x()) > 0.9 ? Vec3::UnitY() : Vec3::UnitX();
+  const Vec3 gx = (axis - axis.dot(n) * n).normalized(), gy = n.cross(gx);
+  std::vector<double> midpoints;
+  midpoints.reserve(2 * d.n_edges);
+  for(const auto e : edges(tm))
+  {
+    const auto h = halfedge(e, tm);
+    const Vec3 p = 0.5 * (to_vec3(get(vpm, source(h, tm))) + to_vec3(get(vpm, source(opposite(h, tm), tm))));
+    midpoints.push_back(p.dot(gx));
+    midpoints.push_back(p.dot(gy));
+  }
+  return midpoints;
+}
+
 } // namespace internal
 
 /*!
@@ -411,6 +431,9 @@ Cross_field_result compute_cross_field(const TriangleMesh& tm, EdgeCrossMap cros
   // interleaved real form of A); the solver takes A over (on planar meshes it keeps only its free block)
   internal::Sp_matrix A = d.planar ? internal::cr_laplacian(d) : internal::real_connection_laplacian(d);
   internal::Ginzburg_landau_solver solver(A, d.edge_mass, fixed, penalty, target, eps, d.planar);
+  // planar: the edge midpoints in the plane, from which the solver builds the singularities' translation modes
+  const std::vector<double> midpoints = d.planar ? internal::planar_edge_midpoints(tm, vpm, d) : std::vector<double>();
+  if(d.planar) solver.set_planar_geometry(d.face_edges, midpoints);
   if(verbose) std::cerr << "[cross field] setup done at " << elapsed() << " s\n";
   Eigen::VectorXd x = solver.initial_guess(verbose);
   if(verbose) std::cerr << "[cross field] initial guess done at " << elapsed() << " s\n";
@@ -435,6 +458,13 @@ Cross_field_result compute_cross_field(const TriangleMesh& tm, EdgeCrossMap cros
   // all the stage measurements above were made with (it was max_iterations / 8 under the old default of 50; it does
   // not grow with max_iterations: a longer stage only moves the start of the final solve)
   const int stage_budget = (std::max)(5, (std::min)(6, max_iterations / 8));
+  // the coarse correction of the planar preconditioner (the singularities' translation modes) only in the final
+  // solve: in the loose stages its set-up costs more than its fewer CG iterations save (30k disk: stages 193 -> 129
+  // CG iterations, 0.96 -> 1.70 s), and their different ends moved the 100k disk's final minimum (-3e-5 in energy)
+  internal::Gl_planar_options planar_options = solver.planar_options();
+  const bool coarse = planar_options.coarse_correction;
+  planar_options.coarse_correction = false;
+  solver.set_planar_options(planar_options);
   for(double e : stages)
   {
     solver.set_epsilon(e);
@@ -448,6 +478,8 @@ Cross_field_result compute_cross_field(const TriangleMesh& tm, EdgeCrossMap cros
                 << elapsed() << " s\n";
   }
   solver.set_epsilon(eps);
+  planar_options.coarse_correction = coarse;
+  solver.set_planar_options(planar_options);
   if(max_iterations > 0 && stages.empty())
     solver.mbo_smoothing(x, 20, 10. * eps * eps);
   internal::Gl_report rep = solver.newton(x, (std::max)(0, max_iterations - stage_iterations), tolerance, verbose);

@@ -27,6 +27,7 @@
 #include <CGAL/assertions.h>
 
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <Eigen/Sparse>
 
 #include <algorithm>
@@ -191,6 +192,17 @@ struct Gl_planar_options
   int radial_sweeps = 2;
   double radial_sweep_min_shift_ratio = 0.05;
   std::size_t radial_sweep_min_unknowns = 60000;
+  // Coarse correction of the preconditioner (needs set_planar_geometry()): the translation modes of the
+  // singularities found in the iterate, see Ginzburg_landau_solver::build_coarse_space().
+  bool coarse_correction = true;
+  int coarse_max_singularities = 64;
+  // window radius / distance to the nearest other singularity: at 30k triangles (disk, plate) 0.25 took 382 and 171
+  // CG iterations, 0.5 417 and 181, 0.15 417 and 182 (core threshold 0.7 instead of 0.5: the same counts)
+  double coarse_window = 0.25;
+  double coarse_core_amplitude = 0.5; // edges with |w| below this make the singularities' cores
+  // a third column per singularity, i w times the window (a rotation of the core): 30k disk and plate 353 and 154
+  // CG iterations instead of 382 and 171
+  bool coarse_phase_mode = true;
 };
 
 // Tuning of the general (surface) Newton path, see Ginzburg_landau_solver::newton_general(). Measured on the bench
@@ -246,6 +258,16 @@ public:
   std::size_t number_of_free_edges() const { return m_free_edges.size(); }
 
   void set_planar_options(const Gl_planar_options& o) { m_planar_options = o; }
+  const Gl_planar_options& planar_options() const { return m_planar_options; }
+
+  // Planar meshes: the edges of each face (indices of all edges) and the edge midpoints in the plane
+  // (2 per edge, in the frame of the field): the singularities' translation modes of the coarse
+  // correction are built from them. Both are referenced, not copied.
+  void set_planar_geometry(const std::vector<std::array<std::size_t, 3> >& face_edges, const std::vector<double>& midpoints)
+  {
+    m_face_edges = &face_edges;
+    m_midpoints = &midpoints;
+  }
 
   // the coherence length of the potential (continuation in eps changes it between solves)
   void set_epsilon(double epsilon) { m_inv_eps2 = 1. / (epsilon * epsilon); }
@@ -674,6 +696,287 @@ private:
     return true;
   }
 
+  // Coarse space of the planar preconditioner: per singularity j, its window's free edges and its columns (x and y
+  // translation modes, the local phase mode; Re and Im per edge: 2 modes values per edge, in single precision), the
+  // rows of H that meet them and H times the columns there (also single precision: with any such approximation of
+  // H Z the two-level preconditioner stays symmetric, see newton_planar()); the pseudo-inverse of E = Z^T H Z
+  // (columns ordered by singularity, then mode) on its positive eigenspace.
+  struct Coarse_space
+  {
+    std::vector<std::vector<int> > ze, he;     // free edge indices
+    std::vector<std::vector<float> > zv, hv;   // 4 per edge: x mode (Re, Im), y mode (Re, Im)
+    Eigen::MatrixXd Einv;
+    int modes = 2; // columns per singularity: x, y (, local phase)
+    int size() const { return int(modes * ze.size()); }
+    void clear()
+    {
+      std::vector<std::vector<int> >().swap(ze);
+      std::vector<std::vector<int> >().swap(he);
+      std::vector<std::vector<float> >().swap(zv);
+      std::vector<std::vector<float> >().swap(hv);
+      Einv.resize(0, 0);
+    }
+  };
+
+  // The singularities' translation modes at x: the edges where |w| < coarse_core_amplitude, joined
+  // through the faces they share, make the cores (one singularity per cluster, centred at its edge of
+  // smallest |w|); for each, the x- and y-derivatives of the field (the CR gradient of each face, summed
+  // over the faces of each edge) and (coarse_phase_mode) i w, times the window (1 - (rho / r)^2)^2 around
+  // the centre, r = coarse_window times the distance to the nearest other singularity (unbounded for a
+  // single one), so the windows do not overlap. Each column is normalised; H z_j is computed on the rows
+  // that meet z_j's support. No coarse space when a window degenerates, more than coarse_max_singularities
+  // cores are found or E has a non-positive eigenvalue. work: a vector of 2 n_free values, left zero.
+  void build_coarse_space(const Vector& x, const Vector& c, Coarse_space& cs, Vector& work) const
+  {
+    cs.clear();
+    const Gl_planar_options& o = m_planar_options;
+    if(!o.coarse_correction || m_face_edges == nullptr) return;
+    const std::vector<std::array<std::size_t, 3> >& fe = *m_face_edges;
+    const std::vector<double>& mid = *m_midpoints;
+    const Eigen::Index nf = Eigen::Index(m_free_edges.size());
+    std::vector<double> cx, cy; // centres
+    {
+      std::vector<int> parent(m_n, -1); // -1: not in a core; else union-find parent
+      const double t2 = o.coarse_core_amplitude * o.coarse_core_amplitude;
+      for(std::size_t e = 0; e < m_n; ++e)
+        if(!m_fixed[e] && x[2 * e] * x[2 * e] + x[2 * e + 1] * x[2 * e + 1] < t2) parent[e] = int(e);
+      auto find = [&parent](int a) { while(parent[a] != a) { parent[a] = parent[parent[a]]; a = parent[a]; } return a; };
+      for(std::size_t f = 0; f < fe.size(); ++f)
+      {
+        int first = -1;
+        for(std::size_t e : fe[f])
+          if(parent[e] >= 0)
+          {
+            if(first < 0) first = find(int(e));
+            else
+            {
+              const int r = find(int(e));
+              if(r != first) { if(r < first) { parent[first] = r; first = r; } else parent[r] = first; }
+            }
+          }
+      }
+      // the cluster of each root, then the edge of smallest |w| of each cluster (parent reused for the cluster index)
+      std::vector<int> best_edge;
+      std::vector<double> best_amp;
+      std::vector<int> cluster(m_n, -1);
+      for(std::size_t e = 0; e < m_n; ++e)
+      {
+        if(parent[e] < 0) continue;
+        const int rt = find(int(e));
+        const double amp = x[2 * e] * x[2 * e] + x[2 * e + 1] * x[2 * e + 1];
+        if(cluster[rt] < 0)
+        {
+          cluster[rt] = int(best_edge.size());
+          best_edge.push_back(int(e));
+          best_amp.push_back(amp);
+          if(int(best_edge.size()) > o.coarse_max_singularities) return;
+        }
+        else if(amp < best_amp[cluster[rt]])
+        {
+          best_amp[cluster[rt]] = amp;
+          best_edge[cluster[rt]] = int(e);
+        }
+      }
+      for(int e : best_edge) { cx.push_back(mid[2 * e]); cy.push_back(mid[2 * e + 1]); }
+    }
+    const std::size_t ns = cx.size();
+    if(ns == 0) return;
+    std::vector<double> r2(ns, std::numeric_limits<double>::infinity());
+    for(std::size_t i = 0; i < ns; ++i)
+      for(std::size_t j = 0; j < ns; ++j)
+        if(i != j)
+        {
+          const double dd = (cx[i] - cx[j]) * (cx[i] - cx[j]) + (cy[i] - cy[j]) * (cy[i] - cy[j]);
+          r2[i] = (std::min)(r2[i], o.coarse_window * o.coarse_window * dd);
+        }
+    // the window of each free edge: owner singularity and position in its list
+    std::vector<int> owner(nf, -1), pos(nf, -1);
+    cs.ze.assign(ns, std::vector<int>());
+    for(Eigen::Index k = 0; k < nf; ++k)
+    {
+      const std::size_t e = m_free_edges[std::size_t(k)];
+      const double px = mid[2 * e], py = mid[2 * e + 1];
+      std::size_t best = 0;
+      double bd = std::numeric_limits<double>::infinity();
+      for(std::size_t i = 0; i < ns; ++i)
+      {
+        const double dd = (cx[i] - px) * (cx[i] - px) + (cy[i] - py) * (cy[i] - py);
+        if(dd < bd) { bd = dd; best = i; }
+      }
+      if(!(bd < r2[best])) continue;
+      owner[k] = int(best);
+      pos[k] = int(cs.ze[best].size());
+      cs.ze[best].push_back(int(k));
+    }
+    cs.zv.resize(ns);
+    cs.modes = o.coarse_phase_mode ? 3 : 2;
+    const int nm = cs.modes, stride = 2 * nm;
+    for(std::size_t i = 0; i < ns; ++i) cs.zv[i].assign(stride * cs.ze[i].size(), 0.f);
+    // the field's CR gradient per face, added to its free edges in a window
+    for(std::size_t f = 0; f < fe.size(); ++f)
+    {
+      const std::size_t e0 = fe[f][0], e1 = fe[f][1], e2 = fe[f][2];
+      if(!((m_free_of_edge[e0] >= 0 && owner[m_free_of_edge[e0]] >= 0) || (m_free_of_edge[e1] >= 0 && owner[m_free_of_edge[e1]] >= 0) ||
+           (m_free_of_edge[e2] >= 0 && owner[m_free_of_edge[e2]] >= 0)))
+        continue;
+      const double ax = mid[2 * e1] - mid[2 * e0], ay = mid[2 * e1 + 1] - mid[2 * e0 + 1];
+      const double bx = mid[2 * e2] - mid[2 * e0], by = mid[2 * e2 + 1] - mid[2 * e0 + 1];
+      const double det = ax * by - ay * bx;
+      if(det == 0.) continue;
+      double g[4]; // d/dx Re, d/dx Im, d/dy Re, d/dy Im
+      for(int comp = 0; comp < 2; ++comp)
+      {
+        const double da = x[2 * e1 + comp] - x[2 * e0 + comp], db = x[2 * e2 + comp] - x[2 * e0 + comp];
+        // [ax ay; bx by] grad = [da; db]
+        g[comp] = (by * da - ay * db) / det;
+        g[2 + comp] = (ax * db - bx * da) / det;
+      }
+      for(std::size_t e : fe[f])
+      {
+        const int k = m_free_of_edge[e];
+        if(k < 0 || owner[k] < 0) continue;
+        float* z = &cs.zv[owner[k]][stride * pos[k]];
+        for(int q = 0; q < 4; ++q) z[q] += float(g[q]);
+      }
+    }
+    // windows (and the local phase mode), normalisation
+    for(std::size_t i = 0; i < ns; ++i)
+    {
+      double nrm[3] = { 0., 0., 0. };
+      for(std::size_t p = 0; p < cs.ze[i].size(); ++p)
+      {
+        const std::size_t e = m_free_edges[std::size_t(cs.ze[i][p])];
+        const double dx = mid[2 * e] - cx[i], dy = mid[2 * e + 1] - cy[i];
+        const double q = std::isinf(r2[i]) ? 0. : (dx * dx + dy * dy) / r2[i];
+        const float phi = float((1. - q) * (1. - q));
+        float* z = &cs.zv[i][stride * p];
+        for(int t = 0; t < 4; ++t) z[t] *= phi;
+        if(nm == 3) { z[4] = -phi * float(x[2 * e + 1]); z[5] = phi * float(x[2 * e]); }
+        for(int md = 0; md < nm; ++md) nrm[md] += double(z[2 * md]) * z[2 * md] + double(z[2 * md + 1]) * z[2 * md + 1];
+      }
+      float sc[3];
+      for(int md = 0; md < nm; ++md)
+      {
+        if(!(nrm[md] > 0.)) { cs.clear(); return; } // a degenerate window (no gradient): no coarse space this step
+        sc[md] = float(1. / std::sqrt(nrm[md]));
+      }
+      for(std::size_t p = 0; p < cs.ze[i].size(); ++p)
+        for(int t = 0; t < stride; ++t) cs.zv[i][stride * p + t] *= sc[t / 2];
+    }
+    std::vector<int>().swap(pos);
+    // H z on the rows that meet the window (owner reused as a stamp)
+    const Sp_matrix& K = m_K;
+    const int* outer = K.outerIndexPtr();
+    const int* inner = K.innerIndexPtr();
+    const double* val = K.valuePtr();
+    std::fill(owner.begin(), owner.end(), -1);
+    work.setZero(2 * nf);
+    cs.he.assign(ns, std::vector<int>());
+    cs.hv.assign(ns, std::vector<float>());
+    for(std::size_t i = 0; i < ns; ++i)
+    {
+      std::vector<int>& rows = cs.he[i];
+      for(int k : cs.ze[i])
+        for(int t = outer[k]; t < outer[k + 1]; ++t)
+          if(owner[inner[t]] != int(i)) { owner[inner[t]] = int(i); rows.push_back(inner[t]); }
+      std::sort(rows.begin(), rows.end());
+      cs.hv[i].assign(stride * rows.size(), 0.f);
+      for(int mode = 0; mode < nm; ++mode)
+      {
+        for(std::size_t p = 0; p < cs.ze[i].size(); ++p)
+        {
+          work[2 * cs.ze[i][p]] = cs.zv[i][stride * p + 2 * mode];
+          work[2 * cs.ze[i][p] + 1] = cs.zv[i][stride * p + 2 * mode + 1];
+        }
+        for(std::size_t p = 0; p < rows.size(); ++p)
+        {
+          const int l = rows[p];
+          double re = 0., im = 0.;
+          for(int t = outer[l]; t < outer[l + 1]; ++t) { re += val[t] * work[2 * inner[t]]; im += val[t] * work[2 * inner[t] + 1]; }
+          const std::size_t e = m_free_edges[std::size_t(l)];
+          const double a = x[2 * e], b = x[2 * e + 1];
+          const double s = a * a + b * b - 1., ab = 2. * a * b;
+          re += c[l] * ((s + 2. * a * a) * work[2 * l] + ab * work[2 * l + 1]);
+          im += c[l] * (ab * work[2 * l] + (s + 2. * b * b) * work[2 * l + 1]);
+          cs.hv[i][stride * p + 2 * mode] = float(re);
+          cs.hv[i][stride * p + 2 * mode + 1] = float(im);
+        }
+        for(int k : cs.ze[i]) { work[2 * k] = 0.; work[2 * k + 1] = 0.; }
+      }
+    }
+    // E = Z^T (H Z), symmetrised; pseudo-inverse on the positive eigenspace
+    const int m = cs.size();
+    Eigen::MatrixXd E = Eigen::MatrixXd::Zero(m, m);
+    for(std::size_t i = 0; i < ns; ++i)
+      for(int mode = 0; mode < nm; ++mode)
+      {
+        for(std::size_t p = 0; p < cs.ze[i].size(); ++p)
+        {
+          work[2 * cs.ze[i][p]] = cs.zv[i][stride * p + 2 * mode];
+          work[2 * cs.ze[i][p] + 1] = cs.zv[i][stride * p + 2 * mode + 1];
+        }
+        for(std::size_t j = 0; j < ns; ++j)
+        {
+          double sum[3] = { 0., 0., 0. };
+          for(std::size_t p = 0; p < cs.he[j].size(); ++p)
+          {
+            const double vr = work[2 * cs.he[j][p]], vi = work[2 * cs.he[j][p] + 1];
+            for(int md = 0; md < nm; ++md) sum[md] += vr * cs.hv[j][stride * p + 2 * md] + vi * cs.hv[j][stride * p + 2 * md + 1];
+          }
+          for(int md = 0; md < nm; ++md) E(int(nm * i) + mode, int(nm * j) + md) = sum[md];
+        }
+        for(int k : cs.ze[i]) { work[2 * k] = 0.; work[2 * k + 1] = 0.; }
+      }
+    E = 0.5 * (E + E.transpose()).eval();
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(E);
+    const Eigen::VectorXd& lam = es.eigenvalues();
+    const double top = lam.cwiseAbs().maxCoeff();
+    m_last_coarse_min_eig = top > 0. ? lam[0] / top : 0.;
+    // a direction of negative curvature in the coarse space: the cores are still forming (e.g. just after eps
+    // was lowered), not drifting; the one-level preconditioner (and Steihaug's test) handles that step
+    if(!(lam[0] > 0.)) { cs.clear(); return; }
+    Eigen::VectorXd inv(m);
+    for(int i = 0; i < m; ++i) inv[i] = lam[i] > 1e-10 * top ? 1. / lam[i] : 0.;
+    cs.Einv = es.eigenvectors() * inv.asDiagonal() * es.eigenvectors().transpose();
+  }
+
+  // y = Z^T v (or (H Z)^T v with the he/hv lists): nm values per singularity (x mode, y mode (, phase))
+  static void coarse_restrict(const std::vector<std::vector<int> >& idx, const std::vector<std::vector<float> >& vals, int nm,
+                              const Vector& v, Eigen::VectorXd& y)
+  {
+    y.setZero(Eigen::Index(nm * idx.size()));
+    for(std::size_t j = 0; j < idx.size(); ++j)
+    {
+      double sum[3] = { 0., 0., 0. };
+      const float* z = vals[j].data();
+      for(std::size_t p = 0; p < idx[j].size(); ++p, z += 2 * nm)
+      {
+        const double vr = v[2 * idx[j][p]], vi = v[2 * idx[j][p] + 1];
+        for(int md = 0; md < nm; ++md) sum[md] += vr * z[2 * md] + vi * z[2 * md + 1];
+      }
+      for(int md = 0; md < nm; ++md) y[Eigen::Index(nm * j + md)] = sum[md];
+    }
+  }
+
+  // v += sign * Z y
+  static void coarse_prolong_add(const std::vector<std::vector<int> >& idx, const std::vector<std::vector<float> >& vals, int nm,
+                                 const Eigen::VectorXd& y, double sign, Vector& v)
+  {
+    for(std::size_t j = 0; j < idx.size(); ++j)
+    {
+      double a[3] = { 0., 0., 0. };
+      for(int md = 0; md < nm; ++md) a[md] = sign * y[Eigen::Index(nm * j + md)];
+      const float* z = vals[j].data();
+      for(std::size_t p = 0; p < idx[j].size(); ++p, z += 2 * nm)
+      {
+        double re = 0., im = 0.;
+        for(int md = 0; md < nm; ++md) { re += a[md] * z[2 * md]; im += a[md] * z[2 * md + 1]; }
+        v[2 * idx[j][p]] += re;
+        v[2 * idx[j][p] + 1] += im;
+      }
+    }
+  }
+
   // Planar truncated Newton. On a planar mesh the Hessian is H = K (x) I_2 + D, K the real CR
   // Laplacian of the free edges (+ the weak penalty) shared by both components and D the potential's
   // 2x2 blocks, (m/eps^2) [(|w|^2 - 1) I + 2 w w^T]: in the frame of w_e (radial, tangential) D_e is
@@ -689,6 +992,13 @@ private:
   // max_cg_iterations; every such d is a descent direction, and Armijo backtracking on E follows.
   // Returns false when the preconditioner cannot be factorised or a step fails (the general path
   // then continues from x); true when converged or out of iterations.
+  // Coarse correction (Gl_planar_options::coarse_correction, with set_planar_geometry()): the late steps'
+  // CG crawled on the singularities' nearly free translations (and on the disk a rotation of all four),
+  // which the one-level preconditioner M overestimates in the cores (there the potential's Hessian is about
+  // -m/eps^2, M's shifts are positive). Each step builds Z from the singularities found in the iterate
+  // (build_coarse_space()) and CG uses the balancing preconditioner P = Q + (I - Q H) M^-1 (I - H Q),
+  // Q = Z E^-1 Z^T: CG iterations of the final solve, e071 ellipse 210 -> 103, 100k disk 1284 -> ~750,
+  // 100k plate 408 -> ~200, the same minimisers.
   bool newton_planar(Vector& x, double& E, Vector& g, double g0, int max_iterations, double tolerance,
                      bool verbose, Gl_report& rep) const
   {
@@ -752,7 +1062,7 @@ private:
         out[2 * k + 1] += c[k] * (ab * v[2 * k] + (s + 2. * b * b) * v[2 * k + 1]);
       }
     };
-    auto precondition = [&](const Vector& r, Vector& z) {
+    auto precondition_base = [&](const Vector& r, Vector& z) {
       for(Eigen::Index k = 0; k < nf; ++k)
       {
         vr[k] = ua[k] * r[2 * k] + ub[k] * r[2 * k + 1];
@@ -773,7 +1083,24 @@ private:
         z[2 * k + 1] = ub[k] * zr[k] + ua[k] * yt[k];
       }
     };
+    // two-level (balancing) preconditioner with the coarse space Q = Z E^-1 Z^T:
+    // P = Q + (I - Q H) M^-1 (I - H Q), symmetric positive (semi-)definite like M^-1
+    Coarse_space cs;
+    Eigen::VectorXd cy, cu, ct;
+    Vector cr;
+    auto precondition = [&](const Vector& r, Vector& z) {
+      if(cs.size() == 0) { precondition_base(r, z); return; }
+      coarse_restrict(cs.ze, cs.zv, cs.modes, r, ct);
+      cy = cs.Einv * ct;
+      cr = r;
+      coarse_prolong_add(cs.he, cs.hv, cs.modes, cy, -1., cr);
+      precondition_base(cr, z);
+      coarse_restrict(cs.he, cs.hv, cs.modes, z, ct);
+      cu = cs.Einv * ct;
+      coarse_prolong_add(cs.ze, cs.zv, cs.modes, cy - cu, 1., z);
+    };
     Vector d, r, z, p, Hp, xt;
+    bool convex_regime = false;
     while(rep.iterations < max_iterations)
     {
       const double gn = g.norm();
@@ -787,6 +1114,13 @@ private:
         else { ua[k] = 1.; ub[k] = 0.; }
       }
       const auto tc = Clock::now();
+      // the coarse space only once the iteration has reached the convex regime (from the first step whose CG did not
+      // stop on negative curvature on): while the cores are still forming, the translation modes are not the slow
+      // ones and the two-level steps were poor (10k disk: a step of 1/16 right after negative curvature). It stays
+      // on through damped steps (the drift's crawl): switched off after each, the 100k disk took 1061 CG iterations
+      // instead of 744
+      if(convex_regime) build_coarse_space(x, c, cs, Hp);
+      else cs.clear();
       const double eta = forcing_term(o.max_forcing, gn, g0, tolerance);
       d = Vector::Zero(2 * nf);
       r = -g;
@@ -795,6 +1129,7 @@ private:
       double rz = r.dot(z);
       int k = 0;
       const char* cg_stop = "iteration limit"; // why CG stopped, for the log
+      bool negative_curvature = false;
       while(k < o.max_cg_iterations)
       {
         hessian_times(p, Hp);
@@ -803,6 +1138,7 @@ private:
         {
           if(k == 0) d = z;
           cg_stop = "negative curvature";
+          negative_curvature = true;
           break;
         }
         const double al = rz / pHp;
@@ -841,6 +1177,7 @@ private:
       }
       rep.line_search_seconds += std::chrono::duration<double>(Clock::now() - tl).count();
       if(!accepted || !(Et <= E)) return false;
+      convex_regime = convex_regime || !negative_curvature;
       x.swap(xt);
       E = Et;
       g = gradient(x);
@@ -849,7 +1186,8 @@ private:
       rep.history.push_back(E);
       if(verbose)
         std::cerr << "[cross field] planar Newton " << rep.iterations << ": E = " << E << ", |g|/|g0| = "
-                  << g.norm() / g0 << ", step " << t << ", CG " << k << " (" << cg_stop << ", eta " << eta << ")\n";
+                  << g.norm() / g0 << ", step " << t << ", CG " << k << " (" << cg_stop << ", eta " << eta << ")"
+                  << ", coarse " << cs.size() << " (min eig " << (cs.size() ? m_last_coarse_min_eig : 0.) << ")\n";
     }
     return true;
   }
@@ -1219,6 +1557,10 @@ private:
   mutable Compact_cholesky m_scalar_a{m_pattern}, m_scalar_b{m_pattern};
   std::vector<int> m_free_of_edge;
   std::vector<std::size_t> m_free_edges;
+  // planar geometry of the coarse correction (set_planar_geometry())
+  const std::vector<std::array<std::size_t, 3> >* m_face_edges = nullptr;
+  const std::vector<double>* m_midpoints = nullptr;
+  mutable double m_last_coarse_min_eig = 0.;
 };
 
 } // namespace internal
