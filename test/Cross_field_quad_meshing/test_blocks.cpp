@@ -638,6 +638,42 @@ static void face_top_corner_merge()
   check_structure("face.poly 5.8", m, bd, true);
 }
 
+// The cut rule on a surface with sharp features (the team's Directional "Chassis upright" CAD part, closed, genus 2,
+// 2796 triangles, almost half its edges sharp; read from the team folder when it is there, no licence to ship it).
+// A block that is not a disk is cut by field lines started in the middle of pieces of its boundary; a start on a
+// sharp feature edge must lie on that edge (a T-junction on the feature piece), not a rounding residue inside the
+// face beside it, where the cut's first point was a loose end (an END node) and the block it should cut stayed a
+// non-disk: 37 such ends and 51 invalid blocks before, none and 26 after.
+static void surface_cuts_start_on_features()
+{
+#ifdef CFQM_SHARED_DIR
+  const std::filesystem::path chassis = std::filesystem::path(CFQM_SHARED_DIR) / "data" / "public" / "surfaces" / "Directional" /
+                                        "Chassis_-_upright_f_l-1_front_upright-1_B9-1.off";
+  Mesh m;
+  if(std::filesystem::exists(chassis)) CFQM::IO::read_triangle_mesh(chassis.string(), m);
+  if(m.is_empty()) { std::cout << "(Chassis upright: no team data folder, skipped)" << std::endl; return; }
+  std::cout << "== public surface Chassis upright (cuts starting on sharp features)" << std::endl;
+  Field_map field = m.add_property_map<Edge_index, std::complex<double> >("e:cross", std::complex<double>(0., 0.)).first;
+  CFQM::compute_cross_field(m, field);
+  const auto sings = CFQM::detect_singularities(m, field);
+  const auto dom = CFQM::analyze_domain(m);
+  auto seps = CFQM::trace_separatrices(m, field, sings, dom.corners);
+  const BD bd = CFQM::build_block_decomposition(m, seps, sings, dom.corners);
+  std::size_t cuts = 0, loose = 0, invalid = 0;
+  for(const auto& s : seps.separatrices) if(s.kept() && s.cut) ++cuts;
+  for(const auto& c : bd.curves)
+  {
+    if(c.separatrix < 0 || !seps.separatrices[std::size_t(c.separatrix)].cut) continue;
+    for(std::size_t n : { c.source, c.target }) if(bd.nodes[n].kind == CFQM::Block_node_kind::END) ++loose;
+  }
+  for(const auto& b : bd.blocks) if(!b.is_valid()) ++invalid;
+  check(cuts > 0 && loose == 0, "Chassis upright: " + std::to_string(cuts) + " cuts, " + std::to_string(loose) +
+                                " of their ends loose (no node of the graph)");
+  check(invalid < 40, "Chassis upright: " + std::to_string(invalid) + " invalid blocks of " + std::to_string(bd.blocks.size()) +
+                      " (51 when the cuts started beside the features)");
+#endif
+}
+
 int main()
 {
   std::cout << std::boolalpha;
@@ -645,6 +681,7 @@ int main()
   dipole_cancellation();
   folded_feature_spurs();
   face_top_corner_merge();
+  surface_cuts_start_on_features();
 
   // ---------------------------------------------------------------- basic domains
   std::cout << "== unit square" << std::endl;

@@ -112,7 +112,7 @@ struct Surface_cut_start
   std::size_t face = 0;                          // dense input face
   std::array<double, 3> w = {{ 0., 0., 0. }};    // barycentric coordinates in it
   Vec3 direction = Vec3::Zero();                 // into the block
-  int separatrix = -1;                           // the start lies on this separatrix (-1: on the border, or inside)
+  int separatrix = -1;                           // the start lies on this separatrix (-1: on the border or a sharp feature, or inside)
   long loop = -1;                                // on the border: its loop
   bool interior = false;                         // the block has no boundary: the line must close up
 };
@@ -573,14 +573,17 @@ void build_surface_block_graph(const Tracer& tr, const std::vector<const Sep*>& 
       const Vec3 n = (c - a).cross(o - a);
       Surface_cut_start cs;
       start_in(M.face(h), 0.5 * (a + c), n.cross(c - a).normalized(), cs);
-      if(M.is_border(M.opposite(h)))
+      // on the input border edge or on a sharp feature edge (a constrained edge of no separatrix): the weight of
+      // the opposite corner is exactly 0, so the cut starts on that edge (a point of the feature piece there, a
+      // T-junction; with the weight left at its rounding residue the cut started beside the feature, a loose end)
+      const bool border = M.is_border(M.opposite(h));
+      if(border || edge_sep[M.edge(h).idx()] < 0)
       {
-        // on the input border edge: the weight of the opposite corner is exactly 0
         int kmin = 0;
         for(int j = 1; j < 3; ++j) if(cs.w[j] < cs.w[kmin]) kmin = j;
         cs.w[kmin] = 0.;
         Tracer::normalise(cs.w);
-        cs.loop = tr.border_loop[tr.fd[cs.face].e[(kmin + 1) % 3]];
+        if(border) cs.loop = tr.border_loop[tr.fd[cs.face].e[(kmin + 1) % 3]];
       }
       else cs.separatrix = edge_sep[M.edge(h).idx()];
       cut_starts->push_back(cs);
