@@ -638,6 +638,54 @@ static void face_top_corner_merge()
   check_structure("face.poly 5.8", m, bd, true);
 }
 
+#ifdef CFQM_SHARED_DIR
+// The pipeline's decomposition of a surface with the default parameters (field, singularities, separatrices, blocks)
+static BD surface_blocks(Mesh& m, CFQM::Separatrix_set<Mesh>& seps)
+{
+  Field_map field = m.add_property_map<Edge_index, std::complex<double> >("e:cross", std::complex<double>(0., 0.)).first;
+  CFQM::compute_cross_field(m, field);
+  const auto sings = CFQM::detect_singularities(m, field);
+  const auto dom = CFQM::analyze_domain(m);
+  seps = CFQM::trace_separatrices(m, field, sings, dom.corners);
+  return CFQM::build_block_decomposition(m, seps, sings, dom.corners);
+}
+#endif
+
+// A sharp feature chain that ends inside a surface (a crease fading out; geometry-central's coarse cat_head has two,
+// read from the team folder when it is there) is not a curve of the graph past the last curve that meets it: its
+// loose end was a node of degree 1 and the piece a slit that left its block a non-disk. No curve of the decomposition
+// that follows a sharp feature ends at a node of degree 1 (cat_head: 18 blocks, 4 invalid, with the slits; 9 and 4
+// without them, the invalid ones now from loose separatrix ends the repair's removals leave).
+static void surface_loose_feature_ends()
+{
+#ifdef CFQM_SHARED_DIR
+  const std::filesystem::path cat = std::filesystem::path(CFQM_SHARED_DIR) / "data" / "public" / "surfaces" / "geometry-central" / "cat_head.obj";
+  Mesh m;
+  if(std::filesystem::exists(cat)) CFQM::IO::read_triangle_mesh(cat.string(), m);
+  if(m.is_empty()) { std::cout << "(cat_head.obj: no team data folder, skipped)" << std::endl; return; }
+  std::cout << "== public surface cat_head.obj (loose sharp-feature ends)" << std::endl;
+  CFQM::Separatrix_set<Mesh> seps;
+  const BD bd = surface_blocks(m, seps);
+  std::size_t feature_curves = 0, loose = 0;
+  for(const auto& c : bd.curves)
+  {
+    if(!c.sharp_feature) continue;
+    ++feature_curves;
+    for(std::size_t n : { c.source, c.target }) if(bd.nodes[n].degree == 1) ++loose;
+  }
+  double area = 0., surface = 0.;
+  for(const auto& b : bd.blocks) area += b.area;
+  for(auto f : m.faces())
+  {
+    const auto h = m.halfedge(f);
+    surface += std::sqrt(CGAL::squared_area(m.point(m.source(h)), m.point(m.target(h)), m.point(m.target(m.next(h)))));
+  }
+  check(feature_curves > 0 && loose == 0 && std::abs(area - surface) < 1e-9 * surface,
+        "cat_head: " + std::to_string(feature_curves) + " curves along sharp features, " + std::to_string(loose) +
+        " ends of them at a node of degree 1; " + std::to_string(bd.blocks.size()) + " blocks tile the surface");
+#endif
+}
+
 // The cut rule on a surface with sharp features (the team's Directional "Chassis upright" CAD part, closed, genus 2,
 // 2796 triangles, almost half its edges sharp; read from the team folder when it is there, no licence to ship it).
 // A block that is not a disk is cut by field lines started in the middle of pieces of its boundary; a start on a
@@ -653,12 +701,8 @@ static void surface_cuts_start_on_features()
   if(std::filesystem::exists(chassis)) CFQM::IO::read_triangle_mesh(chassis.string(), m);
   if(m.is_empty()) { std::cout << "(Chassis upright: no team data folder, skipped)" << std::endl; return; }
   std::cout << "== public surface Chassis upright (cuts starting on sharp features)" << std::endl;
-  Field_map field = m.add_property_map<Edge_index, std::complex<double> >("e:cross", std::complex<double>(0., 0.)).first;
-  CFQM::compute_cross_field(m, field);
-  const auto sings = CFQM::detect_singularities(m, field);
-  const auto dom = CFQM::analyze_domain(m);
-  auto seps = CFQM::trace_separatrices(m, field, sings, dom.corners);
-  const BD bd = CFQM::build_block_decomposition(m, seps, sings, dom.corners);
+  CFQM::Separatrix_set<Mesh> seps;
+  const BD bd = surface_blocks(m, seps);
   std::size_t cuts = 0, loose = 0, invalid = 0;
   for(const auto& s : seps.separatrices) if(s.kept() && s.cut) ++cuts;
   for(const auto& c : bd.curves)
@@ -682,6 +726,7 @@ int main()
   folded_feature_spurs();
   face_top_corner_merge();
   surface_cuts_start_on_features();
+  surface_loose_feature_ends();
 
   // ---------------------------------------------------------------- basic domains
   std::cout << "== unit square" << std::endl;

@@ -369,6 +369,42 @@ void build_surface_block_graph(const Tracer& tr, const std::vector<const Sep*>& 
     if(it != sep_edge.end()) { constrained[e.idx()] = 1; edge_sep[e.idx()] = it->second; }
     if(!feature_piece.empty() && feature_piece.count(ekey(long(M.source(h).idx()), long(M.target(h).idx())))) constrained[e.idx()] = 1;
   }
+  // A sharp feature chain that ends inside the surface (a crease fading out) bounds nothing past the last curve
+  // that meets it: the piece from its loose end back to the first vertex where another constrained edge meets it is
+  // a slit in a block (not a disk, its pinch points taken as corners). Such pieces are not curves of the graph.
+  // Separatrix pieces and the border are kept; a singularity's vertex is not a loose end. A piece whose removal
+  // would leave a separatrix end loose instead (a separatrix that stops on a feature segment floating inside the
+  // surface, pruned from its other end already) is kept.
+  if(!feature_piece.empty())
+  {
+    std::vector<int> cdeg(M.number_of_vertices(), 0);
+    for(auto e : M.edges())
+      if(constrained[e.idx()]) { const HI h = M.halfedge(e); ++cdeg[M.source(h).idx()]; ++cdeg[M.target(h).idx()]; }
+    std::set<long> sing_vertex(sing_gid.begin(), sing_gid.end());
+    auto loose = [&](std::size_t v) { return cdeg[v] == 1 && !sing_vertex.count(long(v)); };
+    auto only_edge = [&](std::size_t v) { // the one constrained edge at v (cdeg[v] == 1), as a halfedge into v
+      for(HI h : halfedges_around_target(M.halfedge(VI(std::uint32_t(v))), M)) if(constrained[M.edge(h).idx()]) return h;
+      return HI();
+    };
+    auto is_piece = [&](HI h) { return !M.is_border(M.edge(h)) && !sep_edge.count(ekey(long(M.source(h).idx()), long(M.target(h).idx()))); };
+    for(std::size_t v0 = 0; v0 < cdeg.size(); ++v0)
+    {
+      std::size_t v = v0;
+      std::vector<HI> chain;
+      while(loose(v))
+      {
+        const HI h = only_edge(v);
+        if(h == HI() || !is_piece(h)) break;
+        constrained[M.edge(h).idx()] = 0;
+        --cdeg[v];
+        chain.push_back(h);
+        v = M.source(h).idx();
+        --cdeg[v];
+      }
+      if(chain.empty() || !loose(v) || is_piece(only_edge(v))) continue;
+      for(HI h : chain) { constrained[M.edge(h).idx()] = 1; ++cdeg[M.source(h).idx()]; ++cdeg[M.target(h).idx()]; } // a separatrix end left loose: undone
+    }
+  }
   // border loops of the triangulation
   std::vector<int> edge_loop(M.number_of_edges(), -1);
   int nloops = 0;
