@@ -259,6 +259,13 @@ void compute_face_cross_directions(const TriangleMesh& tm, const EdgeCrossMap& c
  * A large \f$ \varepsilon \f$ lets \f$ |u| \f$ drop over wide regions and pulls singularities towards the centre
  * of the domain (the paper's Figure 23). It should not be smaller than the mesh size, or the cores are not resolved.
  *
+ * <b>Closed surfaces.</b> Without a border, sharp edges or constrained edges, nothing fixes the field's global
+ * orientation: multiplying every \f$ u_e \f$ by the same \f$ e^{4i\alpha} \f$ leaves \f$ E \f$ unchanged, so the minimiser is
+ * a one-parameter family and the solver returns one member of it (which one depends on its path, down to rounding).
+ * The singularities do not depend on \f$ \alpha \f$, but the separatrices do, and with them the block decomposition: the
+ * bench sphere's has 26 or 33 blocks for two fields 0.25 degrees apart, and anywhere between 10 and 240 over a
+ * quarter turn.
+ *
  * <b>Solver.</b> The start is the "naive" field (the minimiser of the Dirichlet energy under the
  * alignment constraints, or the smallest eigenvector of the connection Laplacian when nothing is
  * constrained), normalised, then smoothed by 20 steps of diffusion (time \f$ 10\varepsilon^2 \f$) and
@@ -288,7 +295,11 @@ void compute_face_cross_directions(const TriangleMesh& tm, const EdgeCrossMap& c
  * except the amplitude one when \f$ \varepsilon \f$ is about the mesh size on meshes of 60k free edges or more: its
  * shift then makes it diagonally dominant enough for two symmetric Gauss-Seidel sweeps (one factorisation less, cheaper
  * CG iterations; on smaller meshes the factorisation is cheap and both blocks are solved in one pass over their common
- * pattern, so the better preconditioner wins); the general
+ * pattern, so the better preconditioner wins). In the final solve, once a step's CG meets no negative curvature,
+ * that preconditioner gets a coarse correction: the singularities' cores found in the iterate (edges with
+ * \f$ |u| < 1/2 \f$) give, each, the x- and y-derivatives of the field and \f$ i u \f$ in a window around it (their nearly
+ * free translations and core rotations, on which CG crawled), and CG uses the two-level balancing preconditioner
+ * built on them (about half the CG iterations, the same minimiser). The general
  * path takes over if that fails. All the real n x n factorisations of a planar solve (start, smoothing,
  * preconditioners) share one symbolic analysis (approximate minimum degree ordering, the pattern of the factor)
  * and store their values in single precision, computed in double (the start is refined back to double precision):
