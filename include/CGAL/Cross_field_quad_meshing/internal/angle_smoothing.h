@@ -629,6 +629,9 @@ inline Result smooth(std::vector<P2>& x, const std::vector<Quad>& quads, const s
   Sparse_spd_solver solver;
   // the unknowns are numbered in a nested dissection order (above): CHOLMOD keeps it
   solver.set_natural_ordering(true);
+  // fewer OpenMP regions in CHOLMOD (see set_coarse_supernodes()): the LM takes 10-13 % less CPU at 1.2k-1.5k quads,
+  // 7 % less at 26k
+  solver.set_coarse_supernodes(true);
   solver.analyze(H);
   double lambda = 1e-3;
   // The damping shrinks tenfold after a kept step only if the step before was kept too: after a step rejected at

@@ -24,6 +24,7 @@
 #include <Eigen/OrderingMethods>
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 #ifdef CGAL_CFQM_USE_CHOLMOD
@@ -109,6 +110,17 @@ public:
 #endif
 #ifdef CGAL_CFQM_USE_CHOLMOD
     const Serial_openmp_regions serial;
+    if(m_coarse_supernodes)
+    { // relaxed amalgamation: supernodes of up to 8 / 32 / 96 columns may hold 80 / 20 / 10 % explicit zeros
+      // (CHOLMOD's defaults: 4 / 16 / 48 columns, 80 / 10 / 5 %)
+      const std::size_t nrelax[3] = {8, 32, 96};
+      const double zrelax[3] = {0.8, 0.2, 0.1};
+      for(int i = 0; i < 3; ++i)
+      {
+        m_solver.cholmod().nrelax[i] = nrelax[i];
+        m_solver.cholmod().zrelax[i] = zrelax[i];
+      }
+    }
 #endif
     m_solver.analyzePattern(A);
 #ifdef CGAL_CFQM_USE_CHOLMOD
@@ -134,6 +146,15 @@ public:
   // fill-reducing order of their own (the corner-angle smoother: a nested dissection of the mesh by coordinates, far
   // cheaper than METIS's). Call before analyze(); no effect with the Eigen backend (AMD).
   void set_natural_ordering(bool b) { m_natural_ordering = b; }
+
+  // Coarser supernodes (CHOLMOD's relaxed amalgamation merges more columns, at the price of explicit zeros): fewer
+  // and larger dense blocks. CHOLMOD 3 opens OpenMP regions per supernode and per update between two supernodes, and
+  // a region costs about 1.2 us of CPU even on one thread (libgomp's futex call at its end): a factorisation of the
+  // corner-angle normal equations of a 35 x 35 grid (2.4k unknowns, 186 supernodes) opened 1.6k of them. With these
+  // settings (127 supernodes) it took 3.1 ms instead of 4.1; 42 instead of 54 ms at 9.8k unknowns, 132 instead of 150
+  // at 51k. Call before analyze(); no effect with the Eigen backend. The factor is the same up to round-off (its sums
+  // are grouped otherwise).
+  void set_coarse_supernodes(bool b) { m_coarse_supernodes = b; }
 
   // Numeric factorisation with the pattern of the last analyze(); returns false when the matrix is
   // not (numerically) positive definite.
@@ -184,6 +205,7 @@ private:
   bool m_analyzed = false;
   bool m_nested_dissection = false;
   bool m_natural_ordering = false;
+  bool m_coarse_supernodes = false;
 };
 
 // Symbolic analysis shared by Compact_cholesky factors of one sparsity pattern: a fill-reducing
