@@ -16,6 +16,7 @@
 #include <CGAL/Cross_field_quad_meshing/singularities.h>
 #include <CGAL/Cross_field_quad_meshing/separatrices.h>
 #include <CGAL/Cross_field_quad_meshing/block_decomposition.h>
+#include <CGAL/Cross_field_quad_meshing/internal/field_turn_scan.h>
 #include <CGAL/Cross_field_quad_meshing/IO/poly.h>
 #include <CGAL/Cross_field_quad_meshing/IO/mesh_io.h>
 
@@ -716,6 +717,67 @@ static void surface_cuts_start_on_features()
   check(invalid < 40, "Chassis upright: " + std::to_string(invalid) + " invalid blocks of " + std::to_string(bd.blocks.size()) +
                       " (51 when the cuts started beside the features)");
 #endif
+}
+
+// The turn scan (internal/field_turn_scan.h, cfqm --turn-scan) on the bench sphere, a closed surface without sharp
+// edges whose field's global orientation is free: the kept turn's decomposition is valid, has no more blocks than the
+// solved field's, is written back into the field, and is found again from the field turned beforehand by a small
+// angle (the scan does not depend on which member of the family the solver returned). Not applicable, and the field
+// left as it is, on the hemisphere (it has a border).
+static void turn_scan()
+{
+  std::filesystem::path bench = "data/bench/surfaces";
+#ifdef CFQM_SHARED_DIR
+  if(!std::filesystem::is_directory(bench)) bench = std::filesystem::path(CFQM_SHARED_DIR) / "data" / "bench" / "surfaces";
+#endif
+  std::cout << "== turn scan: surface sphere/small.off" << std::endl;
+  const auto np = CFQM::parameters::sharp_edge_angle(60.).feature_angle(30.);
+  Mesh m;
+  if(!CGAL::IO::read_polygon_mesh((bench / "sphere" / "small.off").string(), m) || m.is_empty()) { check(false, "turn scan: read the sphere"); return; }
+  Field_map field = m.add_property_map<Edge_index, std::complex<double> >("e:turn_scan_field", std::complex<double>(0., 0.)).first;
+  CFQM::compute_cross_field(m, field, np);
+  std::vector<std::complex<double> > base;
+  for(Edge_index e : edges(m)) base.push_back(field[e]);
+  auto blocks_of = [&](bool& valid) {
+    const auto an = CFQM::analyze_domain(m, np);
+    const auto sg = CFQM::detect_singularities(m, field, np);
+    CFQM::Separatrix_set<Mesh> sp = CFQM::trace_separatrices(m, field, sg, an.corners, np);
+    const BD bd = CFQM::build_block_decomposition(m, sp, sg, an.corners, np);
+    valid = bd.valid;
+    return bd.blocks.size();
+  };
+  bool valid0 = false;
+  const std::size_t blocks0 = blocks_of(valid0);
+  const std::size_t K = 12;
+  const CFQM::internal::Turn_scan_result r = CFQM::internal::scan_field_turns(m, field, K, np);
+  std::cout << "  unturned " << blocks0 << " blocks (valid " << valid0 << "), kept turn " << r.degrees << " degrees: "
+            << r.blocks << " blocks (valid " << r.valid << ")" << std::endl;
+  check(r.applicable && r.entries.size() == K && r.valid, "turn scan, sphere: applicable, " + std::to_string(K) + " turns, the kept one valid");
+  check(!valid0 || r.blocks <= blocks0, "turn scan, sphere: no more blocks than the unturned field (" + std::to_string(r.blocks) +
+                                        " <= " + std::to_string(blocks0) + ")");
+  bool valid_back = false;
+  const std::size_t blocks_back = blocks_of(valid_back);
+  check(blocks_back == r.blocks && valid_back == r.valid, "turn scan, sphere: the kept turn is written back into the field");
+  const std::complex<double> w = std::polar(1., 4. * double(r.chosen) * 90. / double(K) * CGAL_PI / 180.);
+  bool same = true;
+  std::size_t i = 0;
+  for(Edge_index e : edges(m)) same = same && std::abs(field[e] - base[i++] * w) < 1e-12;
+  check(same, "turn scan, sphere: the field written back is the solved one turned by the kept angle");
+
+  // the same scan from the field turned beforehand by 0.5 degree
+  i = 0;
+  for(Edge_index e : edges(m)) field[e] = base[i++] * std::polar(1., 4. * 0.5 * CGAL_PI / 180.);
+  const CFQM::internal::Turn_scan_result r2 = CFQM::internal::scan_field_turns(m, field, K, np);
+  check(r2.valid && r2.blocks == r.blocks, "turn scan, sphere: the same result from the field turned by 0.5 degree (" +
+                                           std::to_string(r2.blocks) + " blocks at " + std::to_string(r2.degrees) + " degrees)");
+
+  Mesh h;
+  if(!CGAL::IO::read_polygon_mesh((bench / "hemisphere" / "small.off").string(), h) || h.is_empty()) { check(false, "turn scan: read the hemisphere"); return; }
+  Field_map hf = h.add_property_map<Edge_index, std::complex<double> >("e:turn_scan_field", std::complex<double>(0.3, 0.4)).first;
+  const CFQM::internal::Turn_scan_result rh = CFQM::internal::scan_field_turns(h, hf, K, np);
+  bool untouched = true;
+  for(Edge_index e : edges(h)) untouched = untouched && hf[e] == std::complex<double>(0.3, 0.4);
+  check(!rh.applicable && rh.entries.empty() && untouched, "turn scan, hemisphere (a border): not applicable, the field left as it is");
 }
 
 int main()
@@ -1618,6 +1680,8 @@ int main()
       }
     }
   }
+
+  turn_scan();
 
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   std::cout << "total time " << secs << " s" << std::endl;

@@ -1,0 +1,184 @@
+// Copyright (c) 2026  Cross_field_quad_meshing authors.
+// All rights reserved.
+//
+// This file is part of the Cross_field_quad_meshing package, an extension of CGAL (www.cgal.org).
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// Author(s)     : Cross_field_quad_meshing team
+//
+// The turn scan of a closed surface's cross field (experimental, opt-in: cfqm --turn-scan K).
+//
+// On a closed surface without border, sharp or constrained edges nothing fixes the field's global orientation:
+// multiplying every edge value u_e by the same e^{4i alpha} leaves the Ginzburg-Landau energy unchanged, and the
+// solver returns one member of that family. The singularities do not depend on alpha, the separatrices and the
+// block decomposition do (the bench sphere: 10 to 240 blocks over a quarter turn). scan_field_turns() tries the K
+// turns alpha_k = k * 90/K degrees (k = 0..K-1) of the solved field, ranks them by a criterion, and writes the
+// best turn back into the field. The grid is fixed and ties go to the smallest k, so alpha = 0 (the solved field)
+// wins every tie, and the result is deterministic.
+//
+// Criteria:
+// - BLOCKS: the full decomposition (build_block_decomposition(), motorcycle retry included) of every turn; the
+//   best is the valid one with the fewest blocks;
+// - TRACE: only the separatrices are traced; the turns are ranked by (limit cycles, -singularity-to-singularity
+//   connections), and the full decomposition is built in that order until one is valid.
+// When no turn gives a valid decomposition the field is left as it is (k = 0). (Ranking by the first try only,
+// without the motorcycle retry, is not offered: the builder retries whenever Separatrix_set::trace_cut is set, and
+// the cut rule of non-disk blocks needs it too.)
+
+#ifndef CGAL_CROSS_FIELD_QUAD_MESHING_INTERNAL_FIELD_TURN_SCAN_H
+#define CGAL_CROSS_FIELD_QUAD_MESHING_INTERNAL_FIELD_TURN_SCAN_H
+
+#include <CGAL/Cross_field_quad_meshing/block_decomposition.h>
+#include <CGAL/Cross_field_quad_meshing/domain_analysis.h>
+#include <CGAL/Cross_field_quad_meshing/internal/sharp_features.h>
+#include <CGAL/Cross_field_quad_meshing/separatrices.h>
+#include <CGAL/Cross_field_quad_meshing/singularities.h>
+
+#include <algorithm>
+#include <complex>
+#include <cstddef>
+#include <tuple>
+#include <vector>
+
+namespace CGAL {
+namespace Cross_field_quad_meshing {
+namespace internal {
+
+enum class Turn_scan_criterion { BLOCKS, TRACE };
+
+struct Turn_scan_entry
+{
+  std::size_t k = 0;
+  double degrees = 0;
+  std::size_t limit_cycles = 0, connections = 0; // from the traced separatrices
+  bool built = false;                             // the full decomposition was built for this turn
+  bool valid = false;
+  std::size_t blocks = 0;
+};
+
+struct Turn_scan_result
+{
+  bool applicable = false;      // a closed surface without sharp or constrained edges, K > 1
+  std::size_t turns = 0;        // K
+  std::size_t chosen = 0;       // k of the turn written back (0: the field is unchanged)
+  double degrees = 0;           // chosen * 90 / K
+  bool valid = false;           // the chosen turn's full decomposition is valid
+  std::size_t blocks = 0;       // ... and its number of blocks
+  std::size_t full_builds = 0;  // full decompositions built
+  std::vector<Turn_scan_entry> entries;
+};
+
+// a closed surface (no border halfedge) with no sharp (sharp_edge_angle, default 60 degrees) or constrained edge,
+// and not planar (z-constant meshes are planar domains: they have a border)
+template <class TriangleMesh, class NamedParameters>
+bool is_closed_feature_free(const TriangleMesh& tm, const NamedParameters& np)
+{
+  for(auto h : halfedges(tm))
+    if(is_border(h, tm)) return false;
+  typedef typename GetVertexPointMap<TriangleMesh, NamedParameters>::const_type VPM;
+  const VPM vpm = parameters::choose_parameter(parameters::get_parameter(np, internal_np::vertex_point),
+                                               get_const_property_map(CGAL::vertex_point, tm));
+  const std::vector<char> sharp = sharp_feature_edges(tm, vpm, np);
+  return std::find(sharp.begin(), sharp.end(), char(1)) == sharp.end();
+}
+
+// singularity-to-singularity separatrices kept
+template <class TriangleMesh>
+std::size_t turn_scan_connections(const Separatrix_set<TriangleMesh>& seps)
+{
+  std::size_t n = 0;
+  for(const auto& s : seps.separatrices)
+    if(s.kept() && s.start_kind == Separatrix_end_kind::SINGULARITY && s.end_kind == Separatrix_end_kind::SINGULARITY) ++n;
+  return n;
+}
+
+// tries the turns k * 90/K degrees of `field` (k = 0..K-1), keeps the best by `criterion` (see above) and writes
+// it back into `field`; `np` as given to trace_separatrices() and build_block_decomposition()
+template <class TriangleMesh, class EdgeCrossMap, class NamedParameters>
+Turn_scan_result scan_field_turns(const TriangleMesh& tm, EdgeCrossMap& field, std::size_t K,
+                                  const NamedParameters& np, Turn_scan_criterion criterion = Turn_scan_criterion::BLOCKS)
+{
+  Turn_scan_result r;
+  r.turns = K;
+  if(K < 2 || !is_closed_feature_free(tm, np)) return r;
+  r.applicable = true;
+
+  typedef typename boost::graph_traits<TriangleMesh>::edge_descriptor edge_descriptor;
+  std::vector<edge_descriptor> es;
+  std::vector<std::complex<double> > base;
+  for(edge_descriptor e : edges(tm)) { es.push_back(e); base.push_back(get(field, e)); }
+  auto turn = [&](std::size_t k) {
+    const double a = 4. * (double(k) * 90. / double(K)) * CGAL_PI / 180.;
+    const std::complex<double> w = std::polar(1., a);
+    for(std::size_t i = 0; i < es.size(); ++i) put(field, es[i], base[i] * w);
+  };
+
+  const auto analysis = analyze_domain(tm, np);
+  // the singularities do not depend on the turn (the index is a sum of relative angles)
+  const auto sings = detect_singularities(tm, field, np);
+
+  auto full = [&](std::size_t k, Turn_scan_entry& en) {
+    turn(k);
+    Separatrix_set<TriangleMesh> seps = trace_separatrices(tm, field, sings, analysis.corners, np);
+    en.limit_cycles = seps.limit_cycles;
+    en.connections = turn_scan_connections(seps);
+    const auto bd = build_block_decomposition(tm, seps, sings, analysis.corners, np);
+    en.built = true;
+    en.valid = bd.valid;
+    en.blocks = bd.blocks.size();
+    ++r.full_builds;
+  };
+
+  for(std::size_t k = 0; k < K; ++k)
+  {
+    Turn_scan_entry en;
+    en.k = k;
+    en.degrees = double(k) * 90. / double(K);
+    if(criterion == Turn_scan_criterion::BLOCKS) full(k, en);
+    else
+    {
+      turn(k);
+      const Separatrix_set<TriangleMesh> seps = trace_separatrices(tm, field, sings, analysis.corners, np);
+      en.limit_cycles = seps.limit_cycles;
+      en.connections = turn_scan_connections(seps);
+    }
+    r.entries.push_back(en);
+  }
+
+  std::vector<std::size_t> order(K);
+  for(std::size_t k = 0; k < K; ++k) order[k] = k;
+  auto key = [&](std::size_t k) {
+    const Turn_scan_entry& en = r.entries[k];
+    if(criterion == Turn_scan_criterion::TRACE)
+      return std::make_tuple(std::size_t(0), en.limit_cycles, std::size_t(0) - en.connections, k);
+    return std::make_tuple(std::size_t(en.valid ? 0 : 1), en.blocks, std::size_t(0), k);
+  };
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
+
+  std::size_t chosen = 0;
+  bool found = false;
+  for(std::size_t k : order)
+  {
+    Turn_scan_entry& en = r.entries[k];
+    if(!en.built) full(k, en);
+    if(en.valid) { chosen = k; found = true; break; }
+  }
+  if(!found)
+  {
+    chosen = 0;
+    if(!r.entries[0].built) full(0, r.entries[0]);
+  }
+  turn(chosen);
+  r.chosen = chosen;
+  r.degrees = r.entries[chosen].degrees;
+  r.valid = r.entries[chosen].valid;
+  r.blocks = r.entries[chosen].blocks;
+  return r;
+}
+
+} // namespace internal
+} // namespace Cross_field_quad_meshing
+} // namespace CGAL
+
+#endif // CGAL_CROSS_FIELD_QUAD_MESHING_INTERNAL_FIELD_TURN_SCAN_H
