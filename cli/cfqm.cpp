@@ -25,6 +25,7 @@
 #include <CGAL/Cross_field_quad_meshing/separatrices.h>
 #include <CGAL/Cross_field_quad_meshing/block_decomposition.h>
 #include <CGAL/Cross_field_quad_meshing/quad_mesh.h>
+#include <CGAL/Cross_field_quad_meshing/internal/field_turn_scan.h>
 
 #include <CGAL/Polygon_mesh_processing/bbox.h>
 
@@ -88,6 +89,8 @@ struct Options
   int finishing_sweeps = 2;
   bool finishing_sweeps_given = false; // surfaces have their own default (CFQM::surface_finishing_sweeps_default: there the sweeps are the only finisher)
   double boundary_node_distance = 0.0; // 0: boundary nodes only as the second try of an invalid decomposition
+  int turn_scan = 0; // 0: off; K: try K turns of a closed feature-free surface's field (internal/field_turn_scan.h)
+  std::string turn_scan_criterion = "blocks";
 };
 
 const char* const usage_head =
@@ -139,6 +142,13 @@ po::options_description make_option_descriptions(Options& o)
      "mesh: Winslow (Picard) iterations; 0 keeps the transfinite-interpolation mesh")
     ("finishing-sweeps", po::value<int>(&o.finishing_sweeps)->default_value(2),
      "mesh: sweeps of the local corner-angle optimisation after the global one (surfaces: the only one, default 20); 0 for none")
+    ("turn-scan", po::value<int>(&o.turn_scan)->default_value(0),
+     "field, blocks, experimental: on a closed surface without sharp edges (whose field's global orientation is free), "
+     "try the K turns k*90/K degrees of the solved field and keep the one whose block decomposition is valid with the "
+     "fewest blocks (ties: the smallest turn); 0: off")
+    ("turn-scan-criterion", po::value<std::string>(&o.turn_scan_criterion)->default_value("blocks"),
+     "--turn-scan ranking: 'blocks' (the full decomposition of every turn) or 'trace' (fewest limit cycles, then most "
+     "singularity-to-singularity separatrices; decompositions built in that order until one is valid)")
     ("newton-tolerance", po::value<double>(&o.newton_tolerance)->default_value(1e-8),
      "relative residual at which the Newton iterations stop");
   return d;
@@ -199,6 +209,9 @@ bool parse_command_line(int argc, char** argv, Options& o)
   if(o.max_newton_iterations < 0) throw Usage_error("--max-newton-iterations must be >= 0");
   if(!finite_positive(o.newton_tolerance)) throw Usage_error("--newton-tolerance must be a positive number");
   if(o.smoothing_iterations < 0) throw Usage_error("--smoothing-iterations must be >= 0");
+  if(o.turn_scan < 0) throw Usage_error("--turn-scan must be >= 0");
+  if(o.turn_scan_criterion != "blocks" && o.turn_scan_criterion != "trace")
+    throw Usage_error("--turn-scan-criterion must be 'blocks' or 'trace', got '" + o.turn_scan_criterion + "'");
   if(o.finishing_sweeps < 0) throw Usage_error("--finishing-sweeps must be >= 0");
   o.finishing_sweeps_given = vm.count("finishing-sweeps") && !vm["finishing-sweeps"].defaulted();
   if(!(o.boundary_penalty >= 0) || !std::isfinite(o.boundary_penalty))
@@ -878,6 +891,7 @@ int run(const Options& o, json& report, Written_outputs& written)
                               (d.planar ? " (cfqm mesh meshes each component of a planar domain, cfqm triangulate accepts them)" : ""));
 
   if(o.stage == Stage::MESH) {
+    if(o.turn_scan > 0) std::cerr << "cfqm: warning: --turn-scan applies to the field and blocks commands only; ignored\n";
     run_quad_meshing(o, d, analysis, report, timings, progress, written);
     timings["total"] = total.seconds();
     report["timings_seconds"] = timings;
@@ -909,6 +923,34 @@ int run(const Options& o, json& report, Written_outputs& written)
     if(!r.converged)
       std::cerr << "cfqm: warning: the Newton iterations stopped at residual " << r.residual
                 << " before reaching the tolerance " << o.newton_tolerance << "\n";
+
+    if(o.turn_scan > 0) {
+      Stopwatch scan_clock;
+      const auto ts = CFQM::internal::scan_field_turns(
+        d.mesh, field->cross, std::size_t(o.turn_scan),
+        QMP::sharp_edge_angle(o.sharp_edge_angle).feature_angle(o.feature_angle),
+        o.turn_scan_criterion == "trace" ? CFQM::internal::Turn_scan_criterion::TRACE : CFQM::internal::Turn_scan_criterion::BLOCKS);
+      timings["turn_scan"] = scan_clock.seconds();
+      json tj = {{"turns", ts.turns}, {"criterion", o.turn_scan_criterion}, {"applicable", ts.applicable}};
+      if(ts.applicable) {
+        tj["chosen_k"] = ts.chosen;
+        tj["chosen_degrees"] = ts.degrees;
+        tj["full_builds"] = ts.full_builds;
+        json per = json::array();
+        for(const auto& en : ts.entries) {
+          json e = {{"k", en.k}, {"degrees", en.degrees}, {"limit_cycles", en.limit_cycles}, {"connections", en.connections}};
+          if(en.built) { e["blocks"] = en.blocks; e["valid"] = en.valid; }
+          per.push_back(e);
+        }
+        tj["entries"] = per;
+      }
+      report["turn_scan"] = tj;
+      char kept[32];
+      std::snprintf(kept, sizeof kept, "%g", ts.degrees);
+      progress(ts.applicable ? "turn scan (" + std::to_string(ts.turns) + " turns, kept " + kept + " degrees)"
+                             : std::string("turn scan (not a closed surface without sharp edges: skipped)"),
+               scan_clock.seconds());
+    }
 
     Stopwatch sing_clock;
     field->singularities = CFQM::detect_singularities(d.mesh, field->cross, QMP::feature_angle(o.feature_angle));
