@@ -118,11 +118,16 @@ Turn_scan_result scan_field_turns(const TriangleMesh& tm, EdgeCrossMap& field, s
   // the singularities do not depend on the turn (the index is a sum of relative angles)
   const auto sings = detect_singularities(tm, field, np);
 
-  auto full = [&](std::size_t k, Turn_scan_entry& en) {
+  // the traces of turn k (both criteria), then (BLOCKS, or the TRACE ranking's pick) its full decomposition
+  auto trace = [&](std::size_t k, Turn_scan_entry& en) {
     turn(k);
     Separatrix_set<TriangleMesh> seps = trace_separatrices(tm, field, sings, analysis.corners, np);
     en.limit_cycles = seps.limit_cycles;
     en.connections = turn_scan_connections(seps);
+    return seps;
+  };
+  auto full = [&](std::size_t k, Turn_scan_entry& en) {
+    const Separatrix_set<TriangleMesh> seps = trace(k, en);
     const auto bd = build_block_decomposition(tm, seps, sings, analysis.corners, np);
     en.built = true;
     en.valid = bd.valid;
@@ -136,38 +141,28 @@ Turn_scan_result scan_field_turns(const TriangleMesh& tm, EdgeCrossMap& field, s
     en.k = k;
     en.degrees = double(k) * 90. / double(K);
     if(criterion == Turn_scan_criterion::BLOCKS) full(k, en);
-    else
-    {
-      turn(k);
-      const Separatrix_set<TriangleMesh> seps = trace_separatrices(tm, field, sings, analysis.corners, np);
-      en.limit_cycles = seps.limit_cycles;
-      en.connections = turn_scan_connections(seps);
-    }
+    else trace(k, en);
     r.entries.push_back(en);
   }
 
+  // ranking keys, smaller first; the turn index last, so ties go to the smallest turn
   std::vector<std::size_t> order(K);
   for(std::size_t k = 0; k < K; ++k) order[k] = k;
   auto key = [&](std::size_t k) {
     const Turn_scan_entry& en = r.entries[k];
-    if(criterion == Turn_scan_criterion::TRACE)
-      return std::make_tuple(std::size_t(0), en.limit_cycles, std::size_t(0) - en.connections, k);
-    return std::make_tuple(std::size_t(en.valid ? 0 : 1), en.blocks, std::size_t(0), k);
+    if(criterion == Turn_scan_criterion::TRACE) // fewest limit cycles, then most connections
+      return std::make_tuple(long(en.limit_cycles), -long(en.connections), k);
+    return std::make_tuple(long(en.valid ? 0 : 1), long(en.blocks), k);
   };
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
 
+  // the best-ranked turn whose full decomposition is valid; none: the solved field (k = 0; every turn is built then)
   std::size_t chosen = 0;
-  bool found = false;
   for(std::size_t k : order)
   {
     Turn_scan_entry& en = r.entries[k];
     if(!en.built) full(k, en);
-    if(en.valid) { chosen = k; found = true; break; }
-  }
-  if(!found)
-  {
-    chosen = 0;
-    if(!r.entries[0].built) full(0, r.entries[0]);
+    if(en.valid) { chosen = k; break; }
   }
   turn(chosen);
   r.chosen = chosen;
