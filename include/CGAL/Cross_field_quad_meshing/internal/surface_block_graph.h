@@ -675,7 +675,17 @@ void build_surface_block_graph(const Tracer& tr, const std::vector<const Sep*>& 
       // measured angles deviate from 360/(4 - k) degrees by the distortion of the field near the core
       const int sk = bd.nodes[std::size_t(node_of[v])].singularity;
       const bool full_singularity = sk >= 0 && s_interior[std::size_t(sk)] && degree[v] == 4 - s_quarters[std::size_t(sk)];
-      if(ang < 150. || (full_singularity && ang < 179.)) { B.corners.push_back(std::size_t(node_of[v])); corner_pos.push_back(k); }
+      // a corner (of the border or of a sharp feature) that no separatrix reaches, only its two border or feature
+      // curves, is a block corner exactly when its angle on this side is one quarter turn (round(angle / 90) = 1,
+      // under 135 degrees): one of 135 to 225 degrees has ideal valence 2, flat for the field and the tracing (which
+      // starts one separatrix there, here removed or never kept). The angle test alone took one of 135 to 150
+      // degrees for a corner and left its block five-cornered (the noisy borders and creases of face and lion).
+      if(bd.nodes[std::size_t(node_of[v])].kind == Block_node_kind::CORNER && degree[v] == 2)
+      {
+        if(ang < 135.) { B.corners.push_back(std::size_t(node_of[v])); corner_pos.push_back(k); }
+        else { B.t_junctions.push_back(std::size_t(node_of[v])); tj_nodes.insert(std::size_t(node_of[v])); }
+      }
+      else if(ang < 150. || (full_singularity && ang < 179.)) { B.corners.push_back(std::size_t(node_of[v])); corner_pos.push_back(k); }
       else { B.t_junctions.push_back(std::size_t(node_of[v])); tj_nodes.insert(std::size_t(node_of[v])); }
     }
     auto directed = [&](std::size_t k) { // the edge after vertex k of the cycle
