@@ -29,6 +29,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -719,6 +720,83 @@ static void surface_cuts_start_on_features()
 #endif
 }
 
+// A border corner that no separatrix reaches is a block corner exactly when its ideal valence is 1 (under 135
+// degrees), as the field and the tracing see it (libigl's face mask, read from the team folder when it is there: its
+// noisy border has many corners of 135 to 150 degrees, valence 2, which the angle test alone took for block corners,
+// leaving five-cornered blocks: 38 invalid blocks of 147 before, 30 after, with the two-cornered repair below).
+static void surface_flat_border_corners()
+{
+#ifdef CFQM_SHARED_DIR
+  const std::filesystem::path face = std::filesystem::path(CFQM_SHARED_DIR) / "data" / "public" / "surfaces" / "geometry-processing-package" / "face.off";
+  Mesh m;
+  if(std::filesystem::exists(face)) CFQM::IO::read_triangle_mesh(face.string(), m);
+  if(m.is_empty()) { std::cout << "(face.off: no team data folder, skipped)" << std::endl; return; }
+  std::cout << "== public surface face.off (border corners of valence 2)" << std::endl;
+  CFQM::Separatrix_set<Mesh> seps;
+  const BD bd = surface_blocks(m, seps);
+  const auto dom = CFQM::analyze_domain(m);
+  std::size_t seen = 0, wrong = 0, invalid = 0;
+  for(const auto& b : bd.blocks)
+  {
+    if(!b.is_valid()) ++invalid;
+    for(std::size_t n : b.boundary_nodes)
+    {
+      const auto& N = bd.nodes[n];
+      if(N.kind != CFQM::Block_node_kind::CORNER || N.degree != 2 || N.corner < 0 || std::size_t(N.corner) >= dom.corners.size()) continue;
+      ++seen;
+      const bool corner = std::count(b.corners.begin(), b.corners.end(), n) > 0;
+      if(corner != (dom.corners[std::size_t(N.corner)].ideal_valence == 1)) ++wrong;
+    }
+  }
+  check(seen > 0 && wrong == 0, "face.off: " + std::to_string(seen) + " border corners without separatrix, " + std::to_string(wrong) +
+                                " of them block corners against their ideal valence");
+  check(invalid < 38, "face.off: " + std::to_string(invalid) + " invalid blocks of " + std::to_string(bd.blocks.size()) + " (38 before)");
+#endif
+}
+
+// Two-cornered blocks between two separatrices (one field line traced twice, from a singularity and from a corner,
+// touching itself at shared mesh vertices where no crossing test sees it) are repaired like triangular blocks
+// (Directional's modular universal joint, read from the team folder when it is there: 9 such slivers between two
+// curves, 12 invalid blocks of 64 before; none and 2 after).
+static void surface_two_cornered_slivers()
+{
+#ifdef CFQM_SHARED_DIR
+  const std::filesystem::path joint = std::filesystem::path(CFQM_SHARED_DIR) / "data" / "public" / "surfaces" / "Directional" / "modular_universal_joint.off";
+  Mesh m;
+  if(std::filesystem::exists(joint)) CFQM::IO::read_triangle_mesh(joint.string(), m);
+  if(m.is_empty()) { std::cout << "(modular_universal_joint.off: no team data folder, skipped)" << std::endl; return; }
+  std::cout << "== public surface modular_universal_joint.off (two-cornered slivers)" << std::endl;
+  CFQM::Separatrix_set<Mesh> seps;
+  const BD bd = surface_blocks(m, seps);
+  // the curves of each block's boundary: from the triangulation's edges that are curve edges
+  auto key = [](std::size_t a, std::size_t b) { return a < b ? std::make_pair(a, b) : std::make_pair(b, a); };
+  std::map<std::pair<std::size_t, std::size_t>, std::size_t> curve_of;
+  for(std::size_t c = 0; c < bd.curves.size(); ++c)
+    for(std::size_t i = 0; i + 1 < bd.curves[c].vertices.size(); ++i)
+      curve_of[key(std::size_t(bd.curves[c].vertices[i]), std::size_t(bd.curves[c].vertices[i + 1]))] = c;
+  std::vector<std::set<int> > seps_of(bd.blocks.size());
+  std::vector<char> other(bd.blocks.size(), 0);
+  const auto& M = bd.triangulation;
+  for(auto f : M.faces())
+    for(auto h : CGAL::halfedges_around_face(M.halfedge(f), M))
+    {
+      const auto it = curve_of.find(key(std::size_t(M.source(h).idx()), std::size_t(M.target(h).idx())));
+      if(it == curve_of.end()) continue;
+      const int s = bd.curves[it->second].separatrix;
+      if(s >= 0) seps_of[std::size_t(bd.face_block[f.idx()])].insert(s);
+      else other[std::size_t(bd.face_block[f.idx()])] = 1;
+    }
+  std::size_t slivers = 0, invalid = 0;
+  for(std::size_t b = 0; b < bd.blocks.size(); ++b)
+  {
+    if(!bd.blocks[b].is_valid()) ++invalid;
+    if(bd.blocks[b].is_disk && bd.blocks[b].corners.size() == 2 && !other[b] && seps_of[b].size() == 2) ++slivers;
+  }
+  check(slivers == 0, "modular_universal_joint: " + std::to_string(slivers) + " two-cornered blocks between two separatrices");
+  check(invalid < 12, "modular_universal_joint: " + std::to_string(invalid) + " invalid blocks of " + std::to_string(bd.blocks.size()) + " (12 before)");
+#endif
+}
+
 // The turn scan (internal/field_turn_scan.h, cfqm --turn-scan) on the bench sphere, a closed surface without sharp
 // edges whose field's global orientation is free: the kept turn's decomposition is valid, has no more blocks than the
 // solved field's, is written back into the field, and is found again from the field turned beforehand by a small
@@ -789,6 +867,8 @@ int main()
   face_top_corner_merge();
   surface_cuts_start_on_features();
   surface_loose_feature_ends();
+  surface_flat_border_corners();
+  surface_two_cornered_slivers();
 
   // ---------------------------------------------------------------- basic domains
   std::cout << "== unit square" << std::endl;

@@ -707,7 +707,10 @@ void build_surface_block_graph(const Tracer& tr, const std::vector<const Sep*>& 
           if(B.sides[std::size_t(s)].empty() || B.sides[std::size_t(s)].back().curve != sc.curve) B.sides[std::size_t(s)].push_back(sc);
         }
       }
-    if(B.is_disk && B.corners.size() == 3)
+    // triangular blocks, and two-cornered ones (slivers between two separatrices that run side by side, one field
+    // line traced twice that touches itself at shared mesh vertices, which no crossing test sees): both are
+    // repaired the same way (see build_surface_block_decomposition())
+    if(B.is_disk && (B.corners.size() == 3 || B.corners.size() == 2))
     {
       std::set<std::size_t> ids;
       for(std::size_t k = 0; k < m; ++k)
