@@ -651,6 +651,16 @@ static BD surface_blocks(Mesh& m, CFQM::Separatrix_set<Mesh>& seps)
   seps = CFQM::trace_separatrices(m, field, sings, dom.corners);
   return CFQM::build_block_decomposition(m, seps, sings, dom.corners);
 }
+
+// A public surface of the team folder (path under data/public/surfaces), read into m; false (and a note) without it
+static bool read_public_surface(const std::string& path, const std::string& what, Mesh& m)
+{
+  const std::filesystem::path f = std::filesystem::path(CFQM_SHARED_DIR) / "data" / "public" / "surfaces" / path;
+  if(std::filesystem::exists(f)) CFQM::IO::read_triangle_mesh(f.string(), m);
+  if(m.is_empty()) { std::cout << "(" << f.filename().string() << ": no team data folder, skipped)" << std::endl; return false; }
+  std::cout << "== public surface " << f.filename().string() << " (" << what << ")" << std::endl;
+  return true;
+}
 #endif
 
 // A sharp feature chain that ends inside a surface (a crease fading out; geometry-central's coarse cat_head has two,
@@ -661,11 +671,8 @@ static BD surface_blocks(Mesh& m, CFQM::Separatrix_set<Mesh>& seps)
 static void surface_loose_feature_ends()
 {
 #ifdef CFQM_SHARED_DIR
-  const std::filesystem::path cat = std::filesystem::path(CFQM_SHARED_DIR) / "data" / "public" / "surfaces" / "geometry-central" / "cat_head.obj";
   Mesh m;
-  if(std::filesystem::exists(cat)) CFQM::IO::read_triangle_mesh(cat.string(), m);
-  if(m.is_empty()) { std::cout << "(cat_head.obj: no team data folder, skipped)" << std::endl; return; }
-  std::cout << "== public surface cat_head.obj (loose sharp-feature ends)" << std::endl;
+  if(!read_public_surface("geometry-central/cat_head.obj", "loose sharp-feature ends", m)) return;
   CFQM::Separatrix_set<Mesh> seps;
   const BD bd = surface_blocks(m, seps);
   std::size_t feature_curves = 0, loose = 0;
@@ -697,12 +704,8 @@ static void surface_loose_feature_ends()
 static void surface_cuts_start_on_features()
 {
 #ifdef CFQM_SHARED_DIR
-  const std::filesystem::path chassis = std::filesystem::path(CFQM_SHARED_DIR) / "data" / "public" / "surfaces" / "Directional" /
-                                        "Chassis_-_upright_f_l-1_front_upright-1_B9-1.off";
   Mesh m;
-  if(std::filesystem::exists(chassis)) CFQM::IO::read_triangle_mesh(chassis.string(), m);
-  if(m.is_empty()) { std::cout << "(Chassis upright: no team data folder, skipped)" << std::endl; return; }
-  std::cout << "== public surface Chassis upright (cuts starting on sharp features)" << std::endl;
+  if(!read_public_surface("Directional/Chassis_-_upright_f_l-1_front_upright-1_B9-1.off", "cuts starting on sharp features", m)) return;
   CFQM::Separatrix_set<Mesh> seps;
   const BD bd = surface_blocks(m, seps);
   std::size_t cuts = 0, loose = 0, invalid = 0;
@@ -727,11 +730,8 @@ static void surface_cuts_start_on_features()
 static void surface_flat_border_corners()
 {
 #ifdef CFQM_SHARED_DIR
-  const std::filesystem::path face = std::filesystem::path(CFQM_SHARED_DIR) / "data" / "public" / "surfaces" / "geometry-processing-package" / "face.off";
   Mesh m;
-  if(std::filesystem::exists(face)) CFQM::IO::read_triangle_mesh(face.string(), m);
-  if(m.is_empty()) { std::cout << "(face.off: no team data folder, skipped)" << std::endl; return; }
-  std::cout << "== public surface face.off (border corners of valence 2)" << std::endl;
+  if(!read_public_surface("geometry-processing-package/face.off", "border corners of valence 2", m)) return;
   CFQM::Separatrix_set<Mesh> seps;
   const BD bd = surface_blocks(m, seps);
   const auto dom = CFQM::analyze_domain(m);
@@ -761,11 +761,8 @@ static void surface_flat_border_corners()
 static void surface_two_cornered_slivers()
 {
 #ifdef CFQM_SHARED_DIR
-  const std::filesystem::path joint = std::filesystem::path(CFQM_SHARED_DIR) / "data" / "public" / "surfaces" / "Directional" / "modular_universal_joint.off";
   Mesh m;
-  if(std::filesystem::exists(joint)) CFQM::IO::read_triangle_mesh(joint.string(), m);
-  if(m.is_empty()) { std::cout << "(modular_universal_joint.off: no team data folder, skipped)" << std::endl; return; }
-  std::cout << "== public surface modular_universal_joint.off (two-cornered slivers)" << std::endl;
+  if(!read_public_surface("Directional/modular_universal_joint.off", "two-cornered slivers", m)) return;
   CFQM::Separatrix_set<Mesh> seps;
   const BD bd = surface_blocks(m, seps);
   // the curves of each block's boundary: from the triangulation's edges that are curve edges
