@@ -15,6 +15,10 @@
 #include <CGAL/Cross_field_quad_meshing/internal/edge_frames.h>
 #include <CGAL/Cross_field_quad_meshing/internal/ginzburg_landau.h>
 #include <CGAL/Cross_field_quad_meshing/internal/sharp_features.h>
+#include <CGAL/Cross_field_quad_meshing/triangulate_domain.h>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Surface_mesh.h>
 
 #include <CGAL/boost/graph/helpers.h>
 #include <CGAL/boost/graph/iterator.h>
@@ -30,6 +34,7 @@
 #include <cstddef>
 #include <iostream>
 #include <limits>
+#include <memory>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -106,14 +111,23 @@ inline std::complex<double> cr_interpolate(const std::array<std::complex<double>
   return U[0] * (1. - 2. * w[2]) + U[1] * (1. - 2. * w[0]) + U[2] * (1. - 2. * w[1]);
 }
 
+// the orthonormal frame of the plane in which planar fields are expressed (that of build_cr_mesh_data())
+inline std::array<Vec3, 2> planar_gauge_axes(const Cr_mesh_data& d)
+{
+  const Vec3 n = d.plane_normal;
+  const Vec3 axis = std::abs(n.x()) > 0.9 ? Vec3::UnitY() : Vec3::UnitX();
+  const Vec3 gx = (axis - axis.dot(n) * n).normalized(), gy = n.cross(gx);
+  return { gx, gy };
+}
+
 // Planar meshes: the midpoint of each edge (in the order of edges(tm), that of the dense edge indices) in an
 // orthonormal frame of the plane, 2 coordinates per edge (Ginzburg_landau_solver::set_planar_geometry()).
 template <class TM, class VPM>
 std::vector<double> planar_edge_midpoints(const TM& tm, const VPM& vpm, const Cr_mesh_data& d)
 {
-  const Vec3 n = d.plane_normal;
-  const Vec3 axis = std::abs(n.x()) > 0.9 ? Vec3::UnitY() : Vec3::UnitX();
-  const Vec3 gx = (axis - axis.dot(n) * n).normalized(), gy = n.cross(gx);
+  const std::array<Vec3, 2> g = planar_gauge_axes(d);
+  const Vec3& gx = g[0];
+  const Vec3& gy = g[1];
   std::vector<double> midpoints;
   midpoints.reserve(2 * d.n_edges);
   for(const auto e : edges(tm))
@@ -124,6 +138,314 @@ std::vector<double> planar_edge_midpoints(const TM& tm, const VPM& vpm, const Cr
     midpoints.push_back(p.dot(gy));
   }
   return midpoints;
+}
+
+// ---- continuation stages on coarser meshes (planar domains) -------------------------------------------------------
+// A continuation stage at eps_k only has to resolve cores of size eps_k: on a large planar mesh the stages whose
+// eps_k is several times the mesh size run on a Mesh_2 triangulation of the input's border (resampled at the stage's
+// size, corners kept exactly) instead, and the field goes from each mesh to the next finer one by CR interpolation
+// at the next mesh's edge midpoints. Only the last stages (and always the final solve) run on the input mesh.
+// Measured (process CPU of the field, against the same stages all on the input mesh): shipped large meshes (~115k
+// faces) disk 27.5 -> 8.4 s, plate4holes 10.7 -> 6.2 s, the same minimisers (singularities within 1e-6; e071: 0.6 h
+// apart at a lower energy); the final solve also starts closer (large disk 29 -> 10 Newton steps, 1090 -> 256 CG
+// iterations). The disk's four singularities have a nearly free common rotation, pinned by the mesh: where they stop
+// depends on the path (bench Mesh_2 disk at 100k faces: rotated 1.8 degrees from the fine-only field, energy 3e-5
+// higher; with edge_ratio 0.35 the same field there but 0.9 h apart on the shipped disk, and 13.6 s on it).
+struct Planar_continuation_options
+{
+  std::size_t min_faces = 50000; // coarse stages only on input meshes with at least this many faces
+  double edge_ratio = 0.5;       // mean edge length of a stage's coarse mesh / eps_k (see above)
+  double min_coarsening = 1.5;   // a stage runs on a coarse mesh only if that length is this times the input's at least
+  double corner_angle = 10.;     // border vertices turning by more than this (degrees) are kept exactly
+  bool smooth_transferred = true; // diffusion + normalisation steps also on a transferred start (as on the others)
+  // the naive start and the first stage's smoothing on the input mesh, then interpolated to the first coarse mesh:
+  // the singularities split where they do without coarse stages (the disk's four otherwise take another rotation)
+  bool fine_start = true;
+};
+
+// the border loops of a planar mesh in the gauge frame's coordinates
+template <class TM, class VPM>
+std::vector<std::vector<std::array<double, 2> > > planar_border_loops(const TM& tm, const VPM& vpm, const Cr_mesh_data& d)
+{
+  const std::array<Vec3, 2> g = planar_gauge_axes(d);
+  std::vector<std::vector<std::array<double, 2> > > loops;
+  auto visited = get(CGAL::dynamic_halfedge_property_t<bool>(), tm);
+  for(const auto h : halfedges(tm)) put(visited, h, false);
+  for(const auto h0 : halfedges(tm))
+  {
+    if(!is_border(h0, tm) || get(visited, h0)) continue;
+    std::vector<std::array<double, 2> > loop;
+    auto h = h0;
+    do
+    {
+      put(visited, h, true);
+      const Vec3 p = to_vec3(get(vpm, source(h, tm)));
+      loop.push_back({ p.dot(g[0]), p.dot(g[1]) });
+      h = next(h, tm);
+    } while(h != h0 && loop.size() <= num_halfedges(tm));
+    loops.push_back(loop);
+  }
+  return loops;
+}
+
+// A closed loop resampled at pieces of length at most h: the vertices turning by more than corner_angle are kept,
+// and the border between two of them (the whole loop from its first vertex without any) is cut into equal pieces.
+inline std::vector<std::array<double, 2> > resample_loop(const std::vector<std::array<double, 2> >& loop, double h,
+                                                           double corner_angle)
+{
+  const std::size_t n = loop.size();
+  std::vector<std::size_t> anchors;
+  const double limit = corner_angle * CGAL_PI / 180.;
+  for(std::size_t i = 0; i < n; ++i)
+  {
+    const std::array<double, 2>& a = loop[(i + n - 1) % n];
+    const std::array<double, 2>& b = loop[i];
+    const std::array<double, 2>& c = loop[(i + 1) % n];
+    const double ux = b[0] - a[0], uy = b[1] - a[1], vx = c[0] - b[0], vy = c[1] - b[1];
+    if(std::abs(std::atan2(ux * vy - uy * vx, ux * vx + uy * vy)) > limit) anchors.push_back(i);
+  }
+  if(anchors.empty()) anchors.push_back(0);
+  std::vector<std::array<double, 2> > out;
+  for(std::size_t a = 0; a < anchors.size(); ++a)
+  {
+    const std::size_t i0 = anchors[a], i1 = anchors[(a + 1) % anchors.size()];
+    std::size_t m = (i1 + n - i0) % n; // number of fine segments of the piece
+    if(m == 0) m = n;
+    double L = 0.;
+    for(std::size_t k = 0; k < m; ++k)
+    {
+      const std::array<double, 2>& p = loop[(i0 + k) % n];
+      const std::array<double, 2>& q = loop[(i0 + k + 1) % n];
+      L += std::hypot(q[0] - p[0], q[1] - p[1]);
+    }
+    std::size_t pieces = (std::max<std::size_t>)(1, std::size_t(std::ceil(L / h - 1e-9)));
+    if(anchors.size() == 1) pieces = (std::max<std::size_t>)(pieces, 4);
+    out.push_back(loop[i0]);
+    // walk along the piece, emitting the points at arc lengths j L / pieces
+    std::size_t k = 0;
+    double at = 0.; // arc length at the start of fine segment k
+    for(std::size_t j = 1; j < pieces; ++j)
+    {
+      const double s = L * double(j) / double(pieces);
+      while(k < m)
+      {
+        const std::array<double, 2>& p = loop[(i0 + k) % n];
+        const std::array<double, 2>& q = loop[(i0 + k + 1) % n];
+        const double len = std::hypot(q[0] - p[0], q[1] - p[1]);
+        if(at + len >= s || k + 1 == m)
+        {
+          const double t = len > 0. ? (std::min)(1., (std::max)(0., (s - at) / len)) : 0.;
+          out.push_back({ p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1]) });
+          break;
+        }
+        at += len;
+        ++k;
+      }
+    }
+  }
+  return out;
+}
+
+// Point location in a planar triangle mesh by a uniform grid of buckets over the faces' bounding boxes.
+// locate() returns the face containing the point (the first one in face order among those that do, up to
+// rounding) with its barycentric coordinates; a point outside every face (between a curved border and its
+// resampled chords) gets the least-outside face of the nearby buckets, its coordinates clamped to the face.
+class Planar_face_locator
+{
+public:
+  // xy: 6 coordinates per face (v0, v1, v2)
+  explicit Planar_face_locator(const std::vector<std::array<double, 6> >& xy) : m_xy(xy)
+  {
+    m_x0 = m_y0 = std::numeric_limits<double>::infinity();
+    double x1 = -m_x0, y1 = -m_y0;
+    for(const auto& f : xy)
+      for(int k = 0; k < 3; ++k)
+      {
+        m_x0 = (std::min)(m_x0, f[2 * k]); x1 = (std::max)(x1, f[2 * k]);
+        m_y0 = (std::min)(m_y0, f[2 * k + 1]); y1 = (std::max)(y1, f[2 * k + 1]);
+      }
+    const double area = (std::max)((x1 - m_x0) * (y1 - m_y0), 1e-300);
+    m_cell = std::sqrt(area / double((std::max<std::size_t>)(1, xy.size())));
+    m_nx = (std::max)(1, int((x1 - m_x0) / m_cell) + 1);
+    m_ny = (std::max)(1, int((y1 - m_y0) / m_cell) + 1);
+    std::vector<int> count(std::size_t(m_nx) * m_ny + 1, 0);
+    auto range = [&](const std::array<double, 6>& f, int& ia, int& ib, int& ja, int& jb) {
+      ia = cell_x((std::min)({ f[0], f[2], f[4] })); ib = cell_x((std::max)({ f[0], f[2], f[4] }));
+      ja = cell_y((std::min)({ f[1], f[3], f[5] })); jb = cell_y((std::max)({ f[1], f[3], f[5] }));
+    };
+    for(const auto& f : xy)
+    {
+      int ia, ib, ja, jb;
+      range(f, ia, ib, ja, jb);
+      for(int j = ja; j <= jb; ++j)
+        for(int i = ia; i <= ib; ++i) ++count[std::size_t(j) * m_nx + i + 1];
+    }
+    for(std::size_t c = 1; c < count.size(); ++c) count[c] += count[c - 1];
+    m_start = count;
+    m_faces.resize(std::size_t(count.back()));
+    for(std::size_t fi = 0; fi < xy.size(); ++fi)
+    {
+      int ia, ib, ja, jb;
+      range(xy[fi], ia, ib, ja, jb);
+      for(int j = ja; j <= jb; ++j)
+        for(int i = ia; i <= ib; ++i) m_faces[std::size_t(count[std::size_t(j) * m_nx + i]++)] = int(fi);
+    }
+  }
+
+  int locate(double px, double py, std::array<double, 3>& w) const
+  {
+    const int ci = cell_x(px), cj = cell_y(py);
+    int best = -1;
+    double best_min = -std::numeric_limits<double>::infinity();
+    std::array<double, 3> bw = { 1. / 3., 1. / 3., 1. / 3. };
+    for(int r = 0; r <= (std::max)(m_nx, m_ny); ++r)
+    {
+      for(int j = cj - r; j <= cj + r; ++j)
+        for(int i = ci - r; i <= ci + r; ++i)
+        {
+          if(i < 0 || j < 0 || i >= m_nx || j >= m_ny) continue;
+          if((std::max)(std::abs(i - ci), std::abs(j - cj)) != r) continue; // the ring only
+          const std::size_t c = std::size_t(j) * m_nx + i;
+          for(int p = m_start[c]; p < m_start[c + 1]; ++p)
+          {
+            std::array<double, 3> b;
+            if(!barycentric(m_xy[std::size_t(m_faces[std::size_t(p)])], px, py, b)) continue;
+            const double mn = (std::min)({ b[0], b[1], b[2] });
+            if(mn > best_min)
+            {
+              best_min = mn;
+              best = m_faces[std::size_t(p)];
+              bw = b;
+            }
+          }
+        }
+      // inside a face, or the ring beyond which no face can be less outside than the best one (two rings on)
+      if(best >= 0 && (best_min >= -1e-12 || r >= 2)) break;
+    }
+    if(best_min < 0.)
+    {
+      double s = 0.;
+      for(double& b : bw) { b = (std::max)(0., b); s += b; }
+      for(double& b : bw) b = s > 0. ? b / s : 1. / 3.;
+    }
+    w = bw;
+    return best;
+  }
+
+private:
+  int cell_x(double x) const { return (std::min)(m_nx - 1, (std::max)(0, int((x - m_x0) / m_cell))); }
+  int cell_y(double y) const { return (std::min)(m_ny - 1, (std::max)(0, int((y - m_y0) / m_cell))); }
+  static bool barycentric(const std::array<double, 6>& f, double px, double py, std::array<double, 3>& b)
+  {
+    const double ax = f[2] - f[0], ay = f[3] - f[1], bx = f[4] - f[0], by = f[5] - f[1];
+    const double det = ax * by - ay * bx;
+    if(det == 0.) return false;
+    const double qx = px - f[0], qy = py - f[1];
+    b[1] = (qx * by - qy * bx) / det;
+    b[2] = (ax * qy - ay * qx) / det;
+    b[0] = 1. - b[1] - b[2];
+    return true;
+  }
+  const std::vector<std::array<double, 6> >& m_xy;
+  double m_x0, m_y0, m_cell;
+  int m_nx, m_ny;
+  std::vector<int> m_start, m_faces;
+};
+
+// the corners of each face (source(h), target(h), target(next(h)), h = halfedge(f)) in the gauge frame's coordinates
+template <class TM, class VPM, class FaceVector>
+std::vector<std::array<double, 6> > planar_face_coordinates(const TM& tm, const VPM& vpm, const Cr_mesh_data& d,
+                                                            const FaceVector& faces_v)
+{
+  const std::array<Vec3, 2> g = planar_gauge_axes(d);
+  std::vector<std::array<double, 6> > xy;
+  xy.reserve(faces_v.size());
+  for(const auto f : faces_v)
+  {
+    const auto h0 = halfedge(f, tm);
+    const Vec3 p[3] = { to_vec3(get(vpm, source(h0, tm))), to_vec3(get(vpm, target(h0, tm))),
+                        to_vec3(get(vpm, target(next(h0, tm), tm))) };
+    xy.push_back({{ p[0].dot(g[0]), p[0].dot(g[1]), p[1].dot(g[0]), p[1].dot(g[1]), p[2].dot(g[0]), p[2].dot(g[1]) }});
+  }
+  return xy;
+}
+
+// One coarse mesh of the continuation: the triangulation, its CR data, alignment, midpoints and face coordinates.
+struct Planar_stage_mesh
+{
+  typedef CGAL::Surface_mesh<CGAL::Exact_predicates_inexact_constructions_kernel::Point_3> Mesh;
+  Mesh mesh;
+  Cr_mesh_data d;
+  std::vector<char> fixed;
+  std::vector<double> penalty;
+  std::vector<std::complex<double> > target;
+  std::vector<double> midpoints;
+  std::vector<std::array<double, 6> > face_xy;
+
+  // false when the border cannot be triangulated at that size (the stage then runs on the input mesh)
+  bool build(const std::vector<std::vector<std::array<double, 2> > >& loops, double mean_edge, double corner_angle,
+             bool strong, double beta)
+  {
+    typedef CGAL::Exact_predicates_inexact_constructions_kernel::Point_2 Point_2;
+    // Mesh_2's size bound is the longest edge: its meshes' mean edge length is about 0.68 of it
+    const double size = mean_edge / 0.68;
+    std::vector<std::vector<Point_2> > polylines;
+    for(const auto& loop : loops)
+    {
+      std::vector<Point_2> pl;
+      for(const auto& p : resample_loop(loop, size, corner_angle)) pl.push_back(Point_2(p[0], p[1]));
+      polylines.push_back(pl);
+    }
+    try { triangulate_planar_domain(polylines, mesh, parameters::target_edge_length(size)); }
+    catch(const Invalid_input&) { return false; }
+    if(num_faces(mesh) == 0) return false;
+    d = build_cr_mesh_data(mesh, mesh.points());
+    if(!d.planar) return false;
+    fixed.assign(d.n_edges, 0);
+    penalty.assign(d.n_edges, 0.);
+    target.assign(d.n_edges, 0.);
+    for(std::size_t i = 0; i < d.n_edges; ++i)
+    {
+      if(!d.edge_on_border[i]) continue;
+      target[i] = std::polar(1., 4. * d.edge_gauge_angle[i]);
+      if(strong) fixed[i] = 1;
+      else penalty[i] = beta * d.edge_length[i];
+    }
+    midpoints = planar_edge_midpoints(mesh, mesh.points(), d);
+    face_xy.clear();
+    for(const auto f : faces(mesh))
+    {
+      const auto h0 = halfedge(f, mesh);
+      const auto& p0 = mesh.point(CGAL::source(h0, mesh));
+      const auto& p1 = mesh.point(CGAL::target(h0, mesh));
+      const auto& p2 = mesh.point(CGAL::target(CGAL::next(h0, mesh), mesh));
+      face_xy.push_back({{ p0.x(), p0.y(), p1.x(), p1.y(), p2.x(), p2.y() }});
+    }
+    return true;
+  }
+};
+
+// x_dst (interleaved, all edges of the destination) from the field x_src of a planar mesh (face coordinates and
+// edges) by CR interpolation at the destination's edge midpoints; the fixed destination edges get their targets.
+inline void transfer_planar_field(const std::vector<std::array<double, 6> >& src_xy,
+                                  const std::vector<std::array<std::size_t, 3> >& src_face_edges,
+                                  const Eigen::VectorXd& x_src, const std::vector<double>& dst_midpoints,
+                                  const std::vector<char>& dst_fixed,
+                                  const std::vector<std::complex<double> >& dst_target, Eigen::VectorXd& x_dst)
+{
+  const Planar_face_locator locator(src_xy);
+  const std::size_t n = dst_fixed.size();
+  x_dst.resize(Eigen::Index(2 * n));
+  for(std::size_t e = 0; e < n; ++e)
+  {
+    if(dst_fixed[e]) { x_dst[2 * e] = dst_target[e].real(); x_dst[2 * e + 1] = dst_target[e].imag(); continue; }
+    std::array<double, 3> w;
+    const int f = locator.locate(dst_midpoints[2 * e], dst_midpoints[2 * e + 1], w);
+    const std::array<std::size_t, 3>& fe = src_face_edges[std::size_t(f)];
+    const double c0 = 1. - 2. * w[2], c1 = 1. - 2. * w[0], c2 = 1. - 2. * w[1];
+    for(int comp = 0; comp < 2; ++comp)
+      x_dst[2 * e + comp] = c0 * x_src[2 * fe[0] + comp] + c1 * x_src[2 * fe[1] + comp] + c2 * x_src[2 * fe[2] + comp];
+  }
 }
 
 } // namespace internal
@@ -232,6 +554,224 @@ void compute_face_cross_directions(const TriangleMesh& tm, const EdgeCrossMap& c
     put(face_directions, f, cross_directions(tm, cross_field, f, c, np)[0]);
 }
 
+namespace internal {
+
+// compute_cross_field() with the options of its planar continuation (tests compare coarse and fine-only stages)
+template <class TriangleMesh, class EdgeCrossMap, class NamedParameters>
+Cross_field_result compute_cross_field_impl(const TriangleMesh& tm, EdgeCrossMap cross_field, const NamedParameters& np,
+                                            const Planar_continuation_options& copt)
+{
+  using parameters::choose_parameter;
+  using parameters::get_parameter;
+  typedef boost::graph_traits<TriangleMesh> GT;
+  typedef typename GT::edge_descriptor edge_descriptor;
+  typedef typename GT::face_descriptor face_descriptor;
+
+  if(faces(tm).begin() == faces(tm).end())
+    throw Invalid_input("compute_cross_field: the mesh has no face");
+  if(!CGAL::is_triangle_mesh(tm))
+    throw Invalid_input("compute_cross_field: the mesh is not a triangle mesh");
+
+  const auto vpm = internal::cfqm_vertex_point_map(tm, np);
+  const bool verbose = choose_parameter(get_parameter(np, internal_np::verbose), false);
+  const int max_iterations = choose_parameter(get_parameter(np, internal_np::max_newton_iterations), 200);
+  const double tolerance = choose_parameter(get_parameter(np, internal_np::newton_tolerance), 1e-8);
+  const Boundary_condition bc = choose_parameter(get_parameter(np, internal_np::boundary_condition), Boundary_condition::STRONG);
+  const double sharp_angle = choose_parameter(get_parameter(np, internal_np::sharp_edge_angle), 60.);
+  const auto ecm = choose_parameter(get_parameter(np, internal_np::edge_is_constrained),
+                                    Static_boolean_property_map<edge_descriptor, false>());
+
+  // dense indices (Surface_mesh indices may have holes)
+  std::vector<edge_descriptor> edges_v(edges(tm).begin(), edges(tm).end());
+  std::vector<face_descriptor> faces_v(faces(tm).begin(), faces(tm).end());
+  auto eidx = get(CGAL::dynamic_edge_property_t<std::size_t>(), tm);
+  auto fidx = get(CGAL::dynamic_face_property_t<std::size_t>(), tm);
+  for(std::size_t i = 0; i < edges_v.size(); ++i) put(eidx, edges_v[i], i);
+  for(std::size_t i = 0; i < faces_v.size(); ++i) put(fidx, faces_v[i], i);
+
+  typedef std::chrono::steady_clock Clock;
+  const auto t_start = Clock::now();
+  auto elapsed = [&t_start]() { return std::chrono::duration<double>(Clock::now() - t_start).count(); };
+  const internal::Cr_mesh_data d = internal::build_cr_mesh_data(tm, vpm, edges_v, faces_v, eidx, fidx);
+
+  const double eps = choose_parameter(get_parameter(np, internal_np::coherence_length), d.mean_edge_length);
+  if(!(eps > 0.) || !std::isfinite(eps))
+    throw Invalid_input("compute_cross_field: the coherence length must be a positive number, got " + std::to_string(eps));
+  const double beta = choose_parameter(get_parameter(np, internal_np::boundary_penalty), 1. / eps);
+  if(bc == Boundary_condition::WEAK && (!(beta > 0.) || !std::isfinite(beta)))
+    throw Invalid_input("compute_cross_field: the boundary penalty must be a positive number");
+
+  // aligned edges: border, sharp (curved surfaces only), user-marked; the later stages see the same features
+  std::vector<char> aligned = internal::sharp_feature_edges(tm, vpm, sharp_angle, ecm, !d.planar);
+  for(std::size_t i = 0; i < d.n_edges; ++i)
+    if(d.edge_on_border[i]) aligned[i] = 1;
+
+  std::vector<char> fixed(d.n_edges, 0);
+  std::vector<double> penalty(d.n_edges, 0.);
+  std::vector<std::complex<double> > target(d.n_edges, 0.);
+  for(std::size_t i = 0; i < d.n_edges; ++i)
+  {
+    if(!aligned[i]) continue;
+    target[i] = std::polar(1., 4. * d.edge_gauge_angle[i]); // u_e = 1 in the edge frame
+    if(bc == Boundary_condition::STRONG) fixed[i] = 1;
+    else penalty[i] = beta * d.edge_length[i];
+  }
+
+  // Continuation in eps: singularities travel about one core size per Newton step, so they first
+  // find their places with larger cores (eps_k = 2^k eps, as long as eps_k stays below a tenth of
+  // the domain's size, sqrt(area)), each stage solved loosely, then the final solve at eps. With a
+  // twentieth as the bound, the 3.5k-triangle ellipse of eccentricity 0.71 had no stage and its
+  // singularities, travelling along the major axis one core per step, were still moving after 50
+  // Newton steps (relative residual 7e-4; 1.6e-3 on 8k triangles); with a tenth it converges in 15
+  // (23) steps. Measured CPU time over the bench domains (3.5k-117k triangles) is about the same
+  // in total: the 117k disk and plate take longer (the stage moves the disk's four singularities
+  // by a small rotation that the final stage has to crawl back), the ellipses much less. Surfaces
+  // keep a twentieth: their decompositions were tuned with it (the bench torus's 284 valid blocks
+  // became invalid with a tenth), and the planar measurements say nothing about them. Each stage starts with 20 diffusion + normalisation steps over a time 10 eps_k^2
+  // (one factorisation): the naive start's singularities split and move at the cost of solves only.
+  std::vector<double> stages;
+  if(max_iterations > 0)
+    for(double e = 2. * eps; e <= std::sqrt(d.total_area) / (d.planar ? 10. : 20.); e *= 2.)
+      stages.insert(stages.begin(), e);
+  int stage_iterations = 0;
+  // each stage is a loose solve (1e-4) of at most 6 Newton steps (5 when max_iterations is below 48), the budget
+  // all the stage measurements above were made with (it was max_iterations / 8 under the old default of 50; it does
+  // not grow with max_iterations: a longer stage only moves the start of the final solve)
+  const int stage_budget = (std::max)(5, (std::min)(6, max_iterations / 8));
+  auto log_stage = [&](double e, const Gl_report& r, const char* where) {
+    if(verbose)
+      std::cerr << "[cross field] continuation stage eps = " << e << where << ": " << r.iterations << " Newton steps, "
+                << r.factorizations << " factorisations (" << r.factor_seconds << " s), " << r.cg_iterations
+                << " CG iterations (" << r.cg_seconds << " s), line search " << r.line_search_seconds << " s, done at "
+                << elapsed() << " s\n";
+  };
+  // planar: the edge midpoints in the plane, from which the solver builds the singularities' translation modes
+  // (and the coarse stages' field is interpolated)
+  const std::vector<double> midpoints = d.planar ? planar_edge_midpoints(tm, vpm, d) : std::vector<double>();
+
+  // planar: the real CR Laplacian K, the operator of each component (half the memory of the
+  // interleaved real form of A); the solver takes A over (on planar meshes it keeps only its free block)
+  Sp_matrix A = d.planar ? cr_laplacian(d) : real_connection_laplacian(d);
+  Ginzburg_landau_solver solver(A, d.edge_mass, fixed, penalty, target, eps, d.planar);
+  if(d.planar) solver.set_planar_geometry(d.face_edges, midpoints);
+  if(verbose) std::cerr << "[cross field] setup done at " << elapsed() << " s\n";
+
+  // Large planar meshes: the first stages on coarser meshes (Planar_continuation_options), each a Mesh_2
+  // triangulation of the border at a mean edge length edge_ratio eps_k, the field interpolated from each to the next
+  // and finally to the input mesh; only border edges may be aligned there (no constrained interior edge).
+  bool use_coarse = d.planar && max_iterations > 0 && faces_v.size() >= copt.min_faces && !stages.empty() &&
+                    copt.edge_ratio * stages.front() >= copt.min_coarsening * d.mean_edge_length;
+  for(std::size_t i = 0; use_coarse && i < d.n_edges; ++i)
+    if(aligned[i] && !d.edge_on_border[i]) use_coarse = false;
+  std::size_t first_fine_stage = 0;
+  Eigen::VectorXd x;
+  if(!use_coarse || copt.fine_start) x = solver.initial_guess(verbose);
+  if(verbose) std::cerr << "[cross field] initial guess done at " << elapsed() << " s\n";
+  bool transferred = false;
+  if(use_coarse)
+  {
+    const std::vector<std::vector<std::array<double, 2> > > loops = planar_border_loops(tm, vpm, d);
+    std::unique_ptr<Planar_stage_mesh> prev;
+    Eigen::VectorXd xc;
+    for(std::size_t k = 0; k < stages.size(); ++k)
+    {
+      const double e = stages[k];
+      if(copt.edge_ratio * e < copt.min_coarsening * d.mean_edge_length) break;
+      std::unique_ptr<Planar_stage_mesh> cur(new Planar_stage_mesh());
+      if(!cur->build(loops, copt.edge_ratio * e, copt.corner_angle, bc == Boundary_condition::STRONG, beta)) break;
+      Eigen::VectorXd xs;
+      if(prev) transfer_planar_field(prev->face_xy, prev->d.face_edges, xc, cur->midpoints, cur->fixed, cur->target, xs);
+      else if(copt.fine_start)
+      {
+        solver.set_epsilon(e);
+        solver.mbo_smoothing(x, 20, 10. * e * e);
+        solver.release_factors();
+        transfer_planar_field(planar_face_coordinates(tm, vpm, d, faces_v), d.face_edges, x, cur->midpoints, cur->fixed,
+                              cur->target, xs);
+      }
+      Sp_matrix Ac = cr_laplacian(cur->d);
+      Ginzburg_landau_solver cs(Ac, cur->d.edge_mass, cur->fixed, cur->penalty, cur->target, e, true);
+      cs.set_planar_geometry(cur->d.face_edges, cur->midpoints);
+      Gl_planar_options o = cs.planar_options();
+      o.coarse_correction = false;
+      cs.set_planar_options(o);
+      if(!prev && !copt.fine_start) xs = cs.initial_guess(verbose);
+      if((!prev && !copt.fine_start) || (prev && copt.smooth_transferred)) cs.mbo_smoothing(xs, 20, 10. * e * e);
+      const Gl_report r = cs.newton(xs, stage_budget, 1e-4, verbose);
+      stage_iterations += r.iterations;
+      if(verbose) std::cerr << "[cross field] coarse mesh: " << cur->d.n_faces << " faces, mean edge " << cur->d.mean_edge_length << "\n";
+      log_stage(e, r, " (coarse mesh)");
+      xc.swap(xs);
+      prev.swap(cur);
+      first_fine_stage = k + 1;
+    }
+    if(prev)
+    {
+      transfer_planar_field(prev->face_xy, prev->d.face_edges, xc, midpoints, fixed, target, x);
+      transferred = true;
+    }
+    else if(x.size() == 0)
+      x = solver.initial_guess(verbose);
+  }
+
+  // the coarse correction of the planar preconditioner (the singularities' translation modes) only in the final
+  // solve: in the loose stages its set-up costs more than its fewer CG iterations save (30k disk: stages 193 -> 129
+  // CG iterations, 0.96 -> 1.70 s), and their different ends moved the 100k disk's final minimum (-3e-5 in energy)
+  Gl_planar_options planar_options = solver.planar_options();
+  const bool coarse = planar_options.coarse_correction;
+  planar_options.coarse_correction = false;
+  solver.set_planar_options(planar_options);
+  for(std::size_t k = first_fine_stage; k < stages.size(); ++k)
+  {
+    const double e = stages[k];
+    solver.set_epsilon(e);
+    if(!(transferred && k == first_fine_stage) || copt.smooth_transferred) solver.mbo_smoothing(x, 20, 10. * e * e);
+    const Gl_report r = solver.newton(x, stage_budget, 1e-4, verbose);
+    stage_iterations += r.iterations;
+    log_stage(e, r, "");
+  }
+  solver.set_epsilon(eps);
+  planar_options.coarse_correction = coarse;
+  solver.set_planar_options(planar_options);
+  if(max_iterations > 0 && (stages.empty() || (first_fine_stage == stages.size() && copt.smooth_transferred)))
+    solver.mbo_smoothing(x, 20, 10. * eps * eps);
+  internal::Gl_report rep = solver.newton(x, (std::max)(0, max_iterations - stage_iterations), tolerance, verbose);
+  rep.iterations += stage_iterations;
+  if(verbose)
+    std::cerr << "[cross field] " << d.n_edges << " edges, eps = " << eps << (d.planar ? ", planar" : ", surface")
+              << ", " << internal::Sparse_spd_solver::backend_name() << ": " << rep.iterations
+              << " Newton steps (" << rep.modified_hessian_steps << " shifted, " << rep.inexact_steps
+              << " by preconditioned CG, " << rep.cg_iterations << " CG iterations" << (rep.planar_path ? ", planar path" : "")
+              << "), " << rep.factorizations << " factorisations, residual " << rep.residual << ", final stage: factorisations "
+              << rep.factor_seconds << " s, CG " << rep.cg_seconds << " s, line search " << rep.line_search_seconds
+              << " s, done at " << elapsed() << " s\n";
+
+  // back from the gauge frame to the edge frames
+  for(std::size_t i = 0; i < d.n_edges; ++i)
+  {
+    const std::complex<double> w(x[2 * i], x[2 * i + 1]);
+    put(cross_field, edges_v[i], w * std::polar(1., -4. * d.edge_gauge_angle[i]));
+  }
+
+  Cross_field_result res;
+  res.converged = rep.converged;
+  res.newton_iterations = rep.iterations;
+  res.energy = rep.energy;
+  res.residual = rep.residual;
+  res.coherence_length = eps;
+  res.energy_history = rep.history;
+  // optional copy of the history into a caller's vector: energy_history(std::ref(v))
+  {
+    auto&& out = parameters::get_parameter_reference(np, internal_np::energy_history);
+    typedef typename std::decay<decltype(out)>::type Out;
+    if constexpr(std::is_same<Out, std::vector<double> >::value)
+      out = rep.history;
+  }
+  return res;
+}
+
+} // namespace internal
+
 /*!
  * \ingroup PkgCrossFieldQuadMeshingCrossField
  *
@@ -273,6 +813,11 @@ void compute_face_cross_directions(const TriangleMesh& tm, const EdgeCrossMap& c
  * \f$ \sqrt{\text{area}}/20 \f$) the solve is preceded by a continuation: loose solves (relative residual
  * \f$ 10^{-4} \f$) at \f$ \varepsilon_k = 2^k\varepsilon \f$, from the largest such one down, because singularities travel
  * about one core size per Newton step (on the 118k-triangle disk: 42 steps instead of 170).
+ * On planar meshes of at least 50000 faces, the stages whose \f$ \varepsilon_k \f$ is at least 3 times the mean edge
+ * length run on coarser meshes: a Mesh_2 triangulation of the border, resampled with its corners kept, at a mean edge
+ * length of \f$ \varepsilon_k/2 \f$; the field goes from each mesh to the next by Crouzeix–Raviart interpolation at the
+ * next mesh's edge midpoints. The naive start and the first smoothing, the last stages and the final solve stay on the
+ * input mesh (only border edges may then be aligned: with constrained interior edges every stage runs on the input mesh).
  * Each solve uses Newton–Raphson iterations: the exact Hessian when it is
  * positive definite, otherwise the Hessian with \f$ (|u|^2-1) \f$ clamped at 0 (positive semi-definite);
  * an Armijo backtracking line search on \f$ E \f$ keeps the energy monotonically non-increasing.
@@ -382,150 +927,7 @@ template <class TriangleMesh, class EdgeCrossMap, class NamedParameters = parame
 Cross_field_result compute_cross_field(const TriangleMesh& tm, EdgeCrossMap cross_field,
                                        const NamedParameters& np = parameters::default_values())
 {
-  using parameters::choose_parameter;
-  using parameters::get_parameter;
-  typedef boost::graph_traits<TriangleMesh> GT;
-  typedef typename GT::edge_descriptor edge_descriptor;
-  typedef typename GT::face_descriptor face_descriptor;
-
-  if(faces(tm).begin() == faces(tm).end())
-    throw Invalid_input("compute_cross_field: the mesh has no face");
-  if(!CGAL::is_triangle_mesh(tm))
-    throw Invalid_input("compute_cross_field: the mesh is not a triangle mesh");
-
-  const auto vpm = internal::cfqm_vertex_point_map(tm, np);
-  const bool verbose = choose_parameter(get_parameter(np, internal_np::verbose), false);
-  const int max_iterations = choose_parameter(get_parameter(np, internal_np::max_newton_iterations), 200);
-  const double tolerance = choose_parameter(get_parameter(np, internal_np::newton_tolerance), 1e-8);
-  const Boundary_condition bc = choose_parameter(get_parameter(np, internal_np::boundary_condition), Boundary_condition::STRONG);
-  const double sharp_angle = choose_parameter(get_parameter(np, internal_np::sharp_edge_angle), 60.);
-  const auto ecm = choose_parameter(get_parameter(np, internal_np::edge_is_constrained),
-                                    Static_boolean_property_map<edge_descriptor, false>());
-
-  // dense indices (Surface_mesh indices may have holes)
-  std::vector<edge_descriptor> edges_v(edges(tm).begin(), edges(tm).end());
-  std::vector<face_descriptor> faces_v(faces(tm).begin(), faces(tm).end());
-  auto eidx = get(CGAL::dynamic_edge_property_t<std::size_t>(), tm);
-  auto fidx = get(CGAL::dynamic_face_property_t<std::size_t>(), tm);
-  for(std::size_t i = 0; i < edges_v.size(); ++i) put(eidx, edges_v[i], i);
-  for(std::size_t i = 0; i < faces_v.size(); ++i) put(fidx, faces_v[i], i);
-
-  typedef std::chrono::steady_clock Clock;
-  const auto t_start = Clock::now();
-  auto elapsed = [&t_start]() { return std::chrono::duration<double>(Clock::now() - t_start).count(); };
-  const internal::Cr_mesh_data d = internal::build_cr_mesh_data(tm, vpm, edges_v, faces_v, eidx, fidx);
-
-  const double eps = choose_parameter(get_parameter(np, internal_np::coherence_length), d.mean_edge_length);
-  if(!(eps > 0.) || !std::isfinite(eps))
-    throw Invalid_input("compute_cross_field: the coherence length must be a positive number, got " + std::to_string(eps));
-  const double beta = choose_parameter(get_parameter(np, internal_np::boundary_penalty), 1. / eps);
-  if(bc == Boundary_condition::WEAK && (!(beta > 0.) || !std::isfinite(beta)))
-    throw Invalid_input("compute_cross_field: the boundary penalty must be a positive number");
-
-  // aligned edges: border, sharp (curved surfaces only), user-marked; the later stages see the same features
-  std::vector<char> aligned = internal::sharp_feature_edges(tm, vpm, sharp_angle, ecm, !d.planar);
-  for(std::size_t i = 0; i < d.n_edges; ++i)
-    if(d.edge_on_border[i]) aligned[i] = 1;
-
-  std::vector<char> fixed(d.n_edges, 0);
-  std::vector<double> penalty(d.n_edges, 0.);
-  std::vector<std::complex<double> > target(d.n_edges, 0.);
-  for(std::size_t i = 0; i < d.n_edges; ++i)
-  {
-    if(!aligned[i]) continue;
-    target[i] = std::polar(1., 4. * d.edge_gauge_angle[i]); // u_e = 1 in the edge frame
-    if(bc == Boundary_condition::STRONG) fixed[i] = 1;
-    else penalty[i] = beta * d.edge_length[i];
-  }
-
-  // planar: the real CR Laplacian K, the operator of each component (half the memory of the
-  // interleaved real form of A); the solver takes A over (on planar meshes it keeps only its free block)
-  internal::Sp_matrix A = d.planar ? internal::cr_laplacian(d) : internal::real_connection_laplacian(d);
-  internal::Ginzburg_landau_solver solver(A, d.edge_mass, fixed, penalty, target, eps, d.planar);
-  // planar: the edge midpoints in the plane, from which the solver builds the singularities' translation modes
-  const std::vector<double> midpoints = d.planar ? internal::planar_edge_midpoints(tm, vpm, d) : std::vector<double>();
-  if(d.planar) solver.set_planar_geometry(d.face_edges, midpoints);
-  if(verbose) std::cerr << "[cross field] setup done at " << elapsed() << " s\n";
-  Eigen::VectorXd x = solver.initial_guess(verbose);
-  if(verbose) std::cerr << "[cross field] initial guess done at " << elapsed() << " s\n";
-  // Continuation in eps: singularities travel about one core size per Newton step, so they first
-  // find their places with larger cores (eps_k = 2^k eps, as long as eps_k stays below a tenth of
-  // the domain's size, sqrt(area)), each stage solved loosely, then the final solve at eps. With a
-  // twentieth as the bound, the 3.5k-triangle ellipse of eccentricity 0.71 had no stage and its
-  // singularities, travelling along the major axis one core per step, were still moving after 50
-  // Newton steps (relative residual 7e-4; 1.6e-3 on 8k triangles); with a tenth it converges in 15
-  // (23) steps. Measured CPU time over the bench domains (3.5k-117k triangles) is about the same
-  // in total: the 117k disk and plate take longer (the stage moves the disk's four singularities
-  // by a small rotation that the final stage has to crawl back), the ellipses much less. Surfaces
-  // keep a twentieth: their decompositions were tuned with it (the bench torus's 284 valid blocks
-  // became invalid with a tenth), and the planar measurements say nothing about them. Each stage starts with 20 diffusion + normalisation steps over a time 10 eps_k^2
-  // (one factorisation): the naive start's singularities split and move at the cost of solves only.
-  std::vector<double> stages;
-  if(max_iterations > 0)
-    for(double e = 2. * eps; e <= std::sqrt(d.total_area) / (d.planar ? 10. : 20.); e *= 2.)
-      stages.insert(stages.begin(), e);
-  int stage_iterations = 0;
-  // each stage is a loose solve (1e-4) of at most 6 Newton steps (5 when max_iterations is below 48), the budget
-  // all the stage measurements above were made with (it was max_iterations / 8 under the old default of 50; it does
-  // not grow with max_iterations: a longer stage only moves the start of the final solve)
-  const int stage_budget = (std::max)(5, (std::min)(6, max_iterations / 8));
-  // the coarse correction of the planar preconditioner (the singularities' translation modes) only in the final
-  // solve: in the loose stages its set-up costs more than its fewer CG iterations save (30k disk: stages 193 -> 129
-  // CG iterations, 0.96 -> 1.70 s), and their different ends moved the 100k disk's final minimum (-3e-5 in energy)
-  internal::Gl_planar_options planar_options = solver.planar_options();
-  const bool coarse = planar_options.coarse_correction;
-  planar_options.coarse_correction = false;
-  solver.set_planar_options(planar_options);
-  for(double e : stages)
-  {
-    solver.set_epsilon(e);
-    solver.mbo_smoothing(x, 20, 10. * e * e);
-    const internal::Gl_report r = solver.newton(x, stage_budget, 1e-4, verbose);
-    stage_iterations += r.iterations;
-    if(verbose)
-      std::cerr << "[cross field] continuation stage eps = " << e << ": " << r.iterations << " Newton steps, "
-                << r.factorizations << " factorisations (" << r.factor_seconds << " s), " << r.cg_iterations
-                << " CG iterations (" << r.cg_seconds << " s), line search " << r.line_search_seconds << " s, done at "
-                << elapsed() << " s\n";
-  }
-  solver.set_epsilon(eps);
-  planar_options.coarse_correction = coarse;
-  solver.set_planar_options(planar_options);
-  if(max_iterations > 0 && stages.empty())
-    solver.mbo_smoothing(x, 20, 10. * eps * eps);
-  internal::Gl_report rep = solver.newton(x, (std::max)(0, max_iterations - stage_iterations), tolerance, verbose);
-  rep.iterations += stage_iterations;
-  if(verbose)
-    std::cerr << "[cross field] " << d.n_edges << " edges, eps = " << eps << (d.planar ? ", planar" : ", surface")
-              << ", " << internal::Sparse_spd_solver::backend_name() << ": " << rep.iterations
-              << " Newton steps (" << rep.modified_hessian_steps << " shifted, " << rep.inexact_steps
-              << " by preconditioned CG, " << rep.cg_iterations << " CG iterations" << (rep.planar_path ? ", planar path" : "")
-              << "), " << rep.factorizations << " factorisations, residual " << rep.residual << ", final stage: factorisations "
-              << rep.factor_seconds << " s, CG " << rep.cg_seconds << " s, line search " << rep.line_search_seconds
-              << " s, done at " << elapsed() << " s\n";
-
-  // back from the gauge frame to the edge frames
-  for(std::size_t i = 0; i < d.n_edges; ++i)
-  {
-    const std::complex<double> w(x[2 * i], x[2 * i + 1]);
-    put(cross_field, edges_v[i], w * std::polar(1., -4. * d.edge_gauge_angle[i]));
-  }
-
-  Cross_field_result res;
-  res.converged = rep.converged;
-  res.newton_iterations = rep.iterations;
-  res.energy = rep.energy;
-  res.residual = rep.residual;
-  res.coherence_length = eps;
-  res.energy_history = rep.history;
-  // optional copy of the history into a caller's vector: energy_history(std::ref(v))
-  {
-    auto&& out = parameters::get_parameter_reference(np, internal_np::energy_history);
-    typedef typename std::decay<decltype(out)>::type Out;
-    if constexpr(std::is_same<Out, std::vector<double> >::value)
-      out = rep.history;
-  }
-  return res;
+  return internal::compute_cross_field_impl(tm, cross_field, np, internal::Planar_continuation_options());
 }
 
 } // namespace Cross_field_quad_meshing

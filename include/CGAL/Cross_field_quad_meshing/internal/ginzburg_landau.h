@@ -272,6 +272,14 @@ public:
   // the coherence length of the potential (continuation in eps changes it between solves)
   void set_epsilon(double epsilon) { m_inv_eps2 = 1. / (epsilon * epsilon); }
 
+  // frees the planar factors kept from the last solve (they are refactorised when needed): the coarse continuation
+  // stages run while the solver of the input mesh waits
+  void release_factors() const
+  {
+    m_scalar_a.release();
+    m_scalar_b.release();
+  }
+
   // E(x)
   double energy(const Vector& x) const
   {
