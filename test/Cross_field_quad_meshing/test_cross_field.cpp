@@ -685,6 +685,98 @@ void test_coarse_correction()
   CHECK(rep[1].cg_iterations < rep[0].cg_iterations, "e071: fewer CG iterations in the final solve with the coarse correction");
 }
 
+// Continuation stages on coarser meshes (internal::Planar_continuation_options; compute_cross_field() uses them
+// from 50k faces on): forced on shipped small meshes (min_faces 0, min_coarsening 0.9), the field is the same
+// minimiser as with every stage on the input mesh: both converge, the same singularities (count, indices, positions
+// within the mean edge length), the same energy (1e-6 relative). The verbose log shows that a coarse stage ran. The
+// pieces: a stage's coarse mesh covers the domain (the input's Euler characteristic and number of border loops, area
+// within 2 %), and the transfer (CR interpolation at the destination's edge midpoints) reproduces a linear field
+// exactly, both ways, on the L-shape (straight borders: the resampled border is the input's).
+void test_coarse_continuation()
+{
+  std::cout << "== continuation stages on coarser meshes" << std::endl;
+  for(const std::string name : { "disk", "plate4holes", "ellipse_e071" })
+  {
+    Mesh m = read_mesh(data_dir + "planar/" + name + "/small.off");
+    Field f[2] = { m.add_property_map<Mesh::Edge_index, std::complex<double> >("e:fine").first,
+                   m.add_property_map<Mesh::Edge_index, std::complex<double> >("e:coarse").first };
+    CFQM::internal::Planar_continuation_options o[2];
+    o[0].min_faces = std::numeric_limits<std::size_t>::max();
+    o[1].min_faces = 0;
+    // the small meshes have one stage (2 eps): on a Mesh_2 remesh of about the input's size (mean edge eps)
+    o[1].min_coarsening = 0.9;
+    CFQM::Cross_field_result r[2];
+    std::vector<Singularity> s[2];
+    std::ostringstream log;
+    for(int k = 0; k < 2; ++k)
+    {
+      std::streambuf* old = std::cerr.rdbuf(log.rdbuf());
+      r[k] = CFQM::internal::compute_cross_field_impl(m, f[k], CFQMP::verbose(k == 1), o[k]);
+      std::cerr.rdbuf(old);
+      s[k] = CFQM::detect_singularities(m, f[k]);
+    }
+    const double h = CFQM::internal::build_cr_mesh_data(m, m.points()).mean_edge_length;
+    double worst = 0.;
+    for(const Singularity& a : s[0])
+    {
+      double best = std::numeric_limits<double>::infinity();
+      for(const Singularity& b : s[1])
+        if(a.index_quarters == b.index_quarters)
+          best = (std::min)(best, std::sqrt(CGAL::squared_distance(a.position, b.position)));
+      worst = (std::max)(worst, best);
+    }
+    std::cout << "  " << name << ": fine-only " << r[0].newton_iterations << " Newton steps, E " << r[0].energy
+              << "; coarse stages " << r[1].newton_iterations << ", E " << r[1].energy << "; " << s[0].size() << " / "
+              << s[1].size() << " singularities, farthest " << worst / h << " h" << std::endl;
+    CHECK(log.str().find("(coarse mesh)") != std::string::npos, name << ": a stage ran on a coarse mesh");
+    CHECK(r[0].converged && r[1].converged, name << ": both converge");
+    CHECK(s[0].size() == s[1].size() && worst <= h, name << ": the same singularities within h");
+    CHECK(std::abs(r[0].energy - r[1].energy) <= 1e-6 * r[0].energy, name << ": the same energy to 1e-6");
+  }
+  {
+    const Mesh m = read_mesh(data_dir + "planar/plate4holes/small.off");
+    const auto d = CFQM::internal::build_cr_mesh_data(m, m.points());
+    CFQM::internal::Planar_stage_mesh sm;
+    CHECK(sm.build(CFQM::internal::planar_border_loops(m, m.points(), d), 3. * d.mean_edge_length, 10., true, 1.),
+          "plate4holes: a stage mesh at 3 h");
+    const long chi = long(num_vertices(sm.mesh)) - long(num_edges(sm.mesh)) + long(num_faces(sm.mesh));
+    const std::size_t nloops = CFQM::internal::planar_border_loops(sm.mesh, sm.mesh.points(), sm.d).size();
+    std::cout << "  plate4holes stage mesh at 3 h: " << num_faces(sm.mesh) << " faces (input " << num_faces(m)
+              << "), chi " << chi << ", " << nloops << " border loops, area " << sm.d.total_area << " (input "
+              << d.total_area << ")" << std::endl;
+    CHECK(chi == -3 && nloops == 5, "plate4holes stage mesh: chi -3, 5 border loops");
+    CHECK(std::abs(sm.d.total_area - d.total_area) <= 0.02 * d.total_area, "plate4holes stage mesh: area within 2 %");
+    CHECK(num_faces(sm.mesh) * 4 < num_faces(m), "plate4holes stage mesh: coarser");
+  }
+  {
+    const Mesh m = read_mesh(data_dir + "planar/lshape/small.off");
+    const auto d = CFQM::internal::build_cr_mesh_data(m, m.points());
+    const std::vector<double> mid = CFQM::internal::planar_edge_midpoints(m, m.points(), d);
+    std::vector<Mesh::Face_index> fv(faces(m).begin(), faces(m).end());
+    const auto fine_xy = CFQM::internal::planar_face_coordinates(m, m.points(), d, fv);
+    CFQM::internal::Planar_stage_mesh sm;
+    CHECK(sm.build(CFQM::internal::planar_border_loops(m, m.points(), d), 2.5 * d.mean_edge_length, 10., true, 1.),
+          "lshape: a stage mesh at 2.5 h");
+    auto linear = [](double x, double y, int c) { return c == 0 ? 0.3 + 1.7 * x - 0.9 * y : -0.2 + 0.4 * x + 1.1 * y; };
+    // fine -> coarse and coarse -> fine, no fixed edge in the destination
+    Eigen::VectorXd xf(2 * d.n_edges), xc(2 * sm.d.n_edges), y;
+    for(std::size_t e = 0; e < d.n_edges; ++e)
+      for(int c = 0; c < 2; ++c) xf[2 * e + c] = linear(mid[2 * e], mid[2 * e + 1], c);
+    for(std::size_t e = 0; e < sm.d.n_edges; ++e)
+      for(int c = 0; c < 2; ++c) xc[2 * e + c] = linear(sm.midpoints[2 * e], sm.midpoints[2 * e + 1], c);
+    double err[2] = { 0., 0. };
+    CFQM::internal::transfer_planar_field(fine_xy, d.face_edges, xf, sm.midpoints, std::vector<char>(sm.d.n_edges, 0),
+                                          sm.target, y);
+    for(Eigen::Index i = 0; i < y.size(); ++i) err[0] = (std::max)(err[0], std::abs(y[i] - xc[i]));
+    CFQM::internal::transfer_planar_field(sm.face_xy, sm.d.face_edges, xc, mid, std::vector<char>(d.n_edges, 0),
+                                          std::vector<std::complex<double> >(d.n_edges), y);
+    for(Eigen::Index i = 0; i < y.size(); ++i) err[1] = (std::max)(err[1], std::abs(y[i] - xf[i]));
+    std::cout << "  lshape: linear field transferred to a " << num_faces(sm.mesh) << "-face mesh and back: max error "
+              << err[0] << ", " << err[1] << std::endl;
+    CHECK(err[0] <= 1e-10 && err[1] <= 1e-10, "lshape: the transfer reproduces a linear field");
+  }
+}
+
 // The single-precision Cholesky factors of the planar solver (Compact_cholesky): a solve is the inverse of
 // the factorised matrix up to the factor's rounding (relative residual ~1e-7), and solve_pair(), which runs
 // two substitutions (two factors of one pattern, or one factor and two right-hand sides) in one pass, gives
@@ -734,6 +826,7 @@ int main()
   test_energy_change();
   test_compact_cholesky();
   test_coarse_correction();
+  test_coarse_continuation();
   test_surface_newton();
   test_square();
   test_disk();
