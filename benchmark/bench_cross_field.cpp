@@ -9,6 +9,9 @@
 // environment: CFQM_BENCH_TARGET=N runs only meshes of about N triangles (e.g. 30000 for quick experiments).
 //              CFQM_BENCH_DUMP=FILE appends each field's energy and singularities (index, position) to FILE, full
 //              precision, to compare two builds' minimisers.
+//              CFQM_BENCH_CONTINUATION="min_faces=N edge_ratio=R min_coarsening=C smooth=0|1 fine_start=0|1" overrides the
+//              options of the coarse-mesh continuation stages (internal::Planar_continuation_options), e.g.
+//              "min_faces=1000000000" for stages on the input mesh only.
 // usage: bench_cross_field --mesh FILE [repeats [verbose]]: the field of a triangle mesh (OFF file) (e.g. the small
 //   bench meshes), repeats times (default 5), the median process CPU time; also dumps (CFQM_BENCH_DUMP).
 // Wall times suffer when other processes share the cores: the cpu columns (process CPU time, std::clock)
@@ -29,6 +32,7 @@
 #include <iostream>
 #include <algorithm>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -93,6 +97,32 @@ double floor_time(const Mesh& m)
   return s;
 }
 
+// compute_cross_field() with the continuation options of $CFQM_BENCH_CONTINUATION (if set)
+template <class Field, class NP>
+CFQM::Cross_field_result field_of(const Mesh& m, Field field, const NP& np)
+{
+  CFQM::internal::Planar_continuation_options o;
+  if(const char* env = std::getenv("CFQM_BENCH_CONTINUATION"))
+  {
+    std::istringstream in(env);
+    std::string kv;
+    while(in >> kv)
+    {
+      const std::size_t eq = kv.find('=');
+      if(eq == std::string::npos) continue;
+      const std::string k = kv.substr(0, eq);
+      const double v = std::atof(kv.c_str() + eq + 1);
+      if(k == "min_faces") o.min_faces = std::size_t(v);
+      else if(k == "edge_ratio") o.edge_ratio = v;
+      else if(k == "min_coarsening") o.min_coarsening = v;
+      else if(k == "smooth") o.smooth_transferred = v != 0.;
+      else if(k == "fine_start") o.fine_start = v != 0.;
+      else std::cerr << "CFQM_BENCH_CONTINUATION: unknown option " << k << "\n";
+    }
+  }
+  return CFQM::internal::compute_cross_field_impl(m, field, np, o);
+}
+
 // appends the energy and the singularities of a field to $CFQM_BENCH_DUMP (if set)
 template <class Sing>
 void dump(const std::string& name, const CFQM::Cross_field_result& r, const Sing& sing)
@@ -124,7 +154,7 @@ int mesh_file_mode(int argc, char** argv)
   for(int i = 0; i < repeats; ++i)
   {
     const std::clock_t c0 = std::clock();
-    r = CFQM::compute_cross_field(m, field, CFQMP::max_newton_iterations(200).verbose(verbose && i == 0));
+    r = field_of(m, field, CFQMP::max_newton_iterations(200).verbose(verbose && i == 0));
     cpu.push_back(cpu_seconds_since(c0));
   }
   std::sort(cpu.begin(), cpu.end());
@@ -164,7 +194,7 @@ int main(int argc, char** argv)
       const long rss0 = status_kib("VmRSS:");
       const auto t0 = std::chrono::steady_clock::now();
       const std::clock_t c0 = std::clock();
-      const CFQM::Cross_field_result r = CFQM::compute_cross_field(m, field, CFQMP::max_newton_iterations(200).verbose(verbose));
+      const CFQM::Cross_field_result r = field_of(m, field, CFQMP::max_newton_iterations(200).verbose(verbose));
       const double field_s = seconds_since(t0), field_cpu_s = cpu_seconds_since(c0);
       const long peak = status_kib("VmHWM:") - rss0;
       const auto sing = CFQM::detect_singularities(m, field);
