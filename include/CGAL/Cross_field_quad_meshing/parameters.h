@@ -43,7 +43,9 @@
   X(finishing_sweeps_t,      finishing_sweeps,      finishing_sweeps)         \
   X(finishing_iterations_t,  finishing_iterations,  finishing_iterations)  \
   X(boundary_area_tolerance_t, boundary_area_tolerance, boundary_area_tolerance) \
-  X(sharp_corner_truncation_t, sharp_corner_truncation, sharp_corner_truncation)
+  X(sharp_corner_truncation_t, sharp_corner_truncation, sharp_corner_truncation) \
+  X(turn_scan_t,             turn_scan,             turn_scan)               \
+  X(turn_scan_criterion_t,   turn_scan_criterion,   turn_scan_criterion)
 
 namespace CGAL {
 namespace Cross_field_quad_meshing {
@@ -106,6 +108,13 @@ enum class Boundary_condition
 {
   STRONG, ///< Dirichlet: boundary unknowns are fixed to the aligned cross
   WEAK    ///< penalty: boundary unknowns are pulled towards the aligned cross
+};
+
+/// How the turn scan of a closed feature-free surface's cross field (named parameter `turn_scan`) ranks the turns.
+enum class Turn_scan_criterion
+{
+  BLOCKS, ///< the full block decomposition of every turn: the valid one with the fewest blocks
+  TRACE   ///< the separatrices only: fewest limit cycles, then most singularity-to-singularity connections (cheaper)
 };
 
 } // namespace Cross_field_quad_meshing

@@ -7,7 +7,8 @@
 //
 // Author(s)     : Cross_field_quad_meshing team
 //
-// The turn scan of a closed surface's cross field (experimental, opt-in: cfqm --turn-scan K).
+// The turn scan of a closed surface's cross field (opt-in: cfqm --turn-scan K; quad_mesh_surface()'s named
+// parameter `turn_scan`).
 //
 // On a closed surface without border, sharp or constrained edges nothing fixes the field's global orientation:
 // multiplying every edge value u_e by the same e^{4i alpha} leaves the Ginzburg-Landau energy unchanged, and the
@@ -22,7 +23,10 @@
 //   best is the valid one with the fewest blocks;
 // - TRACE: only the separatrices are traced; the turns are ranked by (limit cycles, -singularity-to-singularity
 //   connections), and the full decomposition is built in that order until one is valid.
-// When no turn gives a valid decomposition the field is left as it is (k = 0). (Ranking by the first try only,
+// When no turn gives a valid decomposition the field is left as it is (k = 0). Given a Turn_scan_choice, the scan
+// hands over the chosen turn's separatrices and decomposition (as trace_separatrices() and the in-place
+// build_block_decomposition() return them), so that the caller need not build them again; `ranking` lists the turns
+// best first, for a caller whose next stage fails on the chosen one (set_field_turn() writes another turn). (Ranking by the first try only,
 // without the motorcycle retry, is not offered: the builder retries whenever Separatrix_set::trace_cut is set, and
 // the cut rule of non-disk blocks needs it too.)
 
@@ -39,13 +43,14 @@
 #include <complex>
 #include <cstddef>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 namespace CGAL {
 namespace Cross_field_quad_meshing {
 namespace internal {
 
-enum class Turn_scan_criterion { BLOCKS, TRACE };
+using ::CGAL::Cross_field_quad_meshing::Turn_scan_criterion; // parameters.h
 
 struct Turn_scan_entry
 {
@@ -67,7 +72,30 @@ struct Turn_scan_result
   std::size_t blocks = 0;       // ... and its number of blocks
   std::size_t full_builds = 0;  // full decompositions built
   std::vector<Turn_scan_entry> entries;
+  std::vector<std::size_t> ranking; // the turns k, best first by the criterion's key (valid or not, built or not)
 };
+
+// the chosen turn's separatrices and decomposition, handed over by scan_field_turns()
+template <class TriangleMesh>
+struct Turn_scan_choice
+{
+  bool kept = false;            // set: the two below are turn k's
+  std::size_t k = 0;
+  Separatrix_set<TriangleMesh> separatrices;
+  Block_decomposition<TriangleMesh> decomposition;
+};
+
+// writes turn k of K into `field`: `base` (the field's values in the order of edges(tm)) times e^{4i k 90/K degrees},
+// the same arithmetic as the scan's, so a turn written again traces as in the scan
+template <class TriangleMesh, class EdgeCrossMap>
+void set_field_turn(const TriangleMesh& tm, EdgeCrossMap& field, const std::vector<std::complex<double> >& base,
+                    std::size_t k, std::size_t K)
+{
+  const double a = 4. * (double(k) * 90. / double(K)) * CGAL_PI / 180.;
+  const std::complex<double> w = std::polar(1., a);
+  std::size_t i = 0;
+  for(auto e : edges(tm)) { put(field, e, base[i] * w); ++i; }
+}
 
 // a closed surface (no border halfedge) with no sharp (sharp_edge_angle, default 60 degrees) or constrained edge,
 // and not planar (z-constant meshes are planar domains: they have a border)
@@ -94,25 +122,21 @@ std::size_t turn_scan_connections(const Separatrix_set<TriangleMesh>& seps)
 }
 
 // tries the turns k * 90/K degrees of `field` (k = 0..K-1), keeps the best by `criterion` (see above) and writes
-// it back into `field`; `np` as given to trace_separatrices() and build_block_decomposition()
+// it back into `field`; `np` as given to trace_separatrices() and build_block_decomposition(); `choice` (optional)
+// receives the chosen turn's separatrices and decomposition (kept only when that decomposition is valid)
 template <class TriangleMesh, class EdgeCrossMap, class NamedParameters>
 Turn_scan_result scan_field_turns(const TriangleMesh& tm, EdgeCrossMap& field, std::size_t K,
-                                  const NamedParameters& np, Turn_scan_criterion criterion = Turn_scan_criterion::BLOCKS)
+                                  const NamedParameters& np, Turn_scan_criterion criterion = Turn_scan_criterion::BLOCKS,
+                                  Turn_scan_choice<TriangleMesh>* choice = nullptr)
 {
   Turn_scan_result r;
   r.turns = K;
   if(K < 2 || !is_closed_feature_free(tm, np)) return r;
   r.applicable = true;
 
-  typedef typename boost::graph_traits<TriangleMesh>::edge_descriptor edge_descriptor;
-  std::vector<edge_descriptor> es;
   std::vector<std::complex<double> > base;
-  for(edge_descriptor e : edges(tm)) { es.push_back(e); base.push_back(get(field, e)); }
-  auto turn = [&](std::size_t k) {
-    const double a = 4. * (double(k) * 90. / double(K)) * CGAL_PI / 180.;
-    const std::complex<double> w = std::polar(1., a);
-    for(std::size_t i = 0; i < es.size(); ++i) put(field, es[i], base[i] * w);
-  };
+  for(auto e : edges(tm)) base.push_back(get(field, e));
+  auto turn = [&](std::size_t k) { set_field_turn(tm, field, base, k, K); };
 
   const auto analysis = analyze_domain(tm, np);
   // the singularities do not depend on the turn (the index is a sum of relative angles)
@@ -126,13 +150,30 @@ Turn_scan_result scan_field_turns(const TriangleMesh& tm, EdgeCrossMap& field, s
     en.connections = turn_scan_connections(seps);
     return seps;
   };
+  // ranking keys, smaller first; the turn index last, so ties go to the smallest turn
+  auto key = [&](const Turn_scan_entry& en) {
+    if(criterion == Turn_scan_criterion::TRACE) // fewest limit cycles, then most connections
+      return std::make_tuple(long(en.limit_cycles), -long(en.connections), en.k);
+    return std::make_tuple(long(en.valid ? 0 : 1), long(en.blocks), en.k);
+  };
+  Turn_scan_entry kept_entry; // the entry of the pair in `choice`
   auto full = [&](std::size_t k, Turn_scan_entry& en) {
-    const Separatrix_set<TriangleMesh> seps = trace(k, en);
-    const auto bd = build_block_decomposition(tm, seps, sings, analysis.corners, np);
+    Separatrix_set<TriangleMesh> seps = trace(k, en);
+    Block_decomposition<TriangleMesh> bd = build_block_decomposition(tm, seps, sings, analysis.corners, np);
     en.built = true;
     en.valid = bd.valid;
     en.blocks = bd.blocks.size();
     ++r.full_builds;
+    // the chosen turn is the valid built one of smallest key (BLOCKS: all are built; TRACE: built in key order
+    // until one is valid), so keeping the best valid pair so far hands over the chosen one's
+    if(choice && en.valid && (!choice->kept || key(en) < key(kept_entry)))
+    {
+      choice->kept = true;
+      choice->k = k;
+      choice->separatrices = std::move(seps);
+      choice->decomposition = std::move(bd);
+      kept_entry = en;
+    }
   };
 
   for(std::size_t k = 0; k < K; ++k)
@@ -145,16 +186,10 @@ Turn_scan_result scan_field_turns(const TriangleMesh& tm, EdgeCrossMap& field, s
     r.entries.push_back(en);
   }
 
-  // ranking keys, smaller first; the turn index last, so ties go to the smallest turn
   std::vector<std::size_t> order(K);
   for(std::size_t k = 0; k < K; ++k) order[k] = k;
-  auto key = [&](std::size_t k) {
-    const Turn_scan_entry& en = r.entries[k];
-    if(criterion == Turn_scan_criterion::TRACE) // fewest limit cycles, then most connections
-      return std::make_tuple(long(en.limit_cycles), -long(en.connections), k);
-    return std::make_tuple(long(en.valid ? 0 : 1), long(en.blocks), k);
-  };
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key(r.entries[a]) < key(r.entries[b]); });
+  r.ranking = order;
 
   // the best-ranked turn whose full decomposition is valid; none: the solved field (k = 0; every turn is built then)
   std::size_t chosen = 0;
@@ -165,6 +200,7 @@ Turn_scan_result scan_field_turns(const TriangleMesh& tm, EdgeCrossMap& field, s
     if(en.valid) { chosen = k; break; }
   }
   turn(chosen);
+  if(choice && choice->kept && choice->k != chosen) choice->kept = false; // (not reached: see full())
   r.chosen = chosen;
   r.degrees = r.entries[chosen].degrees;
   r.valid = r.entries[chosen].valid;
