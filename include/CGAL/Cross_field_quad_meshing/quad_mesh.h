@@ -22,6 +22,7 @@
 #include <CGAL/Cross_field_quad_meshing/winslow_smoothing.h>
 #include <CGAL/Cross_field_quad_meshing/quality.h>
 #include <CGAL/Cross_field_quad_meshing/surface_block_meshing.h>
+#include <CGAL/Cross_field_quad_meshing/internal/field_turn_scan.h>
 
 #include <CGAL/boost/graph/Face_filtered_graph.h>
 #include <CGAL/boost/graph/copy_face_graph.h>
@@ -31,6 +32,7 @@
 #include <chrono>
 #include <cmath>
 #include <complex>
+#include <exception>
 #include <iterator>
 #include <map>
 #include <stdexcept>
@@ -704,6 +706,27 @@ inline std::vector<Irregular_vertex> irregular_vertices(const Surface_quad_mesh&
 
 /*!
  * \ingroup PkgCrossFieldQuadMeshingQuadMesh
+ * \brief the default of `quad_mesh_surface()`'s named parameter `turn_scan` (the number of turns of a closed
+ * feature-free surface's cross field tried; 0: no scan).
+ */
+constexpr std::size_t surface_turn_scan_default = 0;
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingQuadMesh
+ * \brief with the turn scan, the smallest quad quality \f$ \eta \f$ of an accepted mesh: a turn whose mesh has a
+ * quad below it is set aside for the next turn of the ranking (at most `surface_turn_scan_quality_tries` meshes;
+ * the best of them by smallest quality is kept when none reaches it). Field-aligned decompositions give at least 2/3
+ * (the valence-3 singularities' quads); the few-block decompositions of a field turned askew give twisted blocks (the
+ * public torus at 7.5 degrees: 4 blocks, \f$ \eta_{min} \f$ 0.18 and folded quads).
+ */
+constexpr double surface_turn_scan_quality = 0.5;
+
+/// \ingroup PkgCrossFieldQuadMeshingQuadMesh
+/// \brief at most this many meshes of turns are made by the quality gate `surface_turn_scan_quality`
+constexpr std::size_t surface_turn_scan_quality_tries = 3;
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingQuadMesh
  * \brief everything `quad_mesh_surface()` computed, stage by stage.
  */
 template <class TriangleMesh>
@@ -726,6 +749,10 @@ struct Surface_quad_mesh_result
   std::size_t irregular_interior_vertices = 0;
   std::size_t irregular_boundary_vertices = 0;
   std::size_t interior_singularities = 0;                    ///< singularities not on the boundary
+  internal::Turn_scan_result turn_scan;                      ///< the turn scan (named parameter `turn_scan`; `applicable` false when off or not a closed feature-free surface); `chosen`: the turn meshed
+  std::size_t turn_scan_fallbacks = 0;                       ///< turns after the scan's choice tried because meshing it failed or gave a quad below `surface_turn_scan_quality`
+  std::vector<std::string> turn_scan_errors;                 ///< why each turn meshed and given up was (its error, or its smallest quality)
+  double turn_scan_time = 0.;                                ///< seconds of the scan (its traces and decompositions; the chosen turn's are the ones kept, so `timings.separatrices` and `timings.blocks` are then 0)
   Timings timings;
 };
 
@@ -738,6 +765,18 @@ struct Surface_quad_mesh_result
  * `compute_subdivision()` (3D curve lengths) → `mesh_surface_blocks()` (a mean-value chart per block, TFI and
  * Winslow in its square, mapped back, Winslow on the surface, then `finishing_sweeps` (default `surface_finishing_sweeps_default`) sweeps of corner-angle moves over the whole mesh) → `copy_to_quad_mesh()`. `np` is passed on to
  * every stage; `target_edge_length` defaults to the mean edge length of `tm`.
+ *
+ * On a closed surface without sharp or constrained edges the field's global orientation is free (the energy does not
+ * change when every edge value is multiplied by \f$ e^{4i\alpha} \f$) and the decomposition depends strongly on it.
+ * `turn_scan` (K, default `surface_turn_scan_default`; 0 or 1: off) then tries the K turns \f$ k \cdot 90/K \f$
+ * degrees of the solved field, ranked by `turn_scan_criterion` (`Turn_scan_criterion::BLOCKS`, the default: the
+ * valid decomposition with the fewest blocks, ties to the smallest turn; `TRACE`: fewest limit cycles, then most
+ * singularity-to-singularity separatrices), and meshes the chosen turn's decomposition (built once, in the scan).
+ * If meshing it fails (no positive solution of the opposite-side equations, a chart that folds) or gives a quad of
+ * quality below `surface_turn_scan_quality`, the next valid turns of the ranking are meshed in order (at most
+ * `surface_turn_scan_quality_tries` meshes for the quality; the one of best smallest quality is kept when none
+ * reaches it); the error of the chosen turn is thrown when none is meshed. Elsewhere
+ * `turn_scan` has no effect. The result is deterministic (a fixed grid of turns).
  *
  * \throws Invalid_input if `tm` is empty, or `target_edge_length` is not positive and finite or larger than the
  *         bounding-box diagonal, or a block has no one-to-one parameterisation
@@ -788,17 +827,118 @@ Surface_quad_mesh_result<TriangleMesh> quad_mesh_surface(const TriangleMesh& tm,
                                         boundary_turning_quarters(tm, cross));
   for(const auto& s : r.singularities) if(!s.on_boundary) ++r.interior_singularities;
   r.timings.singularities = clock.lap();
-  r.separatrices = trace_separatrices(tm, cross, r.singularities, r.analysis.corners, np);
-  r.timings.separatrices = clock.lap();
-  r.decomposition = build_block_decomposition(tm, r.separatrices, r.singularities, r.analysis.corners, np);
-  r.timings.blocks = clock.lap();
+  // the turn scan (closed feature-free surfaces): the chosen turn's separatrices and decomposition are kept
+  const int turn_count = choose_parameter(get_parameter(np, internal_np::turn_scan), int(surface_turn_scan_default));
+  const Turn_scan_criterion turn_criterion =
+    choose_parameter(get_parameter(np, internal_np::turn_scan_criterion), Turn_scan_criterion::BLOCKS);
+  std::vector<std::complex<double> > solved_field; // the field before the scan, for set_field_turn()
+  bool built = false;
+  if(turn_count > 1)
+  {
+    for(auto e : edges(tm)) solved_field.push_back(get(cross, e));
+    internal::Turn_scan_choice<TriangleMesh> choice;
+    r.turn_scan = internal::scan_field_turns(tm, cross, std::size_t(turn_count), np, turn_criterion, &choice);
+    r.turn_scan_time = clock.lap();
+    if(choice.kept && choice.k == r.turn_scan.chosen)
+    {
+      r.separatrices = std::move(choice.separatrices);
+      r.decomposition = std::move(choice.decomposition);
+      built = true;
+    }
+  }
+  if(!built)
+  {
+    r.separatrices = trace_separatrices(tm, cross, r.singularities, r.analysis.corners, np);
+    r.timings.separatrices = clock.lap();
+    r.decomposition = build_block_decomposition(tm, r.separatrices, r.singularities, r.analysis.corners, np);
+    r.timings.blocks = clock.lap();
+  }
   if(!r.decomposition.valid)
     throw std::runtime_error("quad_mesh_surface: invalid block decomposition: " + r.decomposition.message);
 
-  // feature and border curves get enough segments for the quad edges to follow them within 0.09 h (issue 6 asks
-  // h/10 of every feature edge; the side nodes stay on the curves, no smoother moves them)
-  r.subdivision = compute_subdivision(r.decomposition, h, surface_curve_minimum_segments(r.decomposition, h, 0.09 * h));
-  r.blocks = mesh_surface_blocks(r.decomposition, r.subdivision, np);
+  // the quad mesh of r.decomposition
+  auto mesh_decomposition = [&]() {
+    // feature and border curves get enough segments for the quad edges to follow them within 0.09 h (issue 6 asks
+    // h/10 of every feature edge; the side nodes stay on the curves, no smoother moves them)
+    r.subdivision = compute_subdivision(r.decomposition, h, surface_curve_minimum_segments(r.decomposition, h, 0.09 * h));
+    r.blocks = mesh_surface_blocks(r.decomposition, r.subdivision, np);
+  };
+  if(!r.turn_scan.applicable) mesh_decomposition();
+  else
+  {
+    // the scan's choice, else the next valid turns of its ranking (rebuilt: only the chosen one's pair was kept),
+    // until a mesh passes the quality gate; the best mesh so far is set aside in `best`
+    const std::size_t K = r.turn_scan.turns, chosen = r.turn_scan.chosen;
+    std::vector<std::size_t> tries(1, chosen);
+    for(std::size_t k : r.turn_scan.ranking) if(k != chosen) tries.push_back(k);
+    std::exception_ptr first_error;
+    struct Meshed_turn
+    {
+      bool kept = false;
+      std::size_t k = 0;
+      double min_quality = 0.;
+      Separatrix_set<TriangleMesh> separatrices;
+      Block_decomposition<TriangleMesh> decomposition;
+      Subdivision subdivision;
+      Surface_block_meshing_result blocks;
+    } best;
+    std::size_t meshes = 0;
+    for(std::size_t k : tries)
+    {
+      internal::Turn_scan_entry& en = r.turn_scan.entries[k];
+      if(k != chosen)
+      {
+        if(en.built && !en.valid) continue;
+        internal::set_field_turn(tm, cross, solved_field, k, K);
+        r.separatrices = trace_separatrices(tm, cross, r.singularities, r.analysis.corners, np);
+        r.decomposition = build_block_decomposition(tm, r.separatrices, r.singularities, r.analysis.corners, np);
+        if(!en.built) { en.built = true; en.valid = r.decomposition.valid; en.blocks = r.decomposition.blocks.size(); ++r.turn_scan.full_builds; }
+        r.timings.blocks += clock.lap();
+        if(!r.decomposition.valid) continue;
+        ++r.turn_scan_fallbacks;
+      }
+      try { mesh_decomposition(); }
+      catch(const std::exception& e)
+      {
+        r.turn_scan_errors.push_back("turn " + std::to_string(k) + ": " + e.what());
+        if(!first_error) first_error = std::current_exception();
+        continue;
+      }
+      ++meshes;
+      const Quality_summary q = summarize_quality(r.blocks.quality);
+      const bool good = q.invalid == 0 && q.min >= surface_turn_scan_quality;
+      if(good || !best.kept || q.min > best.min_quality)
+      {
+        best.kept = true;
+        best.k = k;
+        best.min_quality = q.min;
+        best.separatrices = std::move(r.separatrices);
+        best.decomposition = std::move(r.decomposition);
+        best.subdivision = std::move(r.subdivision);
+        best.blocks = std::move(r.blocks);
+      }
+      if(!good)
+        r.turn_scan_errors.push_back("turn " + std::to_string(k) + ": smallest quad quality " + std::to_string(q.min) +
+                                     (q.invalid ? ", " + std::to_string(q.invalid) + " invalid quads" : std::string()));
+      if(good || meshes >= surface_turn_scan_quality_tries) break;
+    }
+    if(!best.kept)
+    {
+      // leave the field as the scan chose it, and report the chosen turn's error
+      internal::set_field_turn(tm, cross, solved_field, chosen, K);
+      std::rethrow_exception(first_error);
+    }
+    r.separatrices = std::move(best.separatrices);
+    r.decomposition = std::move(best.decomposition);
+    r.subdivision = std::move(best.subdivision);
+    r.blocks = std::move(best.blocks);
+    internal::set_field_turn(tm, cross, solved_field, best.k, K); // the field of the pair kept (its tracing callbacks)
+    const internal::Turn_scan_entry& en = r.turn_scan.entries[best.k];
+    r.turn_scan.chosen = best.k;
+    r.turn_scan.degrees = en.degrees;
+    r.turn_scan.valid = true;
+    r.turn_scan.blocks = en.blocks;
+  }
   const double counts_and_blocks = clock.lap();
   r.timings.smoothing = r.blocks.time_smoothing;
   r.timings.finishing = r.blocks.time_finishing;
