@@ -38,6 +38,7 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 #include <optional>
 #include <set>
@@ -90,6 +91,7 @@ struct Options
   bool finishing_sweeps_given = false; // surfaces have their own default (CFQM::surface_finishing_sweeps_default: there the sweeps are the only finisher)
   double boundary_node_distance = 0.0; // 0: boundary nodes only as the second try of an invalid decomposition
   int turn_scan = 0; // 0: off; K: try K turns of a closed feature-free surface's field (internal/field_turn_scan.h)
+  bool turn_scan_given = false; // mesh of a surface: the library's default (CFQM::surface_turn_scan_default) otherwise
   std::string turn_scan_criterion = "blocks";
 };
 
@@ -143,9 +145,9 @@ po::options_description make_option_descriptions(Options& o)
     ("finishing-sweeps", po::value<int>(&o.finishing_sweeps)->default_value(2),
      "mesh: sweeps of the local corner-angle optimisation after the global one (surfaces: the only one, default 20); 0 for none")
     ("turn-scan", po::value<int>(&o.turn_scan)->default_value(0),
-     "field, blocks, experimental: on a closed surface without sharp edges (whose field's global orientation is free), "
+     "field, blocks, mesh: on a closed surface without sharp edges (whose field's global orientation is free), "
      "try the K turns k*90/K degrees of the solved field and keep the one whose block decomposition is valid with the "
-     "fewest blocks (ties: the smallest turn); 0: off")
+     "fewest blocks (ties: the smallest turn; mesh: the next ones when meshing it fails); 0: off")
     ("turn-scan-criterion", po::value<std::string>(&o.turn_scan_criterion)->default_value("blocks"),
      "--turn-scan ranking: 'blocks' (the full decomposition of every turn) or 'trace' (fewest limit cycles, then most "
      "singularity-to-singularity separatrices; decompositions built in that order until one is valid)")
@@ -210,6 +212,7 @@ bool parse_command_line(int argc, char** argv, Options& o)
   if(!finite_positive(o.newton_tolerance)) throw Usage_error("--newton-tolerance must be a positive number");
   if(o.smoothing_iterations < 0) throw Usage_error("--smoothing-iterations must be >= 0");
   if(o.turn_scan < 0) throw Usage_error("--turn-scan must be >= 0");
+  o.turn_scan_given = vm.count("turn-scan") && !vm["turn-scan"].defaulted();
   if(o.turn_scan_criterion != "blocks" && o.turn_scan_criterion != "trace")
     throw Usage_error("--turn-scan-criterion must be 'blocks' or 'trace', got '" + o.turn_scan_criterion + "'");
   if(o.finishing_sweeps < 0) throw Usage_error("--finishing-sweeps must be >= 0");
@@ -681,7 +684,7 @@ json quad_mesh_json(const Mesh& quads, const QuadMeshResult& r)
 // and onto stderr. `smoothing` is Winslow plus the corner-angle finishing.
 template <class QuadMeshResult>
 void report_pipeline_stages(const QuadMeshResult& r, const Mesh& quads, const std::string& quads_note, json& timings,
-                            const Progress& progress)
+                            const Progress& progress, const std::function<void()>& after_field = nullptr)
 {
   const double smoothing = r.timings.smoothing + r.timings.finishing;
   timings["cross_field"] = r.timings.cross_field;
@@ -691,6 +694,7 @@ void report_pipeline_stages(const QuadMeshResult& r, const Mesh& quads, const st
   timings["meshing"] = r.timings.meshing;
   timings["smoothing"] = smoothing;
   progress("cross field (" + std::to_string(r.cross_field.newton_iterations) + " Newton steps)", r.timings.cross_field);
+  if(after_field) after_field();
   progress("singularities (" + std::to_string(r.singularities.size()) + ")", r.timings.singularities);
   progress("separatrices (" + std::to_string(r.decomposition.stats.kept) + " kept)", r.timings.separatrices);
   progress("blocks (" + std::to_string(r.decomposition.blocks.size()) + ")", r.timings.blocks);
@@ -744,6 +748,30 @@ Field_settings field_settings(const Options& o, const Domain& d, json& report)
   return fs;
 }
 
+// `turn_scan`: the scan's turns and the kept one (field, blocks and mesh of a closed feature-free surface)
+json turn_scan_json(const CFQM::internal::Turn_scan_result& ts, const std::string& criterion)
+{
+  json tj = {{"turns", ts.turns}, {"criterion", criterion}, {"applicable", ts.applicable}};
+  if(ts.applicable) {
+    tj["chosen_k"] = ts.chosen;
+    tj["chosen_degrees"] = ts.degrees;
+    tj["full_builds"] = ts.full_builds;
+    json per = json::array();
+    for(const auto& en : ts.entries) {
+      json e = {{"k", en.k}, {"degrees", en.degrees}, {"limit_cycles", en.limit_cycles}, {"connections", en.connections}};
+      if(en.built) { e["blocks"] = en.blocks; e["valid"] = en.valid; }
+      per.push_back(e);
+    }
+    tj["entries"] = per;
+  }
+  return tj;
+}
+
+CFQM::Turn_scan_criterion turn_scan_criterion(const Options& o)
+{
+  return o.turn_scan_criterion == "trace" ? CFQM::Turn_scan_criterion::TRACE : CFQM::Turn_scan_criterion::BLOCKS;
+}
+
 // `cfqm mesh` on a surface: quad_mesh_surface() (a chart per block), then the outputs.
 void run_surface_quad_meshing(const Options& o, Domain& d, json& report, json& timings, const Progress& progress,
                               Written_outputs& written)
@@ -760,13 +788,24 @@ void run_surface_quad_meshing(const Options& o, Domain& d, json& report, json& t
               .feature_angle(o.feature_angle)
               .sharp_edge_angle(o.sharp_edge_angle)
               .smoothing_iterations(o.smoothing_iterations)
-              .finishing_sweeps(o.finishing_sweeps_given ? o.finishing_sweeps : CFQM::surface_finishing_sweeps_default);
+              .finishing_sweeps(o.finishing_sweeps_given ? o.finishing_sweeps : CFQM::surface_finishing_sweeps_default)
+              .turn_scan(o.turn_scan_given ? o.turn_scan : int(CFQM::surface_turn_scan_default))
+              .turn_scan_criterion(turn_scan_criterion(o));
   report["parameters"]["finishing_sweeps"] = o.finishing_sweeps_given ? o.finishing_sweeps : CFQM::surface_finishing_sweeps_default;
+  report["parameters"]["turn_scan"] = o.turn_scan_given ? o.turn_scan : int(CFQM::surface_turn_scan_default);
   const CFQM::Surface_quad_mesh_result<Mesh> r = o.boundary_penalty > 0
     ? CFQM::quad_mesh_surface(d.mesh, quads, np.boundary_penalty(o.boundary_penalty))
     : CFQM::quad_mesh_surface(d.mesh, quads, np);
 
   report["cross_field"] = cross_field_json(r.cross_field);
+  if(r.turn_scan.turns > 1) {
+    report["turn_scan"] = turn_scan_json(r.turn_scan, o.turn_scan_criterion);
+    if(r.turn_scan.applicable) {
+      report["turn_scan"]["meshing_fallbacks"] = r.turn_scan_fallbacks;
+      report["turn_scan"]["meshing_errors"] = r.turn_scan_errors;
+    }
+    timings["turn_scan"] = r.turn_scan_time;
+  }
   report["singularities"] = singularities_json(r.singularities, &r.separatrices, d.frame);
   report["poincare_hopf"] = poincare_hopf_json(r.poincare_hopf);
   report["separatrices"] = separatrices_json(r.separatrices, r.decomposition, false);
@@ -775,7 +814,14 @@ void run_surface_quad_meshing(const Options& o, Domain& d, json& report, json& t
   report["quad_mesh"]["charts"] = {{"blocks_refined", r.blocks.blocks_refined}, {"blocks_tutte", r.blocks.blocks_barycentric}};
   report["quad_mesh"]["quality_before_finishing"] = quality_json(r.summary_surface_winslow);
   report["quad_mesh"]["finishing_moves"] = r.blocks.finishing_moves;
-  report_pipeline_stages(r, quads, ", one chart per block", timings, progress);
+  report_pipeline_stages(r, quads, ", one chart per block", timings, progress, [&]() {
+    if(r.turn_scan.turns < 2) return;
+    char kept[32];
+    std::snprintf(kept, sizeof kept, "%g", r.turn_scan.degrees);
+    progress(r.turn_scan.applicable ? "turn scan (" + std::to_string(r.turn_scan.turns) + " turns, meshed " + kept + " degrees)"
+                                    : std::string("turn scan (not a closed surface without sharp edges: skipped)"),
+             r.turn_scan_time);
+  });
   warn_if_poincare_hopf_fails(o, r.poincare_hopf);
   if(!o.svg.empty())
     std::cerr << "cfqm: warning: --svg draws planar inputs only; no picture written for this surface\n";
@@ -891,7 +937,7 @@ int run(const Options& o, json& report, Written_outputs& written)
                               (d.planar ? " (cfqm mesh meshes each component of a planar domain, cfqm triangulate accepts them)" : ""));
 
   if(o.stage == Stage::MESH) {
-    if(o.turn_scan > 0) std::cerr << "cfqm: warning: --turn-scan applies to the field and blocks commands only; ignored\n";
+    if(o.turn_scan_given && d.planar) std::cerr << "cfqm: warning: --turn-scan applies to surfaces only; ignored\n";
     run_quad_meshing(o, d, analysis, report, timings, progress, written);
     timings["total"] = total.seconds();
     report["timings_seconds"] = timings;
@@ -928,23 +974,9 @@ int run(const Options& o, json& report, Written_outputs& written)
       Stopwatch scan_clock;
       const auto ts = CFQM::internal::scan_field_turns(
         d.mesh, field->cross, std::size_t(o.turn_scan),
-        QMP::sharp_edge_angle(o.sharp_edge_angle).feature_angle(o.feature_angle),
-        o.turn_scan_criterion == "trace" ? CFQM::internal::Turn_scan_criterion::TRACE : CFQM::internal::Turn_scan_criterion::BLOCKS);
+        QMP::sharp_edge_angle(o.sharp_edge_angle).feature_angle(o.feature_angle), turn_scan_criterion(o));
       timings["turn_scan"] = scan_clock.seconds();
-      json tj = {{"turns", ts.turns}, {"criterion", o.turn_scan_criterion}, {"applicable", ts.applicable}};
-      if(ts.applicable) {
-        tj["chosen_k"] = ts.chosen;
-        tj["chosen_degrees"] = ts.degrees;
-        tj["full_builds"] = ts.full_builds;
-        json per = json::array();
-        for(const auto& en : ts.entries) {
-          json e = {{"k", en.k}, {"degrees", en.degrees}, {"limit_cycles", en.limit_cycles}, {"connections", en.connections}};
-          if(en.built) { e["blocks"] = en.blocks; e["valid"] = en.valid; }
-          per.push_back(e);
-        }
-        tj["entries"] = per;
-      }
-      report["turn_scan"] = tj;
+      report["turn_scan"] = turn_scan_json(ts, o.turn_scan_criterion);
       char kept[32];
       std::snprintf(kept, sizeof kept, "%g", ts.degrees);
       progress(ts.applicable ? "turn scan (" + std::to_string(ts.turns) + " turns, kept " + kept + " degrees)"
