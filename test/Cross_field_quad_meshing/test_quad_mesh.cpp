@@ -781,6 +781,57 @@ static void surface_pipeline_tests()
   }
 }
 
+// quad_mesh_surface() with the turn scan (named parameter turn_scan, K = 12) on the bench sphere, a closed surface
+// without sharp edges whose field's global orientation is free: the scan applies, the mesh is of the chosen turn's
+// decomposition (the scan's own, not built again: the same block count as the scan's entry), is valid and conforming
+// with the singularities as its only irregular vertices (check_surface_quads()), has no more blocks than the run
+// without the scan, and two runs give the same mesh bit for bit
+static void surface_turn_scan_test()
+{
+  fs::path bench = "data/bench/surfaces";
+#ifdef CFQM_SHARED_DIR
+  if(!fs::is_directory(bench)) bench = fs::path(CFQM_SHARED_DIR) / "data" / "bench" / "surfaces";
+#endif
+  const fs::path f = bench / "sphere" / "small.off";
+  if(!fs::exists(f)) { std::cout << "  skip  " << f << " (absent)" << std::endl; return; }
+  std::cout << "bench sphere (quad_mesh_surface, turn scan K = 12)" << std::endl;
+  Mesh tm;
+  check(CGAL::IO::read_polygon_mesh(f.string(), tm) && !tm.is_empty(), "turn scan, sphere: read");
+  Mesh q0, q1, q2;
+  CFQM::Surface_quad_mesh_result<Mesh> r0, r1, r2;
+  bool ok = true;
+  try
+  {
+    r0 = CFQM::quad_mesh_surface(tm, q0, CFQMP::turn_scan(0));
+    r1 = CFQM::quad_mesh_surface(tm, q1, CFQMP::turn_scan(12));
+    r2 = CFQM::quad_mesh_surface(tm, q2, CFQMP::turn_scan(12));
+  }
+  catch(const std::exception& e) { ok = false; std::cout << "         " << e.what() << std::endl; }
+  check(ok, "turn scan, sphere: meshed with and without the scan");
+  if(!ok) return;
+  const auto& ts = r1.turn_scan;
+  std::cout << "  without the scan " << r0.decomposition.blocks.size() << " blocks, " << q0.number_of_faces()
+            << " quads; kept turn " << ts.degrees << " degrees: " << r1.decomposition.blocks.size() << " blocks, "
+            << q1.number_of_faces() << " quads, eta min " << r1.summary.min << " mean " << r1.summary.mean << std::endl;
+  check(!r0.turn_scan.applicable && ts.applicable && ts.turns == 12 && ts.entries.size() == 12 && ts.valid,
+        "turn scan, sphere: off with turn_scan(0), applicable with 12 turns, the kept one valid");
+  check(r1.decomposition.valid && r1.decomposition.blocks.size() == ts.entries[ts.chosen].blocks && r1.turn_scan_fallbacks == 0,
+        "turn scan, sphere: the mesh is of the chosen turn's decomposition (" + std::to_string(r1.decomposition.blocks.size()) + " blocks)");
+  check(r1.decomposition.blocks.size() <= r0.decomposition.blocks.size(),
+        "turn scan, sphere: no more blocks than without the scan (" + std::to_string(r1.decomposition.blocks.size()) +
+        " <= " + std::to_string(r0.decomposition.blocks.size()) + ")");
+  check(ts.entries[0].blocks == r0.decomposition.blocks.size(), "turn scan, sphere: turn 0 is the unscanned decomposition");
+  check(r1.irregular_interior_vertices == r1.interior_singularities && r1.irregular_boundary_vertices == 0,
+        "turn scan, sphere: " + std::to_string(r1.irregular_interior_vertices) + " irregular vertices = the singularities");
+  Surface_expect ex;
+  ex.first_map_one_to_one = false;
+  for(const auto& sg : r1.singularities)
+    if(!sg.on_boundary) { if(sg.index() > 0) ++ex.valence3; else ++ex.valence5; }
+  check_surface_quads("turn scan, sphere", tm, r1.blocks, r1.decomposition.blocks.size(), r1.target_edge_length, ex);
+  check(r1.blocks.mesh.points == r2.blocks.mesh.points && r1.blocks.mesh.quads == r2.blocks.mesh.quads &&
+        ts.chosen == r2.turn_scan.chosen, "turn scan, sphere: two runs give the same mesh bit for bit");
+}
+
 // Polyhedra with sharp edges (quad_mesh_surface() with the default sharp_edge_angle, 60 degrees): their edges
 // (dihedral angle 90 degrees) align the field, stop the separatrices and bound the blocks. The cube: the 6 faces,
 // no separatrix, its 8 corners the only irregular vertices (valence 3). The L-shaped prism: the two concave
@@ -1208,6 +1259,7 @@ int main()
   surface_tests();
   check_folded_quad_detection();
   surface_pipeline_tests();
+  surface_turn_scan_test();
   sharp_feature_tests();
 
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
