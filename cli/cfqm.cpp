@@ -91,7 +91,7 @@ struct Options
   bool finishing_sweeps_given = false; // surfaces have their own default (CFQM::surface_finishing_sweeps_default: there the sweeps are the only finisher)
   double boundary_node_distance = 0.0; // 0: boundary nodes only as the second try of an invalid decomposition
   int turn_scan = 0; // 0: off; K: try K turns of a closed feature-free surface's field (internal/field_turn_scan.h)
-  bool turn_scan_given = false; // mesh of a surface: the library's default (CFQM::surface_turn_scan_default) otherwise
+  int turn_scan_rescue = int(CFQM::surface_turn_scan_rescue_default); // mesh: turns scanned when the solved field fails
   std::string turn_scan_criterion = "blocks";
 };
 
@@ -147,7 +147,11 @@ po::options_description make_option_descriptions(Options& o)
     ("turn-scan", po::value<int>(&o.turn_scan)->default_value(0),
      "field, blocks, mesh: on a closed surface without sharp edges (whose field's global orientation is free), "
      "try the K turns k*90/K degrees of the solved field and keep the one whose block decomposition is valid with the "
-     "fewest blocks (ties: the smallest turn; mesh: the next ones when meshing it fails); 0: off")
+     "fewest blocks (ties: the smallest turn; mesh: the next ones when meshing it fails or gives a quad below eta 0.5); "
+     "0: off")
+    ("turn-scan-rescue", po::value<int>(&o.turn_scan_rescue)->default_value(int(CFQM::surface_turn_scan_rescue_default)),
+     "mesh, without --turn-scan: on such a surface, when the solved field's decomposition is invalid or cannot be "
+     "meshed, scan this many turns as --turn-scan does before giving up; 0: off")
     ("turn-scan-criterion", po::value<std::string>(&o.turn_scan_criterion)->default_value("blocks"),
      "--turn-scan ranking: 'blocks' (the full decomposition of every turn) or 'trace' (fewest limit cycles, then most "
      "singularity-to-singularity separatrices; decompositions built in that order until one is valid)")
@@ -212,7 +216,7 @@ bool parse_command_line(int argc, char** argv, Options& o)
   if(!finite_positive(o.newton_tolerance)) throw Usage_error("--newton-tolerance must be a positive number");
   if(o.smoothing_iterations < 0) throw Usage_error("--smoothing-iterations must be >= 0");
   if(o.turn_scan < 0) throw Usage_error("--turn-scan must be >= 0");
-  o.turn_scan_given = vm.count("turn-scan") && !vm["turn-scan"].defaulted();
+  if(o.turn_scan_rescue < 0) throw Usage_error("--turn-scan-rescue must be >= 0");
   if(o.turn_scan_criterion != "blocks" && o.turn_scan_criterion != "trace")
     throw Usage_error("--turn-scan-criterion must be 'blocks' or 'trace', got '" + o.turn_scan_criterion + "'");
   if(o.finishing_sweeps < 0) throw Usage_error("--finishing-sweeps must be >= 0");
@@ -789,10 +793,12 @@ void run_surface_quad_meshing(const Options& o, Domain& d, json& report, json& t
               .sharp_edge_angle(o.sharp_edge_angle)
               .smoothing_iterations(o.smoothing_iterations)
               .finishing_sweeps(o.finishing_sweeps_given ? o.finishing_sweeps : CFQM::surface_finishing_sweeps_default)
-              .turn_scan(o.turn_scan_given ? o.turn_scan : int(CFQM::surface_turn_scan_default))
+              .turn_scan(o.turn_scan)
+              .turn_scan_rescue(o.turn_scan_rescue)
               .turn_scan_criterion(turn_scan_criterion(o));
   report["parameters"]["finishing_sweeps"] = o.finishing_sweeps_given ? o.finishing_sweeps : CFQM::surface_finishing_sweeps_default;
-  report["parameters"]["turn_scan"] = o.turn_scan_given ? o.turn_scan : int(CFQM::surface_turn_scan_default);
+  report["parameters"]["turn_scan"] = o.turn_scan;
+  report["parameters"]["turn_scan_rescue"] = o.turn_scan_rescue;
   const CFQM::Surface_quad_mesh_result<Mesh> r = o.boundary_penalty > 0
     ? CFQM::quad_mesh_surface(d.mesh, quads, np.boundary_penalty(o.boundary_penalty))
     : CFQM::quad_mesh_surface(d.mesh, quads, np);
@@ -801,6 +807,7 @@ void run_surface_quad_meshing(const Options& o, Domain& d, json& report, json& t
   if(r.turn_scan.turns > 1) {
     report["turn_scan"] = turn_scan_json(r.turn_scan, o.turn_scan_criterion);
     if(r.turn_scan.applicable) {
+      report["turn_scan"]["rescue"] = r.turn_scan_rescue;
       report["turn_scan"]["meshing_fallbacks"] = r.turn_scan_fallbacks;
       report["turn_scan"]["meshing_errors"] = r.turn_scan_errors;
     }
@@ -818,7 +825,7 @@ void run_surface_quad_meshing(const Options& o, Domain& d, json& report, json& t
     if(r.turn_scan.turns < 2) return;
     char kept[32];
     std::snprintf(kept, sizeof kept, "%g", r.turn_scan.degrees);
-    progress(r.turn_scan.applicable ? "turn scan (" + std::to_string(r.turn_scan.turns) + " turns, meshed " + kept + " degrees)"
+    progress(r.turn_scan.applicable ? std::string(r.turn_scan_rescue ? "rescue " : "") + "turn scan (" + std::to_string(r.turn_scan.turns) + " turns, meshed " + kept + " degrees)"
                                     : std::string("turn scan (not a closed surface without sharp edges: skipped)"),
              r.turn_scan_time);
   });
@@ -937,7 +944,7 @@ int run(const Options& o, json& report, Written_outputs& written)
                               (d.planar ? " (cfqm mesh meshes each component of a planar domain, cfqm triangulate accepts them)" : ""));
 
   if(o.stage == Stage::MESH) {
-    if(o.turn_scan_given && d.planar) std::cerr << "cfqm: warning: --turn-scan applies to surfaces only; ignored\n";
+    if(o.turn_scan > 0 && d.planar) std::cerr << "cfqm: warning: --turn-scan applies to surfaces only; ignored\n";
     run_quad_meshing(o, d, analysis, report, timings, progress, written);
     timings["total"] = total.seconds();
     report["timings_seconds"] = timings;

@@ -45,7 +45,8 @@
   X(boundary_area_tolerance_t, boundary_area_tolerance, boundary_area_tolerance) \
   X(sharp_corner_truncation_t, sharp_corner_truncation, sharp_corner_truncation) \
   X(turn_scan_t,             turn_scan,             turn_scan)               \
-  X(turn_scan_criterion_t,   turn_scan_criterion,   turn_scan_criterion)
+  X(turn_scan_criterion_t,   turn_scan_criterion,   turn_scan_criterion)     \
+  X(turn_scan_rescue_t,      turn_scan_rescue,      turn_scan_rescue)
 
 namespace CGAL {
 namespace Cross_field_quad_meshing {

@@ -707,9 +707,22 @@ inline std::vector<Irregular_vertex> irregular_vertices(const Surface_quad_mesh&
 /*!
  * \ingroup PkgCrossFieldQuadMeshingQuadMesh
  * \brief the default of `quad_mesh_surface()`'s named parameter `turn_scan` (the number of turns of a closed
- * feature-free surface's cross field tried; 0: no scan).
+ * feature-free surface's cross field always tried; 0: no scan). Off: fewest blocks is not always the better quad
+ * mesh. On the small bench meshes (about 3.5k triangles) 6 turns give the sphere 33 -> 10 blocks and the torus
+ * 283 -> 188 with η as good or better, but on the large ones (47k and 31k triangles) the sphere's 14 blocks instead of
+ * 20 mesh worse (η mean 0.946 -> 0.923, fraction above 0.9 95 % -> 68 %) and the torus's 39 instead of 429 too
+ * (0.985 -> 0.964, 99.6 % -> 99.1 %).
  */
 constexpr std::size_t surface_turn_scan_default = 0;
+
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingQuadMesh
+ * \brief the default of `quad_mesh_surface()`'s named parameter `turn_scan_rescue`: on a closed feature-free
+ * surface whose solved field's decomposition is invalid or cannot be meshed, the number of turns then scanned (as
+ * `turn_scan` does) before giving up; 0: none. Meshes that succeed unturned are not changed; `eight.off`, whose
+ * unturned decomposition forces chords to 0 segments, meshes from its 30-degree turn (51 blocks).
+ */
+constexpr std::size_t surface_turn_scan_rescue_default = 6;
 
 /*!
  * \ingroup PkgCrossFieldQuadMeshingQuadMesh
@@ -750,9 +763,10 @@ struct Surface_quad_mesh_result
   std::size_t irregular_boundary_vertices = 0;
   std::size_t interior_singularities = 0;                    ///< singularities not on the boundary
   internal::Turn_scan_result turn_scan;                      ///< the turn scan (named parameter `turn_scan`; `applicable` false when off or not a closed feature-free surface); `chosen`: the turn meshed
+  bool turn_scan_rescue = false;                             ///< the scan ran because the solved field's decomposition could not be meshed (`turn_scan_rescue`)
   std::size_t turn_scan_fallbacks = 0;                       ///< turns after the scan's choice tried because meshing it failed or gave a quad below `surface_turn_scan_quality`
   std::vector<std::string> turn_scan_errors;                 ///< why each turn meshed and given up was (its error, or its smallest quality)
-  double turn_scan_time = 0.;                                ///< seconds of the scan (its traces and decompositions; the chosen turn's are the ones kept, so `timings.separatrices` and `timings.blocks` are then 0)
+  double turn_scan_time = 0.;                                ///< seconds of the scan (its traces and decompositions; the chosen turn's are the ones kept, so with `turn_scan` `timings.separatrices` and `timings.blocks` hold only the rebuilds of fallbacks)
   Timings timings;
 };
 
@@ -768,14 +782,16 @@ struct Surface_quad_mesh_result
  *
  * On a closed surface without sharp or constrained edges the field's global orientation is free (the energy does not
  * change when every edge value is multiplied by \f$ e^{4i\alpha} \f$) and the decomposition depends strongly on it.
- * `turn_scan` (K, default `surface_turn_scan_default`; 0 or 1: off) then tries the K turns \f$ k \cdot 90/K \f$
+ * `turn_scan` (K, default `surface_turn_scan_default` = 0; 0 or 1: off) then tries the K turns \f$ k \cdot 90/K \f$
  * degrees of the solved field, ranked by `turn_scan_criterion` (`Turn_scan_criterion::BLOCKS`, the default: the
  * valid decomposition with the fewest blocks, ties to the smallest turn; `TRACE`: fewest limit cycles, then most
  * singularity-to-singularity separatrices), and meshes the chosen turn's decomposition (built once, in the scan).
  * If meshing it fails (no positive solution of the opposite-side equations, a chart that folds) or gives a quad of
  * quality below `surface_turn_scan_quality`, the next valid turns of the ranking are meshed in order (at most
  * `surface_turn_scan_quality_tries` meshes for the quality; the one of best smallest quality is kept when none
- * reaches it); the error of the chosen turn is thrown when none is meshed. Elsewhere
+ * reaches it); the error of the chosen turn is thrown when none is meshed. Without it, `turn_scan_rescue` (K,
+ * default `surface_turn_scan_rescue_default` = 6; 0 or 1: off) runs the same scan only when the solved field's
+ * decomposition is invalid or cannot be meshed, and throws the solved field's error when no turn meshes. Elsewhere
  * `turn_scan` has no effect. The result is deterministic (a fixed grid of turns).
  *
  * \throws Invalid_input if `tm` is empty, or `target_edge_length` is not positive and finite or larger than the
@@ -827,34 +843,15 @@ Surface_quad_mesh_result<TriangleMesh> quad_mesh_surface(const TriangleMesh& tm,
                                         boundary_turning_quarters(tm, cross));
   for(const auto& s : r.singularities) if(!s.on_boundary) ++r.interior_singularities;
   r.timings.singularities = clock.lap();
-  // the turn scan (closed feature-free surfaces): the chosen turn's separatrices and decomposition are kept
+  // the turn scan (closed feature-free surfaces): with turn_scan > 1 always, else with turn_scan_rescue > 1 when the
+  // solved field's decomposition is invalid or cannot be meshed; the chosen turn's pair is the scan's own
   const int turn_count = choose_parameter(get_parameter(np, internal_np::turn_scan), int(surface_turn_scan_default));
+  const int rescue_count = choose_parameter(get_parameter(np, internal_np::turn_scan_rescue), int(surface_turn_scan_rescue_default));
   const Turn_scan_criterion turn_criterion =
     choose_parameter(get_parameter(np, internal_np::turn_scan_criterion), Turn_scan_criterion::BLOCKS);
+  const bool free_orientation = (turn_count > 1 || rescue_count > 1) && internal::is_closed_feature_free(tm, np);
   std::vector<std::complex<double> > solved_field; // the field before the scan, for set_field_turn()
-  bool built = false;
-  if(turn_count > 1)
-  {
-    for(auto e : edges(tm)) solved_field.push_back(get(cross, e));
-    internal::Turn_scan_choice<TriangleMesh> choice;
-    r.turn_scan = internal::scan_field_turns(tm, cross, std::size_t(turn_count), np, turn_criterion, &choice);
-    r.turn_scan_time = clock.lap();
-    if(choice.kept && choice.k == r.turn_scan.chosen)
-    {
-      r.separatrices = std::move(choice.separatrices);
-      r.decomposition = std::move(choice.decomposition);
-      built = true;
-    }
-  }
-  if(!built)
-  {
-    r.separatrices = trace_separatrices(tm, cross, r.singularities, r.analysis.corners, np);
-    r.timings.separatrices = clock.lap();
-    r.decomposition = build_block_decomposition(tm, r.separatrices, r.singularities, r.analysis.corners, np);
-    r.timings.blocks = clock.lap();
-  }
-  if(!r.decomposition.valid)
-    throw std::runtime_error("quad_mesh_surface: invalid block decomposition: " + r.decomposition.message);
+  if(free_orientation) for(auto e : edges(tm)) solved_field.push_back(get(cross, e));
 
   // the quad mesh of r.decomposition
   auto mesh_decomposition = [&]() {
@@ -863,9 +860,27 @@ Surface_quad_mesh_result<TriangleMesh> quad_mesh_surface(const TriangleMesh& tm,
     r.subdivision = compute_subdivision(r.decomposition, h, surface_curve_minimum_segments(r.decomposition, h, 0.09 * h));
     r.blocks = mesh_surface_blocks(r.decomposition, r.subdivision, np);
   };
-  if(!r.turn_scan.applicable) mesh_decomposition();
-  else
-  {
+  auto trace_and_build = [&]() {
+    r.separatrices = trace_separatrices(tm, cross, r.singularities, r.analysis.corners, np);
+    r.timings.separatrices += clock.lap();
+    r.decomposition = build_block_decomposition(tm, r.separatrices, r.singularities, r.analysis.corners, np);
+    r.timings.blocks += clock.lap();
+  };
+  auto invalid_decomposition = [&]() {
+    return std::runtime_error("quad_mesh_surface: invalid block decomposition: " + r.decomposition.message);
+  };
+  // scans K turns and meshes the chosen one, else the next of the ranking (skip_solved: not turn 0, which failed)
+  auto scan_and_mesh = [&](std::size_t K_turns, bool skip_solved) {
+    internal::Turn_scan_choice<TriangleMesh> choice;
+    r.turn_scan = internal::scan_field_turns(tm, cross, K_turns, np, turn_criterion, &choice);
+    r.turn_scan_time += clock.lap();
+    if(choice.kept && choice.k == r.turn_scan.chosen)
+    {
+      r.separatrices = std::move(choice.separatrices);
+      r.decomposition = std::move(choice.decomposition);
+    }
+    else trace_and_build(); // no valid turn: the scan left the solved field
+    if(!r.decomposition.valid) throw invalid_decomposition();
     // the scan's choice, else the next valid turns of its ranking (rebuilt: only the chosen one's pair was kept),
     // until a mesh passes the quality gate; the best mesh so far is set aside in `best`
     const std::size_t K = r.turn_scan.turns, chosen = r.turn_scan.chosen;
@@ -886,6 +901,7 @@ Surface_quad_mesh_result<TriangleMesh> quad_mesh_surface(const TriangleMesh& tm,
     for(std::size_t k : tries)
     {
       internal::Turn_scan_entry& en = r.turn_scan.entries[k];
+      if(skip_solved && k == 0) continue; // the solved field's pair, which failed
       if(k != chosen)
       {
         if(en.built && !en.valid) continue;
@@ -926,6 +942,7 @@ Surface_quad_mesh_result<TriangleMesh> quad_mesh_surface(const TriangleMesh& tm,
     {
       // leave the field as the scan chose it, and report the chosen turn's error
       internal::set_field_turn(tm, cross, solved_field, chosen, K);
+      if(!first_error) throw std::runtime_error("quad_mesh_surface: no turn of the field other than the solved one has a valid decomposition");
       std::rethrow_exception(first_error);
     }
     r.separatrices = std::move(best.separatrices);
@@ -938,6 +955,27 @@ Surface_quad_mesh_result<TriangleMesh> quad_mesh_surface(const TriangleMesh& tm,
     r.turn_scan.degrees = en.degrees;
     r.turn_scan.valid = true;
     r.turn_scan.blocks = en.blocks;
+  };
+
+  if(turn_count > 1 && free_orientation) scan_and_mesh(std::size_t(turn_count), false);
+  else
+  {
+    if(turn_count > 1) r.turn_scan.turns = std::size_t(turn_count); // not applicable
+    trace_and_build();
+    std::exception_ptr error;
+    if(!r.decomposition.valid) error = std::make_exception_ptr(invalid_decomposition());
+    else
+    {
+      try { mesh_decomposition(); }
+      catch(const std::exception&) { error = std::current_exception(); }
+    }
+    if(error)
+    {
+      if(!(rescue_count > 1 && free_orientation)) std::rethrow_exception(error);
+      r.turn_scan_rescue = true;
+      try { scan_and_mesh(std::size_t(rescue_count), true); }
+      catch(const std::exception&) { std::rethrow_exception(error); } // no turn meshes: the solved field's error
+    }
   }
   const double counts_and_blocks = clock.lap();
   r.timings.smoothing = r.blocks.time_smoothing;
