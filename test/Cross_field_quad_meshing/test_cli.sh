@@ -408,13 +408,14 @@ for surf in hemisphere sphere cylinder; do
 done
 
 # --- eight.off (genus 2): a valid decomposition whose T-junctions (cut limit cycles) force chords to 0 segments
-# (issue 6): `blocks` reports the forced curves, `mesh` fails naming the chord, its relations and T-junctions
+# (issue 6): `blocks` reports the forced curves, `mesh` without the rescue turn scan fails naming the chord, its
+# relations and T-junctions (with it, below, it meshes another turn of the field)
 expect_success "blocks eight.off" blocks "$data/public/eight.off" -o "$work/b_eight.vtk" --report "$work/b_eight.json" --quiet
 if [ "$(json_get "$work/b_eight.json" "r['blocks']['valid'] and r['blocks']['chords']['curves_forced_to_zero'] > 0 and r['blocks']['chords']['t_junction_relations'] > 0")" = "True" ]; then
   ok "blocks eight.off: valid, the report counts the curves its T-junctions force to 0"; else fail "blocks eight.off: $(json_get "$work/b_eight.json" "r.get('blocks')")"; fi
 expect_error "mesh eight.off: the error names the forced chord and its T-junctions" \
   "chord K[0-9]+ .*forces it to 0 segments.*T-junction at node [0-9]+: end of separatrix [0-9]+" "$work/q_eight.msh" \
-  mesh "$data/public/eight.off" -o "$work/q_eight.msh" --quiet
+  mesh "$data/public/eight.off" -o "$work/q_eight.msh" --turn-scan-rescue 0 --quiet
 
 # --- fandisk.off (team folder only: no licence to ship it): a crease fading out left a spur of 4 sharp edges folded
 # back 21.6 degrees onto it; as feature curves they made a three-cornered wedge, and the repair's removal of the
@@ -541,6 +542,18 @@ if [ -n "$shared" ] && [ -f "$shared/tools/quadcheck.py" ]; then
 else
   echo "skip - quadcheck.py (no team data folder)"
 fi
+
+# --- mesh with the turn scan (closed feature-free surface): the chosen turn's blocks are meshed, no more than unturned
+expect_success "mesh sphere --turn-scan 6" mesh "$data/bench/surfaces/sphere/small.off" -o "$work/q_sphere_ts.msh" --report "$work/q_sphere_ts.json" --turn-scan 6 --quiet
+if [ "$(json_get "$work/q_sphere_ts.json" "r['turn_scan']['applicable'] and r['turn_scan']['turns'] == 6 and len(r['turn_scan']['entries']) == 6 and r['blocks']['count'] == r['turn_scan']['entries'][r['turn_scan']['chosen_k']]['blocks'] <= r['turn_scan']['entries'][0]['blocks'] and r['blocks']['valid'] and r['quad_mesh']['irregular_interior_vertices'] == r['quad_mesh']['interior_singularities'] and 'turn_scan' in r['timings_seconds']")" = "True" ]; then
+  ok "mesh sphere --turn-scan 6: report section turn_scan, the chosen turn's blocks meshed, no more than turn 0's"
+else fail "mesh sphere --turn-scan 6: $(json_get "$work/q_sphere_ts.json" "r.get('turn_scan', r.get('error'))" | head -c 400)"; fi
+
+# --- the rescue turn scan (default --turn-scan-rescue 6): eight.off, which cannot be meshed unturned (above), meshes
+expect_success "mesh eight.off (rescue turn scan)" mesh "$data/public/eight.off" -o "$work/q_eight.msh" --report "$work/q_eight.json" --quiet
+if [ "$(json_get "$work/q_eight.json" "r['turn_scan']['rescue'] and r['turn_scan']['chosen_k'] != 0 and r['blocks']['valid'] and r['quad_mesh']['irregular_interior_vertices'] == r['quad_mesh']['interior_singularities']")" = "True" ]; then
+  ok "eight.off: the solved field cannot be meshed, the rescue scan meshes another turn"
+else fail "eight.off rescue: $(json_get "$work/q_eight.json" "r.get('turn_scan', r.get('error'))" | head -c 400)"; fi
 
 echo "$passed passed, $failed failed"
 [ $failed -eq 0 ]
