@@ -785,7 +785,7 @@ static void surface_pipeline_tests()
 // without sharp edges whose field's global orientation is free: the scan applies, the mesh is of the chosen turn's
 // decomposition (the scan's own, not built again: the same block count as the scan's entry), is valid and conforming
 // with the singularities as its only irregular vertices (check_surface_quads()), has no more blocks than the run
-// without the scan, and two runs give the same mesh bit for bit
+// without the scan, and two runs give the same mesh bit for bit. Then the rescue scan (turn_scan_rescue) on eight.off.
 static void surface_turn_scan_test()
 {
   fs::path bench = "data/bench/surfaces";
@@ -830,6 +830,31 @@ static void surface_turn_scan_test()
   check_surface_quads("turn scan, sphere", tm, r1.blocks, r1.decomposition.blocks.size(), r1.target_edge_length, ex);
   check(r1.blocks.mesh.points == r2.blocks.mesh.points && r1.blocks.mesh.quads == r2.blocks.mesh.quads &&
         ts.chosen == r2.turn_scan.chosen, "turn scan, sphere: two runs give the same mesh bit for bit");
+  check(!r0.turn_scan_rescue && r0.turn_scan.turns == 0, "turn scan, sphere: no rescue scan when the solved field meshes");
+
+#ifdef CFQM_SHARED_DIR
+  // the rescue (turn_scan_rescue, default 6): eight.off's solved field decomposes validly but its cut limit cycles
+  // force chords to 0 segments, so it cannot be meshed unturned; the default run scans and meshes another turn
+  const fs::path eight = fs::path(CFQM_SHARED_DIR) / "data" / "public" / "surfaces" / "geometry-processing-package" / "eight.off";
+  Mesh em, eq;
+  if(!fs::exists(eight) || !CGAL::IO::read_polygon_mesh(eight.string(), em) || em.is_empty())
+  { std::cout << "  skip  eight.off (no team data folder)" << std::endl; return; }
+  std::cout << "eight.off (quad_mesh_surface, rescue turn scan)" << std::endl;
+  CFQM::Surface_quad_mesh_result<Mesh> re;
+  bool eok = true;
+  try { re = CFQM::quad_mesh_surface(em, eq); }
+  catch(const std::exception& e) { eok = false; std::cout << "         " << e.what() << std::endl; }
+  check(eok && re.turn_scan_rescue && re.turn_scan.applicable && re.turn_scan.chosen != 0 && re.decomposition.valid,
+        "turn scan, eight.off: meshed by the rescue scan (turn " + std::to_string(re.turn_scan.degrees) + " degrees, " +
+        std::to_string(re.decomposition.blocks.size()) + " blocks)");
+  if(!eok) return;
+  check(re.irregular_interior_vertices == re.interior_singularities, "turn scan, eight.off: " +
+        std::to_string(re.irregular_interior_vertices) + " irregular vertices = the singularities");
+  bool threw = false;
+  try { Mesh q; CFQM::quad_mesh_surface(em, q, CFQMP::turn_scan_rescue(0)); }
+  catch(const std::exception&) { threw = true; }
+  check(threw, "turn scan, eight.off: without the rescue, the solved field's error");
+#endif
 }
 
 // Polyhedra with sharp edges (quad_mesh_surface() with the default sharp_edge_angle, 60 degrees): their edges
