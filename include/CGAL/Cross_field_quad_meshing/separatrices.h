@@ -98,6 +98,7 @@ struct Separatrix_set
   std::size_t starts_on_tile = 0;     ///< singularities whose start directions were found on their tile contour, not the circle
   std::size_t connections_blended = 0; ///< connections traced from both ends kept as the blend of the two (see `trace_separatrices()`)
   std::size_t captures_refused = 0;    ///< captures into a slot another separatrix holds, refused (the tracing went on)
+  std::size_t missed_copies_dropped = 0; ///< planar: free copies of a connection that missed its other end, dropped (see `trace_separatrices()`)
   std::vector<double> patch_radius;   ///< critical patch radius used for each singularity
   /// per singularity: 1 if it is strictly inside the domain and separatrices start from it (it must be a corner of
   /// 4 - k blocks and is an interior irregular vertex of the quad mesh), 0 if it is on the boundary or merged with a corner
@@ -921,6 +922,74 @@ inline std::vector<V2> blend_connection(const std::vector<V2>& a, const std::vec
   return out;
 }
 
+// A corner merged with a singularity whose splitting directions fell on fewer field branches than its valence asks
+// (the "same branch as another, dropped" warning of trace_separatrices(): a -1/4 singularity raised the valence past
+// what the field turns at the corner): the corner branches sampled next to the singularity, where the field turns
+// fast, are not its lines. The singularity's own start directions are, so the corner keeps its valence and starts
+// from them, as the second try does for every negative index (flatmesh.off, split 1-to-4: the 210-degree corner keeps
+// valence 3, else a five-sided block; woody.obj: 61 -> 68 blocks, all valid). `valence` is the corner's valence
+// before the drop (0: no drop recorded).
+inline bool restores_dropped_valence(bool dropped, int valence) { return dropped && valence > 1; }
+
+// A connection between singularities A and B traced from both ends, where only the copy from A was captured (by B,
+// arriving along B's start direction j) while B's own separatrix along j missed A and ran on to the boundary or the
+// length bound: it passes A within `reach` capture radii, leaving B along the direction the kept copy arrives by.
+// That free trace is the connection's missed copy; kept, it runs next to the connection and cuts a sliver block
+// (flatmesh.off's bottom hole on a 1-to-4 split copy). It is dropped, and the kept copy becomes the blend of both
+// (blend_connection(): it then arrives at B along j, as the missed copy left). Only when the missed copy, cut at its
+// closest approach to A and closed to A, stays within `reach` capture radii (or 5 % of its length) of the kept copy.
+// `spos` and `capture`: position and capture radius of every singularity. Returns the number of copies dropped.
+inline std::size_t drop_missed_connection_copies(const Tracing_data& D, const std::vector<V2>& spos,
+                                                 const std::vector<double>& capture, double reach,
+                                                 std::vector<Trace>& traces)
+{
+  auto free_end = [](const Trace& T) {
+    return T.end_kind == Separatrix_end_kind::BOUNDARY || T.end_kind == Separatrix_end_kind::LENGTH_BOUND;
+  };
+  // the distance from X to polyline p past its first segment, and the segment where it is reached
+  auto closest = [](const std::vector<V2>& p, const V2& X, std::size_t& at) {
+    double best = std::numeric_limits<double>::infinity();
+    at = 0;
+    for(std::size_t a = 1; a + 1 < p.size(); ++a)
+    {
+      const double d = point_segment_distance(X, p[a], p[a + 1]);
+      if(d < best) { best = d; at = a; }
+    }
+    return best;
+  };
+  std::vector<char> gone(traces.size(), 0);
+  std::size_t dropped = 0;
+  for(std::size_t j = 0; j < traces.size(); ++j)
+  {
+    if(traces[j].start_kind != Separatrix_end_kind::SINGULARITY || !free_end(traces[j])) continue;
+    const std::size_t B = traces[j].start_index;
+    for(std::size_t i = 0; i < traces.size() && !gone[j]; ++i)
+    {
+      const Trace& T = traces[i];
+      if(i == j || gone[i] || T.start_kind != Separatrix_end_kind::SINGULARITY ||
+         T.end_kind != Separatrix_end_kind::SINGULARITY || T.end_index != B || T.start_index == B || T.pts.size() < 2)
+        continue;
+      const std::size_t A = T.start_index;
+      if(D.slot_of(B, T.pts[T.pts.size() - 2]) != traces[j].start_zero) continue;
+      std::size_t at = 0;
+      if(!(closest(traces[j].pts, spos[A], at) < reach * capture[A])) continue;
+      std::vector<V2> missed(traces[j].pts.begin(), traces[j].pts.begin() + long(at) + 1);
+      missed.push_back(spos[A]);
+      double length = 0.;
+      for(std::size_t q = 1; q < missed.size(); ++q) length += norm(missed[q] - missed[q - 1]);
+      if(!(hausdorff(missed, T.pts) < (std::max)(reach * (std::max)(capture[A], capture[B]), 0.05 * length))) continue;
+      gone[j] = 1;
+      ++dropped;
+      traces[i].pts = blend_connection(traces[i].pts, missed);
+    }
+  }
+  if(dropped == 0) return 0;
+  std::vector<Trace> kept;
+  for(std::size_t i = 0; i < traces.size(); ++i) if(!gone[i]) kept.push_back(traces[i]);
+  traces.swap(kept);
+  return dropped;
+}
+
 // fills the geometry of a separatrix from its polyline
 template <class Tracer, class Sep>
 void fill_separatrix_geometry(const Tracer& tr, Sep& s, const std::vector<V2>& p)
@@ -998,7 +1067,10 @@ namespace Cross_field_quad_meshing {
  * half the way, then straight), and the corner starts none of its own and takes ends only along the direction of
  * the singularity (woody.obj's hands).
  * The corner's separatrices are the singularity's when its index is positive (it lowered the corner's valence), and,
- * with `boundary_node_distance` > 0 (the pipeline's second try), when it is negative (it raised it): for each
+ * with `boundary_node_distance` > 0 (the pipeline's second try), when it is negative (it raised it), and on every try
+ * when the corner's own splitting directions fell on fewer field branches than the raised valence (the warning "start
+ * direction(s) on the same branch as another, dropped"): the corner then keeps that valence instead of dropping
+ * to the branches found (flatmesh.off split 1-to-4: the 210-degree corner keeps valence 3). For each
  * splitting direction, the singularity's radial direction u closest to it (within half the corner's block angle; all
  * of them found, else the corner starts as above), the separatrix going from the corner straight to the point at
  * half the patch radius from the singularity along u, then along the field. The ends such a corner takes are then
@@ -1085,6 +1157,12 @@ namespace Cross_field_quad_meshing {
  *   The decisions are taken on the ends as first traced. Without it, flatmesh.off's
  *   corner separatrix was captured by a +1/4 singularity along the slot of that singularity's own curve, which then
  *   touched 4 blocks;
+ * - <b>missed copies</b> (planar domains, every try): a connection between singularities A and B traced from both
+ *   ends of which only the copy from A was captured (by B, along start direction j), while B's separatrix along j
+ *   passes A within 2 capture radii and runs on to the boundary or the length bound, staying that close to the
+ *   kept copy (or within 5 % of its length): that free trace is the connection's missed copy and would run next to
+ *   it, cutting a sliver block. It is dropped (`missed_copies_dropped`) and the kept copy becomes the blend of both
+ *   (as for `connections_blended` below), so it arrives at B along j (flatmesh.off split 1-to-4, its bottom hole);
  * - at the length bound: the separatrix is a limit cycle. It is cut at its first crossing, after a length of
  *   10 steps, with a separatrix that is not a limit cycle or with an already cut one (or with itself), and ends
  *   there at a T-junction (the crossing point is inserted into the other polyline). If it crosses none, it is `removed`.
@@ -1293,6 +1371,7 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   std::vector<double> corner_start(corners.size(), 0.), corner_alpha(corners.size(), 0.);
   std::vector<double> corner_capture(corners.size(), 0.);
   std::vector<char> valence_dropped(corners.size(), 0);
+  std::vector<int> valence_before_drop(corners.size(), 0);
   for(std::size_t ci = 0; ci < corners.size(); ++ci)
   {
     const auto& C = corners[ci];
@@ -1329,6 +1408,7 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
     if(int(corner_dirs[ci].size()) != n - 1)
     {
       valence_dropped[ci] = 1;
+      valence_before_drop[ci] = n;
       out.warnings.push_back("corner " + std::to_string(ci) + " of valence " + std::to_string(n) + ": " +
                              std::to_string(n - 1 - int(corner_dirs[ci].size())) + " start direction(s) on the same branch as another, dropped");
       out.corner_valence[ci] = int(corner_dirs[ci].size()) + 1;
@@ -1424,7 +1504,8 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   }
 
   // ---- corners whose valence a merged singularity changed: their separatrices are the singularity's (for a
-  // negative index, which raised the valence, on the second try only). The corner's ideal splitting directions
+  // negative index, which raised the valence, on the second try only, or when its start directions were dropped:
+  // restores_dropped_valence()). The corner's ideal splitting directions
   // point at the singularity next to it, where the field turns fast: the branch sampled there may run along one of
   // the corner's own edges (Triangle's A.poly: the 114-degree apex corner, with a -1/4 singularity an edge from it,
   // started down along the right leg's outer side, cutting a triangle there that the repair removed with the line,
@@ -1440,10 +1521,11 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   for(std::size_t k = 0; k < nsing; ++k)
   {
     if(merged[k] < 0 || singularities[k].index_quarters == 0) continue;
-    if(singularities[k].index_quarters < 0 && !second_try) continue;
     const std::size_t ci = std::size_t(merged[k]);
-    if(valence_dropped[ci] || corner_sing[ci] >= 0 || corner_dirs[ci].empty()) continue;
-    const int n = out.corner_valence[ci];
+    const bool undrop = restores_dropped_valence(valence_dropped[ci] != 0, valence_before_drop[ci]);
+    if(singularities[k].index_quarters < 0 && !second_try && !undrop) continue;
+    if((valence_dropped[ci] && !undrop) || corner_sing[ci] >= 0 || corner_dirs[ci].empty()) continue;
+    const int n = undrop ? valence_before_drop[ci] : out.corner_valence[ci];
     const int expected = 4 - singularities[k].index_quarters;
     bool on_tile = false;
     const std::vector<double> zeros = start_branches(k, expected, on_tile);
@@ -1474,6 +1556,7 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
     }
     if(int(pts.size()) != n - 1) continue;
     corner_sing[ci] = int(k);
+    if(undrop) { out.corner_valence[ci] = n; valence_dropped[ci] = 0; }
     corner_start_pts[ci] = pts;
     corner_start_dirs[ci] = dirs;
     corner_dirs[ci] = dirs;
@@ -1707,6 +1790,9 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
 
   // ---- slot resolution: each start direction of a singularity keeps one curve (resolve_planar_slots())
   if(second_try) out.captures_refused = resolve_planar_slots(tr, ctx->D, traces);
+
+  // ---- a connection's copy that missed its other end by less than two capture radii (drop_missed_connection_copies())
+  out.missed_copies_dropped = drop_missed_connection_copies(ctx->D, spos, capture, 2., traces);
 
   // ---- limit cycles: cut at the first crossing
   const double tol = 1e-9 * (std::max)(1e-300, tr.diagonal);
