@@ -665,6 +665,7 @@ json blocks_json(const CFQM::Block_decomposition<Mesh>& bd)
           {"triangular_blocks_repaired", bd.stats.triangular_blocks_repaired},
           {"non_disk_cuts", bd.stats.non_disk_cuts},
           {"boundary_node_retry", bd.stats.boundary_node_retry},
+          {"refined_retry", bd.stats.refined_retry},
           {"four_sided", four_sided},
           {"valid", bd.valid},
           {"euler_relation_holds", bd.euler_relation_holds()}};

@@ -111,6 +111,9 @@ struct Block_decomposition
     /// `retry_with_boundary_nodes()` traced again with singularities next to the boundary made boundary nodes, and
     /// kept that result (`Separatrix_set::singularity_boundary_blocks` lists them; it may list none)
     bool boundary_node_retry = false;
+    /// `quad_mesh_planar_domain()`: the first decomposition was invalid and this one was built on the 1-to-4 split
+    /// copy of the domain (`split_triangles_1_to_4()`, `Quad_mesh_result::refined_mesh`), before any boundary-node retry
+    bool refined_retry = false;
     /// surfaces: the first decomposition was invalid and the one kept stops the separatrices at their crossings
     /// by the motorcycle rule (the later arrival stops on the earlier one, see `build_block_decomposition()`)
     bool motorcycle_retry = false;

@@ -24,6 +24,7 @@
 #include <CGAL/Cross_field_quad_meshing/surface_block_meshing.h>
 #include <CGAL/Cross_field_quad_meshing/internal/field_turn_scan.h>
 
+#include <CGAL/boost/graph/Euler_operations.h>
 #include <CGAL/boost/graph/Face_filtered_graph.h>
 #include <CGAL/boost/graph/copy_face_graph.h>
 #include <CGAL/boost/graph/helpers.h>
@@ -35,6 +36,7 @@
 #include <exception>
 #include <iterator>
 #include <map>
+#include <memory>
 #include <stdexcept>
 #include <utility>
 #include <string>
@@ -101,6 +103,17 @@ struct Quad_mesh_result
   /// vertex that is not at a domain corner
   std::size_t boundary_node_singularities = 0;
   Timings timings;
+  /// set when the first block decomposition was not valid and the one kept was built on a 1-to-4 split copy of the
+  /// domain (`split_triangles_1_to_4()`, `Block_decomposition::Stats::refined_retry`): `analysis`, `singularities`,
+  /// `separatrices` and `decomposition` then refer to this copy (the same boundary polyline and corners, four times
+  /// the faces), which the result keeps alive; null otherwise, when they refer to the input mesh
+  std::shared_ptr<TriangleMesh> refined_mesh;
+  /// with `refined_mesh`: the face of the input mesh each of its faces lies in, and the input vertex each of its
+  /// first vertices is (the others are edge midpoints)
+  std::map<typename boost::graph_traits<TriangleMesh>::face_descriptor,
+           typename boost::graph_traits<TriangleMesh>::face_descriptor> refined_face_parent;
+  std::map<typename boost::graph_traits<TriangleMesh>::vertex_descriptor,
+           typename boost::graph_traits<TriangleMesh>::vertex_descriptor> refined_vertex_parent;
   /// a domain of several connected components: the result of each, meshed on its own (see `quad_mesh_planar_domain()`);
   /// empty for a connected domain
   std::vector<Quad_mesh_result> components;
@@ -150,6 +163,66 @@ inline std::vector<Irregular_vertex> irregular_vertices(const Planar_quad_mesh& 
   });
 }
 
+/*!
+ * \ingroup PkgCrossFieldQuadMeshingQuadMesh
+ * \brief splits every triangle of `tm` into four at the midpoints of its edges, into `out` (cleared first).
+ *
+ * The vertices of `tm` keep their points and every edge gets one new vertex at its midpoint, so a straight boundary
+ * edge stays straight: the boundary polyline, the area, the corners and the Euler characteristic are those of `tm`,
+ * with four times the faces (the schemes of CGAL's `Subdivision_method_3` move the vertices). Each new triangle has
+ * the orientation of the face it lies in. `quad_mesh_planar_domain()` retries on such a copy.
+ *
+ * \tparam TriangleMesh a model of `FaceListGraph` and `EdgeListGraph` whose faces are triangles
+ * \tparam OutputMesh a model of `MutableFaceGraph` whose internal vertex point map takes the points of `tm`
+ * \param face_parent if not null, receives for each face of `out` the face of `tm` it lies in
+ * \param vertex_parent if not null, receives for each vertex of `out` that is a vertex of `tm` that vertex
+ * \param np optional `vertex_point_map` of `tm`
+ * \throws Invalid_input if a face of `tm` is not a triangle
+ */
+template <class TriangleMesh, class OutputMesh, class NamedParameters = parameters::Default_named_parameters>
+void split_triangles_1_to_4(
+  const TriangleMesh& tm, OutputMesh& out,
+  std::map<typename boost::graph_traits<OutputMesh>::face_descriptor, typename boost::graph_traits<TriangleMesh>::face_descriptor>* face_parent = nullptr,
+  std::map<typename boost::graph_traits<OutputMesh>::vertex_descriptor, typename boost::graph_traits<TriangleMesh>::vertex_descriptor>* vertex_parent = nullptr,
+  const NamedParameters& np = parameters::default_values())
+{
+  typedef boost::graph_traits<TriangleMesh> GT;
+  typedef typename boost::graph_traits<OutputMesh>::vertex_descriptor out_vertex;
+  typedef typename GetVertexPointMap<TriangleMesh, NamedParameters>::const_type VPM;
+  const VPM vpm = parameters::choose_parameter(parameters::get_parameter(np, internal_np::vertex_point),
+                                               get_const_property_map(CGAL::vertex_point, tm));
+  auto out_vpm = get(CGAL::vertex_point, out);
+  CGAL::clear(out);
+  std::map<typename GT::vertex_descriptor, out_vertex> at_vertex;
+  for(auto v : vertices(tm))
+  {
+    const out_vertex w = add_vertex(out);
+    put(out_vpm, w, get(vpm, v));
+    at_vertex[v] = w;
+    if(vertex_parent) (*vertex_parent)[w] = v;
+  }
+  std::map<typename GT::edge_descriptor, out_vertex> at_edge;
+  for(auto e : edges(tm))
+  {
+    const out_vertex w = add_vertex(out);
+    put(out_vpm, w, CGAL::midpoint(get(vpm, source(e, tm)), get(vpm, target(e, tm))));
+    at_edge[e] = w;
+  }
+  for(auto f : faces(tm))
+  {
+    const auto h0 = halfedge(f, tm), h1 = next(h0, tm), h2 = next(h1, tm);
+    if(next(h2, tm) != h0) throw Invalid_input("split_triangles_1_to_4: a face is not a triangle");
+    const out_vertex a = at_vertex[source(h0, tm)], b = at_vertex[target(h0, tm)], c = at_vertex[target(h1, tm)];
+    const out_vertex ab = at_edge[edge(h0, tm)], bc = at_edge[edge(h1, tm)], ca = at_edge[edge(h2, tm)];
+    const std::array<std::array<out_vertex, 3>, 4> parts = {{{{a, ab, ca}}, {{ab, b, bc}}, {{ca, bc, c}}, {{ab, bc, ca}}}};
+    for(const auto& t : parts)
+    {
+      const auto g = CGAL::Euler::add_face(t, out);
+      if(face_parent) (*face_parent)[g] = f;
+    }
+  }
+}
+
 namespace internal {
 namespace quad_mesh {
 
@@ -166,33 +239,120 @@ public:
   }
 };
 
+// The first try on one connected domain (`r.analysis` set): field (into `cross`), singularities, separatrices and
+// blocks; the stage timings are added to those of `r`.
+template <class TriangleMesh, class CrossMap, class NamedParameters>
+void build_blocks_once(const TriangleMesh& tm, CrossMap& cross, const NamedParameters& np,
+                       Quad_mesh_result<TriangleMesh>& r, Stopwatch& clock)
+{
+  r.cross_field = compute_cross_field(tm, cross, np);
+  r.timings.cross_field += clock.lap();
+  r.singularities = detect_singularities(tm, cross, np);
+  r.poincare_hopf = check_poincare_hopf(r.singularities, r.analysis.euler_characteristic, r.analysis.corner_index_quarters(),
+                                        boundary_turning_quarters(tm, cross));
+  r.timings.singularities += clock.lap();
+  r.separatrices = trace_separatrices(tm, cross, r.singularities, r.analysis.corners, np);
+  r.timings.separatrices += clock.lap();
+  r.decomposition = build_block_decomposition(tm, r.separatrices, r.singularities, r.analysis.corners, np);
+  r.timings.blocks += clock.lap();
+}
+
+// mean edge length of a mesh
+template <class TriangleMesh, class VPM>
+double mean_triangle_edge_length(const TriangleMesh& tm, const VPM& vpm)
+{
+  double sum = 0.;
+  std::size_t n = 0;
+  for(auto e : edges(tm))
+  {
+    sum += std::sqrt(CGAL::to_double(CGAL::squared_distance(get(vpm, source(e, tm)), get(vpm, target(e, tm)))));
+    ++n;
+  }
+  return n ? sum / double(n) : 0.;
+}
+
+// The retry on a finer mesh, when the first try's decomposition is not valid: field, singularities, separatrices and
+// blocks again on the 1-to-4 split copy of `tm` (split_triangles_1_to_4(): same boundary and corners), with the
+// coherence length scaled like the mean edge length (about halved: the field of the same relative resolution; at the
+// input's eps the copy's blocks stay invalid on flatmesh.off). On the finer mesh a cancelled dipole of the discrete
+// field next to a hole may vanish, and field lines that missed a node by a fraction of an edge may meet it
+// (Directional's flatmesh.off: 72 valid blocks on the copy). When the copy's decomposition is valid, `r` takes its
+// analysis, field, singularities, separatrices and blocks (`refined_mesh`, `stats.refined_retry`); otherwise `r` is
+// left as it was. Returns whether it was replaced.
+template <class TriangleMesh, class NamedParameters>
+bool retry_on_split_copy(const TriangleMesh& tm, const NamedParameters& np, Quad_mesh_result<TriangleMesh>& r,
+                         Stopwatch& clock)
+{
+  typedef typename GetVertexPointMap<TriangleMesh, NamedParameters>::const_type VPM;
+  const VPM vpm = parameters::choose_parameter(parameters::get_parameter(np, internal_np::vertex_point),
+                                               get_const_property_map(CGAL::vertex_point, tm));
+  auto copy = std::make_shared<TriangleMesh>();
+  Quad_mesh_result<TriangleMesh> c;
+  split_triangles_1_to_4(tm, *copy, &c.refined_face_parent, &c.refined_vertex_parent, np);
+  // the copy has its own points: its internal vertex point map replaces a given one
+  const auto copy_vpm = get_const_property_map(CGAL::vertex_point, *copy);
+  const double edge = mean_triangle_edge_length(tm, vpm), copy_edge = mean_triangle_edge_length(*copy, copy_vpm);
+  const double eps = parameters::choose_parameter(parameters::get_parameter(np, internal_np::coherence_length), edge);
+  const auto copy_np = np.vertex_point_map(copy_vpm).coherence_length(edge > 0. ? eps * copy_edge / edge : eps);
+  c.analysis = analyze_domain(*copy, copy_np);
+  r.timings.analysis += clock.lap();
+  auto cross = get(CGAL::dynamic_edge_property_t<std::complex<double> >(), *copy);
+  c.timings = r.timings;
+  build_blocks_once(*copy, cross, copy_np, c, clock);
+  r.timings = c.timings;
+  if(!c.decomposition.valid || c.analysis.corners.size() != r.analysis.corners.size()) return false;
+  c.decomposition.stats.refined_retry = true;
+  r.analysis = std::move(c.analysis);
+  r.cross_field = std::move(c.cross_field);
+  r.singularities = std::move(c.singularities);
+  r.poincare_hopf = c.poincare_hopf;
+  r.separatrices = std::move(c.separatrices);
+  r.decomposition = std::move(c.decomposition);
+  r.refined_face_parent = std::move(c.refined_face_parent);
+  r.refined_vertex_parent = std::move(c.refined_vertex_parent);
+  r.refined_mesh = copy;
+  return true;
+}
+
+// The stages after the blocks, on the mesh `tm` the decomposition of `r` was built on (the input or its split copy)
+template <class TriangleMesh, class VPM, class NamedParameters>
+void mesh_decomposition(const TriangleMesh& tm, const VPM& vpm, double h, const NamedParameters& np,
+                        Quad_mesh_result<TriangleMesh>& r, Stopwatch& clock);
+
 // The stages on one connected domain, from the cross field on (`r.analysis` and `r.target_edge_length` are set;
-// `quad_mesh_planar_domain()` has checked the parameters); `clock` times each stage.
+// `quad_mesh_planar_domain()` has checked the parameters); `clock` times each stage. Of the decompositions of the
+// first try, of the retry on the split copy (retry_on_split_copy()) and of the boundary-node retry
+// (retry_with_boundary_nodes(), on `tm`), the first valid one is kept.
 template <class TriangleMesh, class VPM, class NamedParameters>
 void mesh_connected_domain(const TriangleMesh& tm, const VPM& vpm, double h, const NamedParameters& np,
                            Quad_mesh_result<TriangleMesh>& r, Stopwatch& clock)
+{
+  auto cross = get(CGAL::dynamic_edge_property_t<std::complex<double> >(), tm);
+  build_blocks_once(tm, cross, np, r, clock);
+  if(!r.decomposition.valid && !retry_on_split_copy(tm, np, r, clock))
+  {
+    retry_with_boundary_nodes(tm, cross, r.singularities, r.analysis.corners, r.separatrices, r.decomposition, np);
+    r.timings.blocks += clock.lap();
+  }
+  for(char interior : r.separatrices.singularity_interior) if(interior) ++r.interior_singularities;
+  for(int n : r.separatrices.singularity_boundary_blocks) if(n > 0) ++r.boundary_node_singularities;
+  if(!r.decomposition.valid)
+    throw std::runtime_error("quad_mesh_planar_domain: invalid block decomposition: " + r.decomposition.message);
+  if(r.refined_mesh)
+    mesh_decomposition(*r.refined_mesh, get_const_property_map(CGAL::vertex_point, *r.refined_mesh), h, np, r, clock);
+  else
+    mesh_decomposition(tm, vpm, h, np, r, clock);
+}
+
+template <class TriangleMesh, class VPM, class NamedParameters>
+void mesh_decomposition(const TriangleMesh& tm, const VPM& vpm, double h, const NamedParameters& np,
+                        Quad_mesh_result<TriangleMesh>& r, Stopwatch& clock)
 {
   using parameters::choose_parameter;
   using parameters::get_parameter;
   const int sweeps = choose_parameter(get_parameter(np, internal_np::finishing_sweeps), 2);
   const int lm_iterations = choose_parameter(get_parameter(np, internal_np::finishing_iterations), 25);
   const double area_tolerance = choose_parameter(get_parameter(np, internal_np::boundary_area_tolerance), 4e-4);
-  auto cross = get(CGAL::dynamic_edge_property_t<std::complex<double> >(), tm);
-  r.cross_field = compute_cross_field(tm, cross, np);
-  r.timings.cross_field = clock.lap();
-  r.singularities = detect_singularities(tm, cross, np);
-  r.poincare_hopf = check_poincare_hopf(r.singularities, r.analysis.euler_characteristic, r.analysis.corner_index_quarters(),
-                                        boundary_turning_quarters(tm, cross));
-  r.timings.singularities = clock.lap();
-  r.separatrices = trace_separatrices(tm, cross, r.singularities, r.analysis.corners, np);
-  r.timings.separatrices = clock.lap();
-  r.decomposition = build_block_decomposition(tm, r.separatrices, r.singularities, r.analysis.corners, np);
-  retry_with_boundary_nodes(tm, cross, r.singularities, r.analysis.corners, r.separatrices, r.decomposition, np);
-  r.timings.blocks = clock.lap();
-  for(char interior : r.separatrices.singularity_interior) if(interior) ++r.interior_singularities;
-  for(int n : r.separatrices.singularity_boundary_blocks) if(n > 0) ++r.boundary_node_singularities;
-  if(!r.decomposition.valid)
-    throw std::runtime_error("quad_mesh_planar_domain: invalid block decomposition: " + r.decomposition.message);
 
   // ---- counts and TFI
   // boundary curves get enough segments for the straight quad edges to follow a curved boundary: within h/20 of
@@ -318,12 +478,21 @@ void mesh_components(const TriangleMesh& tm, const VPM& vpm, double h, const Nam
  *   \cgalParamNEnd
  * \cgalNamedParamsEnd
  *
+ * <b>Retries.</b> When the first block decomposition is not valid, the field, singularities, separatrices and
+ * blocks are computed again on the 1-to-4 split copy of the domain (`split_triangles_1_to_4()`: the same boundary
+ * polyline and corners; \f$ \varepsilon \f$ scaled like the mean edge length, the default tracing step and patch
+ * radii those of the finer mesh); if that one is
+ * valid it is kept (`decomposition.stats.refined_retry`) and the quad mesh is built from it: `analysis`,
+ * `singularities`, `separatrices` and `decomposition` then refer to `refined_mesh` (kept alive by the result), not to
+ * `tm`, and `refined_face_parent` maps its faces to those of `tm`. Otherwise the first try is kept and
+ * `retry_with_boundary_nodes()` runs on `tm`. \f$ h \f$ is that of `tm` either way.
+ *
  * <b>Several connected components</b> (e.g. the parts of a .poly that touch at a single point, which the
  * triangulation splits there): each component is copied (`copy_face_graph()`) and meshed on its own, with the
  * same \f$ h \f$, so each gets its own cross field, singularities, separatrices and blocks (a field is only
  * defined per component; the counts of one component do not constrain another's). `components[i]` is the result of
- * component `i` (components numbered by their first face in `faces(tm)`); its descriptors refer to its copy, which
- * does not outlive the call, and its tracing callbacks are cleared. The other members join them, component after
+ * component `i` (components numbered by their first face in `faces(tm)`); its descriptors refer to its copy (or to
+ * that copy's `refined_mesh`), which does not outlive the call, and its tracing callbacks are cleared. The other members join them, component after
  * component, and refer to `tm`: `mesh` (one quad mesh; where components touch at a point, each keeps its own vertex
  * there), `quad_block` and the blocks of `decomposition`, the qualities and summaries, irregular vertices,
  * `singularities` and `separatrices` (faces of `tm`; corner indices into `analysis.corners`; boundary loops
@@ -528,6 +697,7 @@ void append_decomposition(Block_decomposition<TriangleMesh>& all, const Block_de
   S.separatrices_continued += P.separatrices_continued; S.separatrices_used += P.separatrices_used;
   S.singularities_misplaced += P.singularities_misplaced; S.non_disk_cuts += P.non_disk_cuts;
   S.boundary_node_retry = S.boundary_node_retry || P.boundary_node_retry;
+  S.refined_retry = S.refined_retry || P.refined_retry;
   all.area += p.area;
   all.holes += p.holes;                  // hole faces: the relation V - E + F = 1 + components still holds
   all.graph_components += p.graph_components;
@@ -593,10 +763,20 @@ void mesh_components(const TriangleMesh& tm, const VPM& vpm, double h, const Nam
     c.timings.analysis = part_clock.lap();
     mesh_connected_domain(part, part_vpm, h, part_np, c, part_clock);
     c.timings.total = part_total.lap();
+    // faces and vertices of the copy, or of its split copy when the component's blocks were built on that one
     k.face.clear();
     for(const auto& ff : f2f) k.face[ff.second] = ff.first;
     std::map<vertex_descriptor, vertex_descriptor> to_tm;
     for(const auto& vv : v2v) to_tm[vv.second] = vv.first;
+    if(c.refined_mesh)
+    {
+      std::map<face_descriptor, face_descriptor> split_face;
+      for(const auto& ff : c.refined_face_parent) split_face[ff.first] = k(ff.second);
+      k.face.swap(split_face);
+      std::map<vertex_descriptor, vertex_descriptor> split_vertex;
+      for(const auto& vv : c.refined_vertex_parent) split_vertex[vv.first] = to_tm[vv.second];
+      to_tm.swap(split_vertex);
+    }
     k.corner.clear();
     for(const auto& pc : c.analysis.corners)
     {
