@@ -938,11 +938,20 @@ inline bool restores_dropped_valence(bool dropped, int valence) { return dropped
 // (flatmesh.off's bottom hole on a 1-to-4 split copy). It is dropped, and the kept copy becomes the blend of both
 // (blend_connection(): it then arrives at B along j, as the missed copy left). Only when the missed copy, cut at its
 // closest approach to A and closed to A, stays within `reach` capture radii (or 5 % of its length) of the kept copy.
-// `spos` and `capture`: position and capture radius of every singularity. Returns the number of copies dropped.
-inline std::size_t drop_missed_connection_copies(const Tracing_data& D, const std::vector<V2>& spos,
-                                                 const std::vector<double>& capture, double reach,
-                                                 std::vector<Trace>& traces)
+// The blend is kept only when it stays inside the domain (next to a hole it may cut across the wall: flatmesh.off's
+// first try); otherwise the kept copy stays as traced. `spos` and `capture`: position and capture radius of every
+// singularity. Returns the number of copies dropped.
+template <class Tracer>
+std::size_t drop_missed_connection_copies(const Tracer& tr, const Tracing_data& D, const std::vector<V2>& spos,
+                                          const std::vector<double>& capture, double reach, std::vector<Trace>& traces)
 {
+  auto inside = [&tr](const std::vector<V2>& p) {
+    for(const V2& q : p) if(tr.distance_to_domain(q) > 0.) return false;
+    double t, sb;
+    std::size_t sg;
+    for(std::size_t a = 0; a + 1 < p.size(); ++a) if(tr.first_boundary_hit(p[a], p[a + 1], 1e-6, t, sg, sb)) return false;
+    return true;
+  };
   auto free_end = [](const Trace& T) {
     return T.end_kind == Separatrix_end_kind::BOUNDARY || T.end_kind == Separatrix_end_kind::LENGTH_BOUND;
   };
@@ -980,7 +989,8 @@ inline std::size_t drop_missed_connection_copies(const Tracing_data& D, const st
       if(!(hausdorff(missed, T.pts) < (std::max)(reach * (std::max)(capture[A], capture[B]), 0.05 * length))) continue;
       gone[j] = 1;
       ++dropped;
-      traces[i].pts = blend_connection(traces[i].pts, missed);
+      std::vector<V2> blend = blend_connection(traces[i].pts, missed);
+      if(inside(blend)) traces[i].pts = std::move(blend);
     }
   }
   if(dropped == 0) return 0;
@@ -1162,7 +1172,8 @@ namespace Cross_field_quad_meshing {
  *   passes A within 2 capture radii and runs on to the boundary or the length bound, staying that close to the
  *   kept copy (or within 5 % of its length): that free trace is the connection's missed copy and would run next to
  *   it, cutting a sliver block. It is dropped (`missed_copies_dropped`) and the kept copy becomes the blend of both
- *   (as for `connections_blended` below), so it arrives at B along j (flatmesh.off split 1-to-4, its bottom hole);
+ *   (as for `connections_blended` below), so it arrives at B along j, when that blend stays inside the domain
+ *   (flatmesh.off split 1-to-4, its bottom hole);
  * - at the length bound: the separatrix is a limit cycle. It is cut at its first crossing, after a length of
  *   10 steps, with a separatrix that is not a limit cycle or with an already cut one (or with itself), and ends
  *   there at a T-junction (the crossing point is inserted into the other polyline). If it crosses none, it is `removed`.
@@ -1792,7 +1803,7 @@ trace_separatrices(const TriangleMesh& tm, const EdgeCrossMap& field,
   if(second_try) out.captures_refused = resolve_planar_slots(tr, ctx->D, traces);
 
   // ---- a connection's copy that missed its other end by less than two capture radii (drop_missed_connection_copies())
-  out.missed_copies_dropped = drop_missed_connection_copies(ctx->D, spos, capture, 2., traces);
+  out.missed_copies_dropped = drop_missed_connection_copies(tr, ctx->D, spos, capture, 2., traces);
 
   // ---- limit cycles: cut at the first crossing
   const double tol = 1e-9 * (std::max)(1e-300, tr.diagonal);
