@@ -233,7 +233,13 @@ static Summary run(const std::string& name, const Mesh& mesh, int expected_block
       if(a.id < b.id && a.start_kind == CFQM::Separatrix_end_kind::CORNER && b.start_kind == CFQM::Separatrix_end_kind::CORNER &&
          a.start_index == b.start_index && !a.cut && !b.cut && a.points.size() >= 2 && b.points.size() >= 2)
       {
-        const auto da = a.points[1] - a.points[0], db = b.points[1] - b.points[0];
+        // a corner merged with a singularity starts along the singularity's own directions, from a point next to
+        // it: their directions are those seen from the singularity (the two straight first steps of woody.obj's
+        // crotch corner, which keeps valence 3, head for two of them and look alike from the corner)
+        auto origin = a.points[0];
+        for(std::size_t k = 0; k < sings.size() && k < seps_before.singularity_corner.size(); ++k)
+          if(seps_before.singularity_corner[k] == int(a.start_index)) origin = sings[k].position;
+        const auto da = a.points[1] - origin, db = b.points[1] - origin;
         if(da * db > std::cos(CGAL_PI / 4.) * std::sqrt(da.squared_length() * db.squared_length())) ++s.corner_twins;
       }
   if(verbose)
@@ -1714,9 +1720,10 @@ int main()
         }
         std::cout << "    retry with boundary nodes: " << before << " -> " << badness(bd) << " invalid blocks + misplaced singularities, "
                   << placed << " of " << nodes << " boundary nodes correctly placed" << (bd.valid ? ", valid" : ": " + bd.message) << std::endl;
-        // flatmesh.off's first try got better (7 -> 5 since connections whose kept copy arrives far off are blended)
-        // and its retry no longer does better than that (it did 4 before): there the retry must only not be kept
-        // unless it is better
+        // flatmesh.off: with the missed-copy and kept-valence rules of trace_separatrices() the first try has 7
+        // invalid blocks plus misplaced singularities and the retry 0 (valid, with boundary nodes off the corners,
+        // which the quad mesh must not have: quad_mesh_planar_domain() keeps the 1-to-4 split copy's blocks first,
+        // see test_quad_mesh); here the retry must only not be kept unless it is better
         if(in.first == "A.poly")
           check(retried && badness(bd) < before && nodes > 0 && placed + 1 >= nodes,
                 "public " + in.first + ": the boundary-node retry leaves fewer invalid blocks plus misplaced singularities (" +

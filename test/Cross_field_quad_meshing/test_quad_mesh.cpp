@@ -33,6 +33,7 @@
 #include <functional>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
@@ -281,7 +282,7 @@ static Result run(const std::string& name, const Mesh& tm, double h, const Expec
     bool at_corner = false;
     for(const auto& c : r.analysis.corners)
     {
-      const Point_3& p = tm.point(c.vertex);
+      const Point_3& p = (r.refined_mesh ? *r.refined_mesh : tm).point(c.vertex);
       if(std::hypot(p.x() - r.mesh.points[v][0], p.y() - r.mesh.points[v][1]) < 1e-12)
       {
         at_corner = true;
@@ -1155,6 +1156,120 @@ static void check_forced_chords()
   check(solved, "compute_subdivision solves the consistent one");
 }
 
+// split_triangles_1_to_4() keeps the domain: on the bench plate with 4 holes (a shipped planar mesh), the same
+// area, boundary length, boundary loops and Euler characteristic, every vertex of the input at its place and first,
+// four times the faces, each inside its parent face, and the same orientation
+static void check_split_1_to_4()
+{
+  fs::path f = "data/bench/planar/plate4holes/small.off";
+#ifdef CFQM_SHARED_DIR
+  if(!fs::exists(f)) f = fs::path(CFQM_SHARED_DIR) / "data" / "bench" / "planar" / "plate4holes" / "small.off";
+#endif
+  Mesh tm;
+  if(!fs::exists(f) || !CGAL::IO::read_polygon_mesh(f.string(), tm) || tm.is_empty())
+  { std::cout << "  skip  split_triangles_1_to_4 (no " << f << ")" << std::endl; return; }
+  Mesh split;
+  std::map<Mesh::Face_index, Mesh::Face_index> parent;
+  std::map<Mesh::Vertex_index, Mesh::Vertex_index> same;
+  CFQM::split_triangles_1_to_4(tm, split, &parent, &same);
+  auto chi = [](const Mesh& m) { return long(m.number_of_vertices()) - long(m.number_of_edges()) + long(m.number_of_faces()); };
+  const double a0 = mesh_area(tm), a1 = mesh_area(split), l0 = border_length(tm), l1 = border_length(split);
+  check(split.number_of_faces() == 4 * tm.number_of_faces() && chi(split) == chi(tm) &&
+        border_cycles(split) == border_cycles(tm) && std::abs(a1 - a0) <= 1e-12 * a0 && std::abs(l1 - l0) <= 1e-12 * l0 &&
+        CGAL::is_valid_polygon_mesh(split),
+        "split_triangles_1_to_4 on plate4holes: " + std::to_string(split.number_of_faces()) + " = 4 x " +
+        std::to_string(tm.number_of_faces()) + " faces, chi " + std::to_string(chi(split)) + " = " + std::to_string(chi(tm)) +
+        ", area " + num(a1, 10) + " = " + num(a0, 10) + ", boundary length " + num(l1, 10) + " = " + num(l0, 10));
+  bool kept = same.size() == tm.number_of_vertices(), inside = parent.size() == split.number_of_faces(), ccw = true;
+  for(const auto& vv : same) if(split.point(vv.first) != tm.point(vv.second) || vv.first != vv.second) kept = false;
+  auto area2 = [](const Mesh& m, Mesh::Face_index g) {
+    std::vector<Point_3> p;
+    for(auto v : vertices_around_face(m.halfedge(g), m)) p.push_back(m.point(v));
+    return (p[1].x() - p[0].x()) * (p[2].y() - p[0].y()) - (p[1].y() - p[0].y()) * (p[2].x() - p[0].x());
+  };
+  for(const auto& ff : parent)
+  {
+    if((area2(split, ff.first) > 0.) != (area2(tm, ff.second) > 0.)) ccw = false;
+    std::vector<Point_3> q;
+    for(auto v : vertices_around_face(tm.halfedge(ff.second), tm)) q.push_back(tm.point(v));
+    for(auto v : vertices_around_face(split.halfedge(ff.first), split))
+    {
+      const Point_3& x = split.point(v);
+      const double s = area2(tm, ff.second) > 0. ? 1. : -1.;
+      for(int k = 0; k < 3; ++k)
+      {
+        const Point_3 &a = q[std::size_t(k)], &b = q[std::size_t((k + 1) % 3)];
+        if(s * ((b.x() - a.x()) * (x.y() - a.y()) - (b.y() - a.y()) * (x.x() - a.x())) < -1e-12 * l0 * l0) inside = false;
+      }
+    }
+  }
+  check(kept && inside && ccw, "split_triangles_1_to_4: the input vertices first and in place, every new face inside its "
+        "parent face with its orientation");
+}
+
+// Directional's flatmesh.off (issue 5, team folder only): its first decomposition is not valid (a cancelled dipole
+// of the discrete field at the bottom hole, a corner and connections that miss), the one on the 1-to-4 split copy is
+// (72 four-sided blocks). quad_mesh_planar_domain() keeps that one: the quads are all-quad and valid, the interior
+// irregular vertices are exactly the singularities, the boundary ones only at domain corners (the 210-degree corner
+// keeps valence 3), the boundary within h/10 of the input's
+static void check_refined_retry()
+{
+#ifdef CFQM_SHARED_DIR
+  const char* env = std::getenv("CFQM_SHARED_DIR");
+  const fs::path f = fs::path(env ? env : CFQM_SHARED_DIR) / "data" / "public" / "planar" / "Directional" / "flatmesh.off";
+  Mesh tm;
+  if(!fs::exists(f) || !CGAL::IO::read_polygon_mesh(f.string(), tm) || tm.is_empty())
+  { std::cout << "  skip  flatmesh.off (no " << f << ")" << std::endl; return; }
+  const auto frame = CFQM::detect_plane<K>(tm, tm.points(), 1e-5); // z noise of 1.6e-6 of its diagonal
+  check(bool(frame), "flatmesh.off: planar");
+  if(!frame) return;
+  CFQM::transform_to_plane(tm, *frame);
+  std::cout << "== flatmesh.off (" << tm.number_of_faces() << " triangles, default h)" << std::endl;
+  Mesh qm;
+  Result r;
+  bool ok = true;
+  try { r = CFQM::quad_mesh_planar_domain(tm, qm); }
+  catch(const std::exception& e) { ok = false; std::cout << "         " << e.what() << std::endl; }
+  check(ok && r.decomposition.valid && r.decomposition.stats.refined_retry && r.refined_mesh &&
+        r.refined_mesh->number_of_faces() == 4 * tm.number_of_faces() && !r.decomposition.stats.boundary_node_retry,
+        "flatmesh.off: meshed from the decomposition of the 1-to-4 split copy (" + std::to_string(r.decomposition.blocks.size()) +
+        " valid blocks, " + std::to_string(r.mesh.quads.size()) + " quads)");
+  if(!ok) return;
+  bool faces_ok = r.refined_face_parent.size() == r.refined_mesh->number_of_faces();
+  for(const auto& s : r.singularities) if(!r.refined_face_parent.count(s.face)) faces_ok = false;
+  check(faces_ok, "flatmesh.off: the singularities' faces are faces of the split copy, each with its parent face");
+  bool all_quads = qm.number_of_faces() == r.mesh.quads.size() && qm.number_of_faces() > 0 && r.summary.invalid == 0 && r.summary.min > 0.5;
+  for(auto g : qm.faces()) if(CGAL::halfedges_around_face(qm.halfedge(g), qm).size() != 4) all_quads = false;
+  check(all_quads, "flatmesh.off: all quads, none invalid, eta min / mean / >0.9 " + num(r.summary.min) + " / " +
+        num(r.summary.mean) + " / " + num(r.summary.fraction_above_0_9));
+  bool interior_ok = r.irregular_interior_vertices == r.interior_singularities, boundary_ok = true;
+  for(const auto& iv : r.irregular_vertices)
+  {
+    if(!iv.on_boundary) { if(iv.singularity < 0) interior_ok = false; continue; }
+    bool at_corner = false;
+    for(const auto& c : r.analysis.corners)
+    {
+      const Point_3& p = r.refined_mesh->point(c.vertex);
+      if(std::hypot(p.x() - r.mesh.points[iv.vertex][0], p.y() - r.mesh.points[iv.vertex][1]) < 1e-12) at_corner = true;
+    }
+    if(!at_corner) boundary_ok = false;
+  }
+  check(interior_ok && boundary_ok, "flatmesh.off: interior irregular vertices (" + std::to_string(r.irregular_interior_vertices) +
+        ") are the singularities (" + std::to_string(r.interior_singularities) + "), the " +
+        std::to_string(r.irregular_boundary_vertices) + " irregular boundary vertices domain corners");
+  const std::vector<Segment2> in_border = border_segments(tm), out_border = border_segments(qm);
+  double haus = 0.;
+  for(const auto& s : in_border)
+    for(int k = 0; k < 4; ++k)
+      haus = std::max(haus, distance_to(out_border, s.ax + k / 4. * (s.bx - s.ax), s.ay + k / 4. * (s.by - s.ay)));
+  for(const auto& s : out_border) haus = std::max(haus, distance_to(in_border, s.ax, s.ay));
+  const double aq = mesh_area(qm), at = mesh_area(tm);
+  check(haus <= r.target_edge_length / 10. && border_cycles(qm) == border_cycles(tm) && std::abs(aq - at) <= 1e-3 * std::abs(at),
+        "flatmesh.off: boundary Hausdorff distance " + num(haus) + " <= h/10, " + std::to_string(border_cycles(qm)) +
+        " boundary loops, area " + num(aq, 7) + " vs " + num(at, 7));
+#endif
+}
+
 int main()
 {
   std::cout << std::boolalpha;
@@ -1280,6 +1395,8 @@ int main()
 
   quadcheck("disk", disk, 0.06);
   quadcheck("plate4holes", plate, 0.05);
+  check_split_1_to_4();
+  check_refined_retry();
 
   surface_tests();
   check_folded_quad_detection();
