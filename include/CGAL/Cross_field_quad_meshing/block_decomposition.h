@@ -214,8 +214,11 @@ namespace Cross_field_quad_meshing {
  * input surface), the boundary loops and the separatrices are chains of its edges, and blocks are the connected
  * components of faces across the other edges. Nodes are the vertices where the number of curve edges is not 2, the
  * singularities and the corners. A block's interior angle at a node is the sum of the angles of its triangles at
- * that vertex; a node is a corner of the block below 150 degrees, and a singularity of index \f$ k/4 \f$ reached by
- * exactly \f$ 4 - k \f$ curves is a corner of each of its blocks (below 179 degrees). A block is a disk when its
+ * that vertex; a node is a corner of the block below 150 degrees, except a border or sharp-feature corner that no
+ * separatrix reaches (only its two border or feature curves), which is a corner exactly when its angle is one quarter
+ * turn (below 135 degrees: one of 135 to 225 degrees has ideal valence 2, flat for the field and the tracing), and a
+ * singularity of index \f$ k/4 \f$ reached by exactly \f$ 4 - k \f$ curves is a corner of each of its blocks
+ * (below 179 degrees). A block is a disk when its
  * boundary is one cycle without a repeated vertex and \f$ V - E + F = 1 \f$ over its triangles. Euler's relation is
  * `nodes - curves + blocks == euler_characteristic` (\f$ \chi \f$ of `tm`).
  *
@@ -228,7 +231,9 @@ namespace Cross_field_quad_meshing {
  * Following the field, a cut meets the boundary and the curves at about 90 degrees, so the pieces get four corners.
  * At most 4 rounds; `stats.non_disk_cuts` counts the cuts.
  *
- * Triangular blocks are repaired one at a time (the greedy choice of one repair above, without the search), with the number of trial graphs capped at 6 in all (each is a whole
+ * Triangular blocks, and two-cornered slivers between two separatrices (one field line traced twice, e.g. from a
+ * singularity and from a corner, touching itself at shared mesh vertices where no crossing test sees it), are
+ * repaired one at a time (the greedy choice of one repair above, without the search), with the number of trial graphs capped at 6 in all (each is a whole
  * build): past that, every triangular block is repaired in the same round without trials (its highest-id separatrix
  * that can be continued, and was not continued before, is; else its highest-id one is removed), and at most 8 rounds are made. The round
  * with the fewest invalid blocks plus misplaced singularities is the result (a later, worse one is undone).
