@@ -1086,10 +1086,8 @@ Surface_quad_mesh_result<TriangleMesh> quad_mesh_surface(const TriangleMesh& tm,
       {
         if(en.built && !en.valid) continue;
         internal::set_field_turn(tm, cross, solved_field, k, K);
-        r.separatrices = trace_separatrices(tm, cross, r.singularities, r.analysis.corners, np);
-        r.decomposition = build_block_decomposition(tm, r.separatrices, r.singularities, r.analysis.corners, np);
+        trace_and_build();
         if(!en.built) { en.built = true; en.valid = r.decomposition.valid; en.blocks = r.decomposition.blocks.size(); ++r.turn_scan.full_builds; }
-        r.timings.blocks += clock.lap();
         if(!r.decomposition.valid) continue;
         ++r.turn_scan_fallbacks;
       }
