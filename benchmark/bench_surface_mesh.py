@@ -3,8 +3,10 @@
 
 usage: bench_surface_mesh.py CFQM_BINARY [--quick] [--only NAME[,NAME...]]
 
-Surfaces: the team's bench surfaces (sphere, torus, open cylinder, hemisphere; small and, without --quick,
-large) and public ones (data/public/surfaces: hemisphere, torus, bumpy, eight, fandisk).
+Surfaces: the team's bench surfaces (sphere, torus, open cylinder, hemisphere; small.off and, without --quick,
+large.msh) and every public one (data/public/surfaces/*/*.off|obj|ply). A surface that `cfqm mesh` fails on gets
+a FAILED row with its error (most public surfaces still fail at the block decomposition), so the table shows where
+Gmsh meshes and we do not.
 For every surface, h = its mean edge length (cfqm's default size):
   * ours: `cfqm mesh SURFACE -o F.msh --report F.json`; the stage times come from the report, quads, eta and
     irregular vertices from quadcheck.py on the .msh (with --domain SURFACE: distance to the input);
@@ -30,8 +32,7 @@ PY = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executabl
 
 BENCH = [("sphere", "small"), ("torus", "small"), ("cylinder", "small"), ("hemisphere", "small"),
          ("sphere", "large"), ("torus", "large"), ("cylinder", "large"), ("hemisphere", "large")]
-PUBLIC = ["pmp-library/hemisphere.off", "geometry-processing-package/torus.off", "libigl-tutorial-data/bumpy.off",
-          "geometry-processing-package/eight.off", "libigl-tutorial-data/fandisk.off"]
+PUBLIC_DIR = os.path.join(SHARED, "data", "public", "surfaces")
 
 GMSH_JOB = r'''
 import gmsh, json, math, sys, time
@@ -95,6 +96,90 @@ def read_off_obj(path):
         for i in range(1, len(f) - 1):
             T.append((f[0], f[i], f[i + 1]))
     return V, T
+
+
+def read_ply(path):
+    """vertices and triangles of a PLY file (ascii or binary_little_endian; polygons fanned)."""
+    import struct
+    with open(path, "rb") as f:
+        data = f.read()
+    end = data.index(b"end_header") + len(b"end_header")
+    end = data.index(b"\n", end) + 1
+    header = data[:end].decode("latin-1").split("\n")
+    fmt, elements = None, []
+    for line in header:
+        t = line.split()
+        if not t:
+            continue
+        if t[0] == "format":
+            fmt = t[1]
+        elif t[0] == "element":
+            elements.append([t[1], int(t[2]), []])
+        elif t[0] == "property":
+            elements[-1][2].append(t[1:])
+    sizes = {"char": "b", "uchar": "B", "int8": "b", "uint8": "B", "short": "h", "ushort": "H", "int16": "h",
+             "uint16": "H", "int": "i", "uint": "I", "int32": "i", "uint32": "I", "float": "f", "float32": "f",
+             "double": "d", "float64": "d"}
+    V, F = [], []
+    if fmt == "ascii":
+        toks = data[end:].decode("latin-1").split()
+        k = 0
+        for name, n, props in elements:
+            for _ in range(n):
+                vals = []
+                for p in props:
+                    if p[0] == "list":
+                        m = int(toks[k]); k += 1
+                        vals.append([int(x) for x in toks[k:k + m]]); k += m
+                    else:
+                        vals.append(float(toks[k])); k += 1
+                if name == "vertex":
+                    V.append(tuple(vals[:3]))
+                elif name == "face":
+                    F.append(vals[0])
+    elif fmt == "binary_little_endian":
+        k = end
+        for name, n, props in elements:
+            for _ in range(n):
+                vals = []
+                for p in props:
+                    if p[0] == "list":
+                        c, e = "<" + sizes[p[1]], "<" + sizes[p[2]]
+                        m = struct.unpack_from(c, data, k)[0]; k += struct.calcsize(c)
+                        vals.append(list(struct.unpack_from("<%d%s" % (m, sizes[p[2]]), data, k)))
+                        k += m * struct.calcsize(e)
+                    else:
+                        c = "<" + sizes[p[0]]
+                        vals.append(struct.unpack_from(c, data, k)[0]); k += struct.calcsize(c)
+                if name == "vertex":
+                    V.append(tuple(float(x) for x in vals[:3]))
+                elif name == "face":
+                    F.append(vals[0])
+    else:
+        raise ValueError("%s: PLY format %s not read by this script" % (path, fmt))
+    return V, [(f[0], f[i], f[i + 1]) for f in F for i in range(1, len(f) - 1)]
+
+
+def read_surface(path):
+    """vertices and triangles of an OFF, OBJ, PLY or Gmsh MSH (through quadcheck.py's reader) file."""
+    low = path.lower()
+    if low.endswith(".ply"):
+        return read_ply(path)
+    if low.endswith(".msh"):
+        sys.path.insert(0, os.path.dirname(QUADCHECK))
+        import quadcheck as qc
+        m = qc.read_mesh(path)
+        return [tuple(p) for p in m.points], [tuple(f) for f in m.faces if len(f) == 3]
+    return read_off_obj(path)
+
+
+def write_off(V, T, path):
+    with open(path, "w") as f:
+        f.write("OFF\n%d %d 0\n" % (len(V), len(T)))
+        for p in V:
+            f.write("%.17g %.17g %.17g\n" % tuple(p))
+        for t in T:
+            f.write("3 %d %d %d\n" % tuple(t))
 
 
 def write_stl(V, T, path):
@@ -174,18 +259,28 @@ def main():
     for name, size in BENCH:
         if quick and size == "large":
             continue
-        inputs.append(("%s/%s" % (name, size), os.path.join(SHARED, "data", "bench", "surfaces", name, size + ".off")))
-    for p in PUBLIC:
-        inputs.append((os.path.basename(p).rsplit(".", 1)[0] + " (public)", os.path.join(SHARED, "data", "public", "surfaces", p)))
+        ext = ".off" if size == "small" else ".msh"
+        inputs.append(("%s/%s" % (name, size), os.path.join(SHARED, "data", "bench", "surfaces", name, size + ext)))
+    public = []
+    if os.path.isdir(PUBLIC_DIR):
+        for d in sorted(os.listdir(PUBLIC_DIR)):
+            for f in sorted(os.listdir(os.path.join(PUBLIC_DIR, d))):
+                if f.lower().rsplit(".", 1)[-1] in ("off", "obj", "ply"):
+                    public.append(os.path.join(PUBLIC_DIR, d, f))
+    for p in public:
+        inputs.append((os.path.basename(p).rsplit(".", 1)[0][:14] + " (public)", p))
     rows = []
     for label, path in inputs:
         key = label.split(" ")[0].replace("/", "_")
         if only and label.split(" ")[0] not in only and key not in only:
             continue
         if not os.path.exists(path):
+            sys.stderr.write("missing %s\n" % path)
             continue
-        V, T = read_off_obj(path)
+        V, T = read_surface(path)
         h = mean_edge(V, T)
+        ref = os.path.join(tmp, key + "_input.off")  # the input as OFF, for quadcheck.py --domain
+        write_off(V, T, ref)
         row = {"surface": label, "triangles": len(T), "h": h}
         msh, rep = os.path.join(tmp, key + "_ours.msh"), os.path.join(tmp, key + "_ours.json")
         t = time.time()
@@ -194,7 +289,7 @@ def main():
         if out.returncode == 0:
             with open(rep) as f:
                 row["ours"] = json.load(f)
-            row["ours_qc"] = quadcheck(msh, path)
+            row["ours_qc"] = quadcheck(msh, ref)
         else:
             row["ours_error"] = (out.stderr.strip().splitlines() or ["?"])[-1]
         stl = os.path.join(tmp, key + ".stl")
@@ -203,7 +298,7 @@ def main():
             g_out = os.path.join(tmp, key + "_" + gkey + ".msh")
             g = run_gmsh(stl, h, alg, 3, g_out)
             if "error" not in g:
-                g["qc"] = quadcheck(g_out, path)
+                g["qc"] = quadcheck(g_out, ref)
             row[gkey] = g
         rows.append(row)
         sys.stderr.write("done %s\n" % label)

@@ -3,7 +3,7 @@
 # surfaces and public ones), prints its table.
 # usage: scripts/benchmark_surface_mesh.sh [build_dir] [--quick] [--only NAME,...]
 #   build_dir  default: build-bench (configured in Release if missing)
-#   --quick    the small bench surfaces only (plus the public ones)
+#   --quick    the small bench surfaces only (plus every public one)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-$root/build-bench}"
