@@ -93,6 +93,7 @@ struct Options
   int turn_scan = 0; // 0: off; K: try K turns of a closed feature-free surface's field (internal/field_turn_scan.h)
   int turn_scan_rescue = int(CFQM::surface_turn_scan_rescue_default); // mesh: turns scanned when the solved field fails
   std::string turn_scan_criterion = "blocks";
+  bool no_split_polygonal_blocks = false; // blocks, mesh: surfaces keep their 3- and 5-to-8-cornered blocks
 };
 
 const char* const usage_head =
@@ -155,6 +156,9 @@ po::options_description make_option_descriptions(Options& o)
     ("turn-scan-criterion", po::value<std::string>(&o.turn_scan_criterion)->default_value("blocks"),
      "--turn-scan ranking: 'blocks' (the full decomposition of every turn) or 'trace' (fewest limit cycles, then most "
      "singularity-to-singularity separatrices; decompositions built in that order until one is valid)")
+    ("no-split-polygonal-blocks", po::bool_switch(&o.no_split_polygonal_blocks),
+     "blocks, mesh, surfaces: leave disk blocks with 3 or 5 to 8 corners as they are (invalid) instead of splitting "
+     "each into four-sided blocks around a centre node (a quad vertex of valence n there)")
     ("newton-tolerance", po::value<double>(&o.newton_tolerance)->default_value(1e-8),
      "relative residual at which the Newton iterations stop");
   return d;
@@ -666,6 +670,7 @@ json blocks_json(const CFQM::Block_decomposition<Mesh>& bd)
           {"non_disk_cuts", bd.stats.non_disk_cuts},
           {"boundary_node_retry", bd.stats.boundary_node_retry},
           {"refined_retry", bd.stats.refined_retry},
+          {"polygon_blocks_split", bd.stats.polygon_blocks_split},
           {"four_sided", four_sided},
           {"valid", bd.valid},
           {"euler_relation_holds", bd.euler_relation_holds()}};
@@ -796,7 +801,8 @@ void run_surface_quad_meshing(const Options& o, Domain& d, json& report, json& t
               .finishing_sweeps(o.finishing_sweeps_given ? o.finishing_sweeps : CFQM::surface_finishing_sweeps_default)
               .turn_scan(o.turn_scan)
               .turn_scan_rescue(o.turn_scan_rescue)
-              .turn_scan_criterion(turn_scan_criterion(o));
+              .turn_scan_criterion(turn_scan_criterion(o))
+              .split_polygonal_blocks(!o.no_split_polygonal_blocks);
   report["parameters"]["finishing_sweeps"] = o.finishing_sweeps_given ? o.finishing_sweeps : CFQM::surface_finishing_sweeps_default;
   report["parameters"]["turn_scan"] = o.turn_scan;
   report["parameters"]["turn_scan_rescue"] = o.turn_scan_rescue;
@@ -982,7 +988,8 @@ int run(const Options& o, json& report, Written_outputs& written)
       Stopwatch scan_clock;
       const auto ts = CFQM::internal::scan_field_turns(
         d.mesh, field->cross, std::size_t(o.turn_scan),
-        QMP::sharp_edge_angle(o.sharp_edge_angle).feature_angle(o.feature_angle), turn_scan_criterion(o));
+        QMP::sharp_edge_angle(o.sharp_edge_angle).feature_angle(o.feature_angle)
+          .split_polygonal_blocks(!o.no_split_polygonal_blocks), turn_scan_criterion(o));
       timings["turn_scan"] = scan_clock.seconds();
       report["turn_scan"] = turn_scan_json(ts, o.turn_scan_criterion);
       char kept[32];
@@ -1016,7 +1023,8 @@ int run(const Options& o, json& report, Written_outputs& written)
     Stopwatch block_clock;
     blocks->decomposition = CFQM::build_block_decomposition(d.mesh, blocks->separatrices, field->singularities,
                                                             analysis.corners, QMP::sharp_edge_angle(o.sharp_edge_angle).feature_angle(o.feature_angle)
-                                                      .boundary_node_distance(o.boundary_node_distance));
+                                                      .boundary_node_distance(o.boundary_node_distance)
+                                                      .split_polygonal_blocks(!o.no_split_polygonal_blocks));
     CFQM::retry_with_boundary_nodes(d.mesh, field->cross, field->singularities, analysis.corners, blocks->separatrices,
                                     blocks->decomposition, QMP::sharp_edge_angle(o.sharp_edge_angle).feature_angle(o.feature_angle)
                                                       .boundary_node_distance(o.boundary_node_distance));

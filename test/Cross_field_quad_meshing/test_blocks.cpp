@@ -861,6 +861,84 @@ static void turn_scan()
   check(!rh.applicable && rh.entries.empty() && untouched, "turn scan, hemisphere (a border): not applicable, the field left as it is");
 }
 
+// The polygon split rule (internal/polygon_block_split.h, named parameter split_polygonal_blocks) on geometry-central's
+// cat_head (shipped in data/public): without it some blocks are disks with 3 corners; with it every block is a
+// four-sided disk, the blocks tile the surface (areas, every triangle of the triangulation in one block), Euler's
+// relation holds, one block split per n-cornered disk before, and each centre node ends n curves (n of its block).
+static void surface_polygon_split()
+{
+  std::cout << "== polygon split rule: cat_head.obj" << std::endl;
+  Mesh m;
+  CFQM::IO::read_triangle_mesh("data/public/cat_head.obj", m);
+  if(m.is_empty()) { check(false, "cat_head.obj: read"); return; }
+  Field_map field = m.add_property_map<Edge_index, std::complex<double> >("e:cross", std::complex<double>(0., 0.)).first;
+  CFQM::compute_cross_field(m, field);
+  const auto sings = CFQM::detect_singularities(m, field);
+  const auto dom = CFQM::analyze_domain(m);
+  const CFQM::Separatrix_set<Mesh> seps = CFQM::trace_separatrices(m, field, sings, dom.corners);
+  const BD off = CFQM::build_block_decomposition(m, seps, sings, dom.corners, CFQM::parameters::split_polygonal_blocks(false));
+  const BD on = CFQM::build_block_decomposition(m, seps, sings, dom.corners);
+  std::multiset<std::size_t> polygons, three;
+  for(const auto& b : off.blocks)
+    if(b.is_disk && (b.corners.size() == 3 || (b.corners.size() >= 5 && b.corners.size() <= 8))) polygons.insert(b.corners.size());
+  check(!off.valid && polygons.count(3) > 0 && off.stats.polygon_blocks_split == 0,
+        "cat_head, rule off: " + std::to_string(polygons.count(3)) + " three-cornered disk blocks of " +
+        std::to_string(off.blocks.size()) + ", invalid");
+  bool all_four = !on.blocks.empty();
+  for(const auto& b : on.blocks) all_four = all_four && b.is_valid() && b.sides[0].size() && b.sides[1].size() && b.sides[2].size() && b.sides[3].size();
+  check(on.valid && all_four, "cat_head, rule on: valid, all " + std::to_string(on.blocks.size()) + " blocks four-sided disks (" + on.message + ")");
+  check(on.stats.polygon_blocks_split == polygons.size() && on.blocks.size() == off.blocks.size() + [&] {
+          std::size_t extra = 0; for(std::size_t n : polygons) extra += n - 1; return extra; }(),
+        "cat_head: " + std::to_string(on.stats.polygon_blocks_split) + " blocks split, one per n-cornered disk, each into n");
+  double surface = 0., sum = 0.;
+  for(auto f : m.faces())
+  {
+    const auto h = m.halfedge(f);
+    surface += std::sqrt(CGAL::squared_area(m.point(m.source(h)), m.point(m.target(h)), m.point(m.target(m.next(h)))));
+  }
+  for(const auto& b : on.blocks) sum += b.area;
+  std::vector<double> fa(on.blocks.size(), 0.);
+  bool tiled = on.face_block.size() == on.triangulation.number_of_faces();
+  const auto& T = on.triangulation;
+  for(auto f : T.faces())
+  {
+    const int b = f.idx() < on.face_block.size() ? on.face_block[f.idx()] : -1;
+    if(b < 0 || std::size_t(b) >= on.blocks.size()) { tiled = false; continue; }
+    const auto h = T.halfedge(f);
+    fa[std::size_t(b)] += std::sqrt(CGAL::squared_area(T.point(T.source(h)), T.point(T.target(h)), T.point(T.target(T.next(h)))));
+  }
+  for(std::size_t b = 0; b < on.blocks.size(); ++b) tiled = tiled && std::abs(fa[b] - on.blocks[b].area) <= 1e-9 * surface;
+  check(tiled && std::abs(sum - surface) <= 1e-9 * surface && std::abs(on.area - surface) <= 1e-9 * surface,
+        "cat_head: the blocks tile the surface (area " + std::to_string(sum) + " = " + std::to_string(surface) + ", each triangle in one block)");
+  check(on.euler_relation_holds() && off.euler_relation_holds(), "cat_head: Euler's relation holds with and without the rule");
+  std::multiset<std::size_t> centres;
+  bool ends_ok = true;
+  for(std::size_t n = 0; n < on.nodes.size(); ++n)
+  {
+    if(on.nodes[n].kind != CFQM::Block_node_kind::SPLIT_CENTRE) continue;
+    std::size_t ends = 0;
+    for(const auto& c : on.curves) ends += (c.source == n ? 1 : 0) + (c.target == n ? 1 : 0);
+    ends_ok = ends_ok && ends == std::size_t(on.nodes[n].degree);
+    centres.insert(ends);
+  }
+  check(ends_ok && centres == polygons, "cat_head: " + std::to_string(centres.size()) + " centre nodes, each ending n curves (n of its block)");
+  // the curves are edge chains of the triangulation, the spokes neither separatrices nor boundary
+  bool chains = true;
+  for(const auto& c : on.curves)
+  {
+    chains = chains && c.vertices.size() == c.points.size() && c.vertices.size() >= 2 &&
+             c.vertices.front() == on.nodes[c.source].vertex && c.vertices.back() == on.nodes[c.target].vertex;
+    for(std::size_t i = 0; chains && i + 1 < c.vertices.size(); ++i)
+      chains = T.halfedge(Mesh::Vertex_index(Mesh::size_type(c.vertices[i])), Mesh::Vertex_index(Mesh::size_type(c.vertices[i + 1]))) != Mesh::null_halfedge();
+    if(on.nodes[c.source].kind == CFQM::Block_node_kind::SPLIT_CENTRE) chains = chains && c.separatrix < 0 && c.boundary_loop < 0;
+  }
+  check(chains, "cat_head: every curve a chain of triangulation edges between its nodes");
+  const BD again = CFQM::build_block_decomposition(m, seps, sings, dom.corners);
+  bool same = again.blocks.size() == on.blocks.size() && again.curves.size() == on.curves.size() && again.face_block == on.face_block;
+  for(std::size_t c = 0; same && c < on.curves.size(); ++c) same = again.curves[c].vertices == on.curves[c].vertices;
+  check(same, "cat_head: the split is deterministic");
+}
+
 int main()
 {
   std::cout << std::boolalpha;
@@ -872,6 +950,7 @@ int main()
   surface_loose_feature_ends();
   surface_flat_border_corners();
   surface_two_cornered_slivers();
+  surface_polygon_split();
 
   // ---------------------------------------------------------------- basic domains
   std::cout << "== unit square" << std::endl;

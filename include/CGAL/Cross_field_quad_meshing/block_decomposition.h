@@ -38,7 +38,8 @@ enum class Block_node_kind
   BOUNDARY_HIT,  ///< where a separatrix meets the boundary
   T_JUNCTION,    ///< an interior point where three curves meet (a separatrix ending on another one)
   END,           ///< a dangling end of a separatrix
-  LOOP_POINT     ///< an arbitrary point of a closed curve that meets no other curve (e.g. an untouched hole)
+  LOOP_POINT,    ///< an arbitrary point of a closed curve that meets no other curve (e.g. an untouched hole)
+  SPLIT_CENTRE   ///< surfaces: the centre of a block with 3 or 5 to 8 corners split into four-sided ones (`split_polygonal_blocks`), reached by one curve per corner
 };
 
 /*!
@@ -119,6 +120,9 @@ struct Block_decomposition
     bool motorcycle_retry = false;
     std::size_t motorcycle_stops = 0;              ///< separatrices the motorcycle rule stopped (T-junctions it made)
     std::size_t motorcycle_same_family_stops = 0;  ///< ... of them at a crossing below 35 degrees (numerical drift of one field line onto another)
+    /// surfaces: disk blocks with 3 or 5 to 8 corners split into four-sided blocks by a centre node and spokes
+    /// (named parameter `split_polygonal_blocks`, see `build_block_decomposition()`)
+    std::size_t polygon_blocks_split = 0;
   };
 
   /// a block's interior angle at a node above this is a reflex turn (`Block::reflex_nodes`): within 20 degrees of
@@ -160,6 +164,7 @@ struct Block_decomposition
 #include <CGAL/Cross_field_quad_meshing/internal/block_graph.h>
 #include <CGAL/Cross_field_quad_meshing/internal/surface_block_graph.h>
 #include <CGAL/Cross_field_quad_meshing/internal/planar_cut_rule.h>
+#include <CGAL/Cross_field_quad_meshing/internal/polygon_block_split.h>
 
 namespace CGAL {
 namespace Cross_field_quad_meshing {
@@ -238,6 +243,21 @@ namespace Cross_field_quad_meshing {
  * that can be continued, and was not continued before, is; else its highest-id one is removed), and at most 8 rounds are made. The round
  * with the fewest invalid blocks plus misplaced singularities is the result (a later, worse one is undone).
  *
+ * <b>Polygon split rule</b> (surfaces, beyond the paper; internal/polygon_block_split.h; named parameter
+ * `split_polygonal_blocks`, default `true`). When the result is still invalid, each disk block with n = 3 or 5 to 8
+ * corners $ V_0 \dots V_{n-1} $ is split into n four-sided blocks $ (M_j, V_{j+1}, M_{j+1}, C) $ by a centre
+ * node C (kind `SPLIT_CENTRE`, a vertex of `triangulation` strictly inside the block) and n curves ("spokes",
+ * `separatrix == -1`, `boundary_loop == -1`) from C to a vertex $ M_j $ of each side j. For odd n, $ M_j $ is
+ * where the two tangent lengths at each corner are equal ($ t_j + t_{j+1} = L_j $ cyclically: a triangle's
+ * incircle touch points), for even n the side's middle, clamped to a quarter to three quarters of the side and snapped
+ * to the side's nearest vertex (not a corner, not a singularity); a curve through it is split there, the new node a
+ * T-junction (or `BOUNDARY_HIT` on the border) of the neighbour block. C minimises the largest edge-path distance to
+ * the $ M_j $; the spokes are pairwise disjoint shortest edge paths through vertices strictly inside the block. A
+ * block whose spokes cannot be routed is left as it is. Each split keeps Euler's relation (1 + m nodes, n + m curves,
+ * n - 1 blocks, m the curves split); `stats.polygon_blocks_split` counts the splits, and `valid`, `message` and
+ * `stats.singularities_misplaced` are computed again with the same checks. The quad mesh then has a vertex of
+ * valence n at each centre (an irregular vertex where the field has no singularity).
+ *
  * What the surface path fills: every field of `Node` (with `vertex`, the node's vertex of `triangulation`), of
  * `Curve` (with `vertices`: `Mesh::Vertex_index(c.vertices[i])` is at `c.points[i]`, consecutive ones joined by an
  * edge of `triangulation`, the first and last the source and target nodes' `vertex`), of `Block` (corners
@@ -256,7 +276,8 @@ namespace Cross_field_quad_meshing {
  *        leave them, e.g. to look at them); on a curved surface `sharp_edge_angle` and `edge_is_constrained_map` as
  *        given to `trace_separatrices()`: the sharp feature edges are curves of the graph (`Curve::sharp_feature`),
  *        so no block straddles a feature and the quad edges of the next stage follow it; with `feature_angle`,
- *        the vertices where a feature turns are nodes (kind `CORNER`, `corner == -1`).
+ *        the vertices where a feature turns are nodes (kind `CORNER`, `corner == -1`); `split_polygonal_blocks`
+ *        (bool, default `true`; surfaces only): the polygon split rule above.
  * \throws Invalid_input if `tm` is empty or not a triangle mesh
  */
 template <class TriangleMesh, class NamedParameters = parameters::Default_named_parameters>
@@ -276,6 +297,13 @@ build_block_decomposition(const TriangleMesh& tm, Separatrix_set<TriangleMesh>& 
     internal::build_surface_block_decomposition(tm, vpm, separatrices, singularities, corners,
       choose_parameter(get_parameter(np, internal_np::repair_triangular_blocks), true), sbd,
       internal::sharp_feature_edges(tm, vpm, np), choose_parameter(get_parameter(np, internal_np::feature_angle), 30.));
+    if(choose_parameter(get_parameter(np, internal_np::split_polygonal_blocks), true)
+       && separatrices.singularity_interior.size() == singularities.size())
+    {
+      std::vector<int> quarters;
+      for(const auto& s : singularities) quarters.push_back(s.index_quarters);
+      internal::split_polygonal_blocks(sbd, separatrices.singularity_interior, quarters);
+    }
     return sbd;
   }
   const internal::Streamline_tracer<TriangleMesh, int, VPM> tr(tm, 0, vpm);

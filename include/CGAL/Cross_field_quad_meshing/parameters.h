@@ -46,7 +46,8 @@
   X(sharp_corner_truncation_t, sharp_corner_truncation, sharp_corner_truncation) \
   X(turn_scan_t,             turn_scan,             turn_scan)               \
   X(turn_scan_criterion_t,   turn_scan_criterion,   turn_scan_criterion)     \
-  X(turn_scan_rescue_t,      turn_scan_rescue,      turn_scan_rescue)
+  X(turn_scan_rescue_t,      turn_scan_rescue,      turn_scan_rescue)      \
+  X(split_polygonal_blocks_t, split_polygonal_blocks, split_polygonal_blocks)
 
 namespace CGAL {
 namespace Cross_field_quad_meshing {

@@ -20,7 +20,8 @@
 //
 // Criteria:
 // - BLOCKS: the full decomposition (build_block_decomposition(), motorcycle retry included) of every turn; the
-//   best is the valid one with the fewest blocks;
+//   best is the valid one with the fewest blocks, a valid one whose blocks the polygon split rule did not split
+//   (Block_decomposition::Stats::polygon_blocks_split == 0) before any that it did (TRACE does not look at this);
 // - TRACE: only the separatrices are traced; the turns are ranked by (limit cycles, -singularity-to-singularity
 //   connections), and the full decomposition is built in that order until one is valid.
 // When no turn gives a valid decomposition the field is left as it is (k = 0). Given a Turn_scan_choice, the scan
@@ -60,6 +61,7 @@ struct Turn_scan_entry
   bool built = false;                             // the full decomposition was built for this turn
   bool valid = false;
   std::size_t blocks = 0;
+  std::size_t polygon_blocks_split = 0;           // blocks the polygon split rule split (a valid turn without ranks first)
 };
 
 struct Turn_scan_result
@@ -153,8 +155,9 @@ Turn_scan_result scan_field_turns(const TriangleMesh& tm, EdgeCrossMap& field, s
   // ranking keys, smaller first; the turn index last, so ties go to the smallest turn
   auto key = [&](const Turn_scan_entry& en) {
     if(criterion == Turn_scan_criterion::TRACE) // fewest limit cycles, then most connections
-      return std::make_tuple(long(en.limit_cycles), -long(en.connections), en.k);
-    return std::make_tuple(long(en.valid ? 0 : 1), long(en.blocks), en.k);
+      return std::make_tuple(long(en.limit_cycles), -long(en.connections), 0L, en.k);
+    // valid first; among valid ones those without split polygon blocks (split_polygonal_blocks), then fewest blocks
+    return std::make_tuple(long(en.valid ? 0 : 1), long(en.polygon_blocks_split > 0 ? 1 : 0), long(en.blocks), en.k);
   };
   Turn_scan_entry kept_entry; // the entry of the pair in `choice`
   auto full = [&](std::size_t k, Turn_scan_entry& en) {
@@ -163,6 +166,7 @@ Turn_scan_result scan_field_turns(const TriangleMesh& tm, EdgeCrossMap& field, s
     en.built = true;
     en.valid = bd.valid;
     en.blocks = bd.blocks.size();
+    en.polygon_blocks_split = bd.stats.polygon_blocks_split;
     ++r.full_builds;
     // the chosen turn is the valid built one of smallest key (BLOCKS: all are built; TRACE: built in key order
     // until one is valid), so keeping the best valid pair so far hands over the chosen one's
