@@ -324,6 +324,7 @@ Subdivision compute_subdivision(const Block_decomposition<TriangleMesh>& bd, dou
     for(const auto& t : dr) rv[t.first] += t.second;
   };
   const double gain = 1e-12;
+  auto local_search = [&]() {
   for(int pass = 0; pass < 1000; ++pass)
   {
     bool improved = false;
@@ -339,6 +340,52 @@ Subdivision compute_subdivision(const Block_decomposition<TriangleMesh>& bd, dou
               if(!improved && delta(f, df, g, dg) < -gain) { z[f] += df; z[g] += dg; apply(); improved = true; }
     }
     if(!improved) break;
+  }
+  };
+  local_search();
+  // A fallback when the search ends below a bound or off an equation: counts far from L/h may be needed (the sides of
+  // a block split by the polygon split rule, internal/polygon_block_split.h, obey triangle inequalities: a side of a
+  // triangle split into three quads is shorter than the other two together). The continuous optimum is solved again
+  // with the curves it puts below 1.5 pulled to max(L/h, 2) with weight 1000, until it puts none there (at most 20
+  // rounds), then rounded and searched as above. Decompositions the first search solves are not changed.
+  auto infeasible = [&]() {
+    for(std::size_t c = 0; c < nc; ++c) if(n[c] < lower_bound(c)) return true;
+    for(long v : rv) if(v != 0) return true;
+    return false;
+  };
+  if(k > 0 && infeasible())
+  {
+    Eigen::MatrixXd M2 = M;
+    Eigen::VectorXd rhs2 = rhs;
+    std::vector<char> pulled(nc, 0);
+    std::vector<double> z2 = zc;
+    for(int round = 0; round < 20; ++round)
+    {
+      bool added = false;
+      for(std::size_t c = 0; c < nc; ++c)
+      {
+        double v = 0.;
+        for(const auto& a : Bc[c]) v += double(a.second) * z2[a.first];
+        if(pulled[c] || v >= 1.5) continue;
+        pulled[c] = 1;
+        added = true;
+        const double W = 1e3, T = (std::max)(sub.targets[c], 2.);
+        for(const auto& a : Bc[c])
+        {
+          rhs2[long(a.first)] += W * T * double(a.second);
+          for(const auto& b : Bc[c]) M2(long(a.first), long(b.first)) += W * double(a.second) * double(b.second);
+        }
+      }
+      if(!added) break;
+      const Eigen::VectorXd zz = M2.ldlt().solve(rhs2);
+      for(std::size_t i = 0; i < k; ++i) z2[i] = std::isfinite(zz[long(i)]) ? zz[long(i)] : 1.;
+    }
+    for(std::size_t i = 0; i < k; ++i) z[i] = (std::max)(1L, long(std::lround(z2[i])));
+    std::fill(n.begin(), n.end(), 0L);
+    for(std::size_t c = 0; c < nc; ++c) for(const auto& a : Bc[c]) n[c] += a.second * z[a.first];
+    std::fill(rv.begin(), rv.end(), 0L);
+    for(std::size_t i = 0; i < Rr.size(); ++i) for(const auto& a : Rr[i]) rv[i] += a.second * z[a.first];
+    local_search();
   }
 
   // ---- exact verification

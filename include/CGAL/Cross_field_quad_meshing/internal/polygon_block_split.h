@@ -23,10 +23,12 @@
 //   existing vertex strictly between the corners and not a singularity, so that no triangle is split and no
 //   singularity changes blocks). If it lies inside a curve, that curve is split in two there and the new node
 //   (T_JUNCTION inside the surface, BOUNDARY_HIT on its border) becomes a T-junction of the neighbour block.
-// - C: the vertex strictly inside the block (not on a curve, not a node) whose largest edge-path distance to the
-//   M_j is smallest (ties: smallest sum, then smallest index); the spokes are shortest edge paths (Dijkstra on edge
-//   length) through vertices strictly inside the block, pairwise disjoint but for C, routed one after the other;
-//   if one cannot be routed the next candidates for C are tried (at most 16), else the block is left as it is.
+// - C: a vertex strictly inside the block (not on a curve, not a node), the candidates in the order of their largest
+//   edge-path distance to the M_j (ties: smallest sum, then smallest index); the spokes are shortest edge paths (Dijkstra on edge
+//   length) through vertices strictly inside the block, pairwise disjoint but for C, routed one after the other.
+//   Among the first 24 candidates for C whose spokes can be routed, the one whose spokes make the largest smallest
+//   angle (with each other at C, with the sides at the M_j) is kept; a block too coarse for them is refined (see
+//   refine()) up to 3 times, else left as it is.
 // Each split adds 1 + m nodes (m: the M_j that were not nodes), n + m curves and n - 1 blocks: Euler's relation is
 // kept (checked; a split that breaks it or leaves a sub-block that is not a four-sided disk is undone). The
 // validity and the message are then computed again with the checks of build_surface_block_graph().
@@ -438,27 +440,46 @@ public:
       if(std::isfinite(mx)) cand.push_back(std::make_pair(std::make_pair(mx, sum), v));
     }
     std::sort(cand.begin(), cand.end());
-    std::vector<std::vector<std::size_t> > spokes;
-    std::size_t centre = 0;
-    bool routed = false;
-    for(std::size_t ci = 0; ci < cand.size() && ci < 16 && !routed; ++ci)
-    {
-      centre = cand[ci].second;
+    // routes the spokes from candidate centre c (false if one cannot be routed); `score`: the smallest angle the
+    // spokes make with each other at c and with the sides at the M_j (3D angles between edges), which the choice
+    // among the first candidates maximises (a sliver angle at a sub-block corner folds its chart)
+    auto route = [&](std::size_t c, std::vector<std::vector<std::size_t> >& out, double& score) {
       std::vector<char> free_ = inside;
-      free_[centre] = 0;
-      spokes.assign(n, std::vector<std::size_t>());
-      routed = true;
-      for(std::size_t j = 0; j < n && routed; ++j)
+      free_[c] = 0;
+      out.assign(n, std::vector<std::size_t>());
+      for(std::size_t j = 0; j < n; ++j)
       {
         std::vector<double> d; // M_j is reached from a free vertex (or C), not walked through: it is not free
-        dijkstra(centre, free_, d, pred);
-        if(!std::isfinite(d[mv[j]])) { routed = false; break; }
+        dijkstra(c, free_, d, pred);
+        if(!std::isfinite(d[mv[j]])) return false;
         std::vector<std::size_t> path;
         for(long v = long(mv[j]); v >= 0; v = pred[std::size_t(v)]) path.push_back(std::size_t(v));
         std::reverse(path.begin(), path.end()); // from C to M_j
         for(std::size_t i = 1; i + 1 < path.size(); ++i) free_[path[i]] = 0;
-        spokes[j] = path;
+        out[j] = path;
       }
+      score = CGAL_PI;
+      for(std::size_t j = 0; j < n; ++j)
+      {
+        score = (std::min)(score, angle3(vp[c], vp[out[j][1]], vp[out[(j + 1) % n][1]]));
+        const std::size_t u = out[j][out[j].size() - 2], mj = mv[j];
+        std::size_t k = 0;
+        while(k < m && cv[k] != mj) ++k;
+        score = (std::min)(score, angle3(vp[mj], vp[u], vp[cv[(k + m - 1) % m]]));
+        score = (std::min)(score, angle3(vp[mj], vp[u], vp[cv[(k + 1) % m]]));
+      }
+      return true;
+    };
+    std::vector<std::vector<std::size_t> > spokes;
+    std::size_t centre = 0;
+    bool routed = false;
+    double best_score = -1.;
+    for(std::size_t ci = 0; ci < cand.size() && ci < 24; ++ci)
+    {
+      std::vector<std::vector<std::size_t> > sp;
+      double sc = 0.;
+      if(!route(cand[ci].second, sp, sc)) continue;
+      if(sc > best_score + 1e-12) { best_score = sc; spokes = sp; centre = cand[ci].second; routed = true; }
     }
     if(!routed) return -1;
     for(const auto& p : spokes)
