@@ -115,10 +115,21 @@ public:
     return m_scalar->factorize(S);
   }
 
+  // Q complex-linear (the real form of a Hermitian matrix, e.g. the connection Laplacian plus real diagonal shifts):
+  // factorised as the complex n x n matrix (Complex_spd_solver: half the factor and its flops)
+  bool factor_complex(const Sp_matrix& Q)
+  {
+    m_split = false;
+    m_use_scalar = false;
+    m_complex = true;
+    return m_complex_solver.factor(Q);
+  }
+
   bool factor(const Sp_matrix& Q, bool split_components)
   {
     m_split = split_components;
     m_use_scalar = false;
+    m_complex = false;
     if(!m_split)
       return m_solver.solve_once_factor(Q);
     std::vector<Sp_triplet> t;
@@ -134,6 +145,8 @@ public:
 
   Vector solve(const Vector& b) const
   {
+    if(m_complex)
+      return m_complex_solver.solve(b);
     if(!m_split)
       return m_solver.solve(b);
     const Eigen::Index m = b.size() / 2;
@@ -153,8 +166,9 @@ public:
 
 private:
   Sparse_spd_solver m_solver;
+  Complex_spd_solver m_complex_solver;
   Compact_cholesky* m_scalar;
-  bool m_split = false, m_use_scalar = false;
+  bool m_split = false, m_use_scalar = false, m_complex = false;
 };
 
 struct Gl_report
@@ -218,6 +232,9 @@ struct Gl_general_options
   double max_forcing = 1e-2; // CG steps with the last factor: cap of the forcing term (see forcing_term())
   int max_cg_iterations = 30;
   bool two_step_subspace = true; // the step minimises the model over span{Newton direction, previous step}
+  // the naive start and the MBO smoothing factorise their complex-linear matrices (connection Laplacian + shifts) as
+  // complex n x n matrices instead of their 2n x 2n real forms (Complex_spd_solver); false: the real forms (tests)
+  bool complex_start = true;
 };
 
 class Ginzburg_landau_solver
@@ -379,7 +396,7 @@ public:
         rhs[2 * k] = -Axc[2 * k] + m_penalty[e] * m_target[e].real();
         rhs[2 * k + 1] = -Axc[2 * k + 1] + m_penalty[e] * m_target[e].imag();
       }
-      if(m_real ? solver.factor_scalar(m_K) : solver.factor(Q, false))
+      if(m_real ? solver.factor_scalar(m_K) : factor_complex_linear(solver, Q))
       {
         Vector xf = solver.solve(rhs);
         // the planar factor is stored in single precision: two steps of iterative refinement
@@ -408,7 +425,7 @@ public:
       Sp_matrix Sh(S.rows(), S.cols());
       Sh.setFromTriplets(t.begin(), t.end());
       S += Sh;
-      if(solver.factor(S, m_real))
+      if(m_real ? solver.factor(S, true) : factor_complex_linear(solver, S))
       {
         // deterministic start: a smooth-ish non-zero vector
         Vector y(S.rows());
@@ -462,7 +479,7 @@ public:
       Sp_matrix Mf(S.rows(), S.cols());
       Mf.setFromTriplets(t.begin(), t.end());
       S += Mf;
-      if(!solver.factor(S, false)) return;
+      if(!factor_complex_linear(solver, S)) return;
     }
     // constant part of the right-hand side: -tau (A x_c)_f + tau P t
     const Vector Axc = fixed_columns_of_A_times(x);
@@ -545,6 +562,7 @@ public:
   }
 
   void set_general_options(const Gl_general_options& o) { m_general_options = o; }
+  const Gl_general_options& general_options() const { return m_general_options; }
 
 private:
   // General (surface) Newton: Levenberg-Marquardt on the exact Hessian. A step solves
@@ -1383,6 +1401,14 @@ private:
       y[2 * k] = re;
       y[2 * k + 1] = im;
     }
+  }
+
+  // a complex-linear matrix of the general path (the connection Laplacian's free block plus real shifts): factorised
+  // as the complex matrix (factor_complex()) unless Gl_general_options::complex_start is off (tests compare both)
+  bool factor_complex_linear(Interleaved_spd_solver& solver, const Sp_matrix& Q) const
+  {
+    if(m_general_options.complex_start) return solver.factor_complex(Q);
+    return solver.factor(Q, false);
   }
 
   // the first non-zero shift (general path)

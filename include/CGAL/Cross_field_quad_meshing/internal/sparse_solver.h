@@ -24,6 +24,7 @@
 #include <Eigen/OrderingMethods>
 
 #include <cmath>
+#include <complex>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -206,6 +207,80 @@ private:
   bool m_nested_dissection = false;
   bool m_natural_ordering = false;
   bool m_coarse_supernodes = false;
+};
+
+// A Hermitian positive definite n x n complex matrix given by its interleaved real form Q (2n x 2n, 2x2 blocks
+// [[Re, -Im], [Im, Re]]: a complex-linear operator, e.g. the connection Laplacian of a curved surface plus real
+// diagonal shifts), factorised as the complex matrix itself. The real form's factor holds 4 real entries per
+// complex entry of the complex one's and costs twice its flops (a 2x2 real block product is 8 multiplications and
+// 8 additions, a complex one 4 and 4); the solution is the same up to rounding. CHOLMOD's supernodal Cholesky
+// (complex xtype) with CGAL_CFQM_USE_CHOLMOD, Eigen's SimplicialLDLT otherwise.
+class Complex_spd_solver
+{
+public:
+  typedef Eigen::SparseMatrix<double> Matrix;
+  typedef Eigen::SparseMatrix<std::complex<double> > Complex_matrix;
+  typedef Eigen::VectorXd Vector;
+
+  Complex_spd_solver()
+  {
+#ifdef CGAL_CFQM_USE_CHOLMOD
+    m_solver.cholmod().print = 0;
+#endif
+  }
+
+  // the complex matrix of the real form Q (its even rows and columns: C_ij = Q_2i,2j + i Q_2i+1,2j)
+  static Complex_matrix complex_of_real_form(const Matrix& Q)
+  {
+    std::vector<Eigen::Triplet<std::complex<double> > > t;
+    t.reserve(std::size_t(Q.nonZeros() / 4 + 1));
+    for(int c = 0; c < Q.outerSize(); c += 2)
+      for(Matrix::InnerIterator it(Q, c); it; ++it)
+      {
+        const int r = int(it.row() / 2);
+        if(it.row() % 2 == 0) t.emplace_back(r, c / 2, std::complex<double>(it.value(), 0.));
+        else if(r != c / 2) t.emplace_back(r, c / 2, std::complex<double>(0., it.value())); // a real diagonal (Hermitian)
+      }
+    Complex_matrix C(Q.rows() / 2, Q.cols() / 2);
+    C.setFromTriplets(t.begin(), t.end()); // sums the Re and Im parts of each entry
+    return C;
+  }
+
+  // analyse + factorise the complex matrix of Q; false when it is not (numerically) positive definite
+  bool factor(const Matrix& Q)
+  {
+    const Complex_matrix C = complex_of_real_form(Q);
+#ifdef CGAL_CFQM_USE_CHOLMOD
+    const Serial_openmp_regions serial;
+#endif
+    m_solver.compute(C);
+    if(m_solver.info() != Eigen::Success) return false;
+#ifndef CGAL_CFQM_USE_CHOLMOD
+    const auto& d = m_solver.vectorD();
+    for(Eigen::Index k = 0; k < d.size(); ++k)
+      if(!(std::real(d[k]) > 0.)) return false;
+#endif
+    return true;
+  }
+
+  // x = Q^-1 b, both interleaved
+  Vector solve(const Vector& b) const
+  {
+    const Eigen::Index m = b.size() / 2;
+    Eigen::VectorXcd bc(m);
+    for(Eigen::Index k = 0; k < m; ++k) bc[k] = std::complex<double>(b[2 * k], b[2 * k + 1]);
+    const Eigen::VectorXcd xc = m_solver.solve(bc);
+    Vector x(b.size());
+    for(Eigen::Index k = 0; k < m; ++k) { x[2 * k] = xc[k].real(); x[2 * k + 1] = xc[k].imag(); }
+    return x;
+  }
+
+private:
+#ifdef CGAL_CFQM_USE_CHOLMOD
+  Eigen::CholmodSupernodalLLT<Complex_matrix, Eigen::Lower> m_solver;
+#else
+  Eigen::SimplicialLDLT<Complex_matrix, Eigen::Lower> m_solver;
+#endif
 };
 
 // Symbolic analysis shared by Compact_cholesky factors of one sparsity pattern: a fill-reducing
