@@ -11,7 +11,9 @@
 //              precision, to compare two builds' minimisers.
 //              CFQM_BENCH_CONTINUATION="min_faces=N edge_ratio=R min_coarsening=C smooth=0|1 fine_start=0|1" overrides the
 //              options of the coarse-mesh continuation stages (internal::Planar_continuation_options), e.g.
-//              "min_faces=1000000000" for stages on the input mesh only.
+//              "min_faces=1000000000" for stages on the input mesh only; for curved surfaces complex_start=0|1,
+//              surface_min_faces=N (1000000000: no settling stage), surface_tolerance=T, surface_budget=B,
+//              surface_coarse=0|1 (the settling stage on a remeshed copy), surface_iterations=I (of the remeshing).
 // usage: bench_cross_field --mesh FILE [repeats [verbose]]: the field of a triangle mesh (OFF file) (e.g. the small
 //   bench meshes), repeats times (default 5), the median process CPU time; also dumps (CFQM_BENCH_DUMP).
 // Wall times suffer when other processes share the cores: the cpu columns (process CPU time, std::clock)
@@ -117,6 +119,12 @@ CFQM::Cross_field_result field_of(const Mesh& m, Field field, const NP& np)
       else if(k == "min_coarsening") o.min_coarsening = v;
       else if(k == "smooth") o.smooth_transferred = v != 0.;
       else if(k == "fine_start") o.fine_start = v != 0.;
+      else if(k == "complex_start") o.complex_start = v != 0.;
+      else if(k == "surface_min_faces") o.surface_settle_min_faces = std::size_t(v);
+      else if(k == "surface_tolerance") o.surface_settle_tolerance = v;
+      else if(k == "surface_budget") o.surface_settle_budget = int(v);
+      else if(k == "surface_coarse") o.surface_coarse = v != 0.;
+      else if(k == "surface_iterations") o.surface_remesh_iterations = int(v);
       else std::cerr << "CFQM_BENCH_CONTINUATION: unknown option " << k << "\n";
     }
   }
@@ -136,7 +144,8 @@ void dump(const std::string& name, const CFQM::Cross_field_result& r, const Sing
   out << buf;
   for(const auto& s : sing)
   {
-    std::snprintf(buf, sizeof buf, "  %d %.17g %.17g\n", s.index_quarters, s.position.x(), s.position.y());
+    std::snprintf(buf, sizeof buf, "  %d %.17g %.17g %.17g\n", s.index_quarters, s.position.x(), s.position.y(),
+                  s.position.z());
     out << buf;
   }
 }

@@ -777,6 +777,110 @@ void test_coarse_continuation()
   }
 }
 
+// Large curved surfaces (internal::Planar_continuation_options, from 40k faces on): the first continuation stage
+// settles the singularities (solved to 1e-6) on a coarser copy of the surface (isotropic remeshing), and the naive
+// start and smoothing factorise the complex connection Laplacian. Forced on the small sphere and hemisphere (min faces
+// 0, eps 0.9 h so that they have one stage, its copy at about the input's size), against the old path (no settling,
+// every stage on the input mesh, the real form): both converge, the same number of singularities and indices, the
+// same energy to 1e-4 (the sphere's field has a free rotation and its eight a nearly free common motion: which member
+// the solve stops at depends on its path). The pieces: the copy keeps chi, the border loops and the area (1 %), and
+// the transfer reproduces a linear field exactly both ways between two meshes of one plane (lshape and a stage mesh).
+void test_surface_coarse_stage()
+{
+  std::cout << "== curved surfaces: settling stage on a coarser copy, complex start" << std::endl;
+  for(const std::string name : { "sphere", "hemisphere" })
+  {
+    Mesh m = read_mesh(data_dir + "surfaces/" + name + "/small.off");
+    const double h = CFQM::internal::build_cr_mesh_data(m, m.points()).mean_edge_length;
+    Field f[2] = { m.add_property_map<Mesh::Edge_index, std::complex<double> >("e:old").first,
+                   m.add_property_map<Mesh::Edge_index, std::complex<double> >("e:coarse").first };
+    CFQM::internal::Planar_continuation_options o[2];
+    o[0].surface_settle_min_faces = std::numeric_limits<std::size_t>::max();
+    o[0].complex_start = false;
+    o[1].surface_settle_min_faces = 0;
+    o[1].min_coarsening = 0.8;
+    CFQM::Cross_field_result r[2];
+    std::vector<Singularity> s[2];
+    std::ostringstream log;
+    for(int k = 0; k < 2; ++k)
+    {
+      std::streambuf* old = std::cerr.rdbuf(log.rdbuf());
+      r[k] = CFQM::internal::compute_cross_field_impl(m, f[k], CFQMP::verbose(k == 1).coherence_length(0.9 * h), o[k]);
+      std::cerr.rdbuf(old);
+      s[k] = CFQM::detect_singularities(m, f[k]);
+    }
+    int idx[2] = { 0, 0 };
+    for(int k = 0; k < 2; ++k)
+      for(const Singularity& a : s[k]) idx[k] += a.index_quarters;
+    std::cout << "  " << name << ": old path " << r[0].newton_iterations << " Newton steps, E " << r[0].energy
+              << "; coarse settling stage " << r[1].newton_iterations << ", E " << r[1].energy << "; " << s[0].size()
+              << " / " << s[1].size() << " singularities" << std::endl;
+    CHECK(log.str().find("(coarse surface)") != std::string::npos, name << ": the first stage ran on a coarse copy");
+    CHECK(r[0].converged && r[1].converged, name << ": both converge");
+    CHECK(s[0].size() == s[1].size() && idx[0] == idx[1], name << ": the same singularities (count, indices)");
+    CHECK(std::abs(r[0].energy - r[1].energy) <= 1e-4 * r[0].energy, name << ": the same energy to 1e-4");
+  }
+  {
+    Mesh m = read_mesh(data_dir + "surfaces/hemisphere/small.off");
+    const auto d = CFQM::internal::build_cr_mesh_data(m, m.points());
+    const std::vector<Mesh::Edge_index> ev(edges(m).begin(), edges(m).end());
+    const std::vector<Mesh::Face_index> fv(faces(m).begin(), faces(m).end());
+    std::vector<char> aligned(d.edge_on_border.begin(), d.edge_on_border.end());
+    CFQM::internal::Surface_stage_mesh sm;
+    CHECK(sm.build(m, m.points(), ev, fv, aligned, 2. * d.mean_edge_length, 3, 10., true, 1.),
+          "hemisphere: a coarser copy at 2 h");
+    const long chi = long(num_vertices(sm.mesh)) - long(num_edges(sm.mesh)) + long(num_faces(sm.mesh));
+    std::size_t border = 0, fixed = 0;
+    for(std::size_t i = 0; i < sm.d.n_edges; ++i) { border += sm.d.edge_on_border[i]; fixed += sm.fixed[i]; }
+    std::cout << "  hemisphere copy at 2 h: " << num_faces(sm.mesh) << " faces (input " << num_faces(m) << "), chi "
+              << chi << ", " << border << " border edges (all fixed: " << fixed << "), area " << sm.d.total_area
+              << " (input " << d.total_area << ")" << std::endl;
+    CHECK(chi == 1 && border > 0 && fixed == border, "hemisphere copy: chi 1, its border edges aligned");
+    CHECK(std::abs(sm.d.total_area - d.total_area) <= 0.01 * d.total_area, "hemisphere copy: area within 1 %");
+    CHECK(num_faces(sm.mesh) * 2 < num_faces(m), "hemisphere copy: coarser");
+  }
+  {
+    const Mesh m = read_mesh(data_dir + "planar/lshape/small.off");
+    const auto d = CFQM::internal::build_cr_mesh_data(m, m.points());
+    CFQM::internal::Planar_stage_mesh pm;
+    CHECK(pm.build(CFQM::internal::planar_border_loops(m, m.points(), d), 2.5 * d.mean_edge_length, 10., true, 1.),
+          "lshape: a stage mesh at 2.5 h");
+    const std::vector<Mesh::Edge_index> ev(edges(m).begin(), edges(m).end()), evc(edges(pm.mesh).begin(), edges(pm.mesh).end());
+    const std::vector<Mesh::Face_index> fv(faces(m).begin(), faces(m).end()), fvc(faces(pm.mesh).begin(), faces(pm.mesh).end());
+    CFQM::internal::Field_source_geometry src[2];
+    CFQM::internal::Field_target_geometry dst[2];
+    CFQM::internal::field_geometry(m, m.points(), ev, fv, d, &src[0], &dst[0]);
+    CFQM::internal::field_geometry(pm.mesh, pm.mesh.points(), evc, fvc, pm.d, &src[1], &dst[1]);
+    // a linear field in the gauge frame of the plane (the frame of both meshes' unknowns)
+    auto linear = [](const CFQM::internal::Vec3& p) {
+      return std::complex<double>(0.3 + 1.7 * p.x() - 0.9 * p.y(), -0.2 + 0.4 * p.x() + 1.1 * p.y());
+    };
+    Eigen::VectorXd x[2];
+    for(int k = 0; k < 2; ++k)
+    {
+      x[k].resize(Eigen::Index(2 * dst[k].midpoint.size()));
+      for(std::size_t e = 0; e < dst[k].midpoint.size(); ++e)
+      {
+        const std::complex<double> w = linear(dst[k].midpoint[e]);
+        x[k][Eigen::Index(2 * e)] = w.real();
+        x[k][Eigen::Index(2 * e + 1)] = w.imag();
+      }
+    }
+    double err[2] = { 0., 0. };
+    for(int k = 0; k < 2; ++k)
+    {
+      const std::size_t n = dst[1 - k].midpoint.size();
+      Eigen::VectorXd y;
+      CFQM::internal::transfer_surface_field(src[k], x[k], dst[1 - k], std::vector<char>(n, 0),
+                                             std::vector<std::complex<double> >(n), y);
+      for(Eigen::Index i = 0; i < y.size(); ++i) err[k] = (std::max)(err[k], std::abs(y[i] - x[1 - k][i]));
+    }
+    std::cout << "  lshape: linear field transferred by closest point to a " << num_faces(pm.mesh)
+              << "-face mesh and back: max error " << err[0] << ", " << err[1] << std::endl;
+    CHECK(err[0] <= 1e-10 && err[1] <= 1e-10, "lshape: the surface transfer reproduces a linear field");
+  }
+}
+
 // The single-precision Cholesky factors of the planar solver (Compact_cholesky): a solve is the inverse of
 // the factorised matrix up to the factor's rounding (relative residual ~1e-7), and solve_pair(), which runs
 // two substitutions (two factors of one pattern, or one factor and two right-hand sides) in one pass, gives
@@ -827,6 +931,7 @@ int main()
   test_compact_cholesky();
   test_coarse_correction();
   test_coarse_continuation();
+  test_surface_coarse_stage();
   test_surface_newton();
   test_square();
   test_disk();

@@ -17,7 +17,11 @@
 #include <CGAL/Cross_field_quad_meshing/internal/sharp_features.h>
 #include <CGAL/Cross_field_quad_meshing/triangulate_domain.h>
 
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/remesh.h>
 #include <CGAL/Surface_mesh.h>
 
 #include <CGAL/boost/graph/helpers.h>
@@ -32,6 +36,8 @@
 #include <cmath>
 #include <complex>
 #include <cstddef>
+#include <ctime>
+#include <exception>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -161,6 +167,25 @@ struct Planar_continuation_options
   // the naive start and the first stage's smoothing on the input mesh, then interpolated to the first coarse mesh:
   // the singularities split where they do without coarse stages (the disk's four otherwise take another rotation)
   bool fine_start = true;
+  // curved surfaces: the naive start and the smoothing factorise the connection Laplacian (+ shifts) as a complex
+  // n x n matrix (Gl_general_options::complex_start); false: as its 2n x 2n real form, as before
+  bool complex_start = true;
+  // Curved surfaces of at least surface_settle_min_faces faces: the first (largest eps_k) continuation stage is solved
+  // to surface_settle_tolerance (at most surface_settle_budget Newton steps) instead of the loose 1e-4 in 6 steps. On
+  // surfaces the singularities drift along nearly flat modes (the sphere's eight, the torus's pairs), one core size
+  // per step: with cores of 4 eps they settle into their arrangement in a few dozen steps, after which the final
+  // solve only refines them instead of crawling there at eps (47k-triangle sphere, the stage on the input mesh: the
+  // final solve 147 -> 20 Newton steps, field CPU 46 -> 20 s; the torus's final solve had 33 steps and kept 19, but
+  // its settling took 40: 13.6 -> 16.2 s, hence the coarse copy below). The bench's small surfaces (3.5k faces) have
+  // no stage; 40000 keeps every public surface (up to 38.7k faces) on the old path: not measured there.
+  std::size_t surface_settle_min_faces = 40000;
+  double surface_settle_tolerance = 1e-6;
+  int surface_settle_budget = 80;
+  // ... and that stage runs on a coarser copy of the surface (Surface_stage_mesh: isotropic remeshing at mean edge
+  // edge_ratio eps_0, surface_remesh_iterations iterations, aligned polylines kept; transfer_surface_field() between
+  // the meshes) when edge_ratio eps_0 is min_coarsening times the input's mean edge at least
+  bool surface_coarse = true;
+  int surface_remesh_iterations = 3;
 };
 
 // the border loops of a planar mesh in the gauge frame's coordinates
@@ -448,6 +473,216 @@ inline void transfer_planar_field(const std::vector<std::array<double, 6> >& src
   }
 }
 
+// ---- a continuation stage on a coarser mesh (curved surfaces) -----------------------------------------------------
+// The geometry a field is interpolated from: per face its corners in CR order (source(h), target(h), target(next(h)),
+// h = halfedge(f)) and its edges (indices of the field's unknowns), per edge the direction of halfedge(e) and its
+// gauge angle psi_e (0 on curved surfaces: the gauge frame is the edge's own).
+struct Field_source_geometry
+{
+  std::vector<std::array<Vec3, 3> > face_points;
+  const std::vector<std::array<std::size_t, 3> >* face_edges = nullptr;
+  std::vector<Vec3> edge_dir;
+  const std::vector<double>* edge_gauge_angle = nullptr;
+};
+
+// Where a field is interpolated to: per edge its midpoint, the direction of halfedge(e), the unit normal of the
+// tangent plane (mean of its faces' normals) and psi_e.
+struct Field_target_geometry
+{
+  std::vector<Vec3> midpoint, edge_dir, normal;
+  const std::vector<double>* edge_gauge_angle = nullptr;
+};
+
+template <class TM, class VPM, class EdgeVector, class FaceVector>
+void field_geometry(const TM& tm, const VPM& vpm, const EdgeVector& edges_v, const FaceVector& faces_v,
+                    const Cr_mesh_data& d, Field_source_geometry* src, Field_target_geometry* dst)
+{
+  std::vector<Vec3> dir(edges_v.size()), mid(edges_v.size()), nrm(edges_v.size(), Vec3::Zero());
+  for(std::size_t i = 0; i < edges_v.size(); ++i)
+  {
+    const auto h = halfedge(edges_v[i], tm);
+    const Vec3 a = to_vec3(get(vpm, source(h, tm))), b = to_vec3(get(vpm, target(h, tm)));
+    dir[i] = (b - a).normalized();
+    mid[i] = 0.5 * (a + b);
+  }
+  if(src)
+  {
+    src->face_points.resize(faces_v.size());
+    src->face_edges = &d.face_edges;
+    src->edge_gauge_angle = &d.edge_gauge_angle;
+  }
+  for(std::size_t f = 0; f < faces_v.size(); ++f)
+  {
+    const auto h0 = halfedge(faces_v[f], tm);
+    const std::array<Vec3, 3> p = {{ to_vec3(get(vpm, source(h0, tm))), to_vec3(get(vpm, target(h0, tm))),
+                                     to_vec3(get(vpm, target(next(h0, tm), tm))) }};
+    if(src) src->face_points[f] = p;
+    const Vec3 n = (p[1] - p[0]).cross(p[2] - p[0]);
+    const double len = n.norm();
+    if(len > 0.)
+      for(int k = 0; k < 3; ++k) nrm[d.face_edges[f][k]] += n / len;
+  }
+  if(src) src->edge_dir = dir;
+  if(dst)
+  {
+    for(Vec3& n : nrm) { const double len = n.norm(); if(len > 0.) n /= len; }
+    dst->midpoint.swap(mid);
+    dst->edge_dir.swap(dir);
+    dst->normal.swap(nrm);
+    dst->edge_gauge_angle = &d.edge_gauge_angle;
+  }
+}
+
+// x_dst (interleaved, gauge frames) from the field x_src: each free destination edge's midpoint is projected on the
+// closest point of the source (AABB tree of its triangles), the field is CR-interpolated there in the frame of that
+// face, turned into a 3D tangent direction (a branch at angle arg(U)/4 from the face's x axis) and magnitude |U|,
+// and re-expressed in the destination edge's frame (the branch projected on its tangent plane): w = |U| e^{4i theta}.
+// A field that is the same cross in space (constant on a planar mesh) or linear in one frame is reproduced exactly
+// when both meshes lie in one plane. Fixed destination edges get their targets.
+inline void transfer_surface_field(const Field_source_geometry& src, const Eigen::VectorXd& x_src,
+                                   const Field_target_geometry& dst, const std::vector<char>& dst_fixed,
+                                   const std::vector<std::complex<double> >& dst_target, Eigen::VectorXd& x_dst)
+{
+  typedef CGAL::Exact_predicates_inexact_constructions_kernel EK;
+  typedef std::vector<EK::Triangle_3>::const_iterator Iterator;
+  typedef CGAL::AABB_triangle_primitive<EK, Iterator> Primitive;
+  typedef CGAL::AABB_traits<EK, Primitive> Traits;
+  typedef CGAL::AABB_tree<Traits> Tree;
+  std::vector<EK::Triangle_3> triangles;
+  triangles.reserve(src.face_points.size());
+  auto pt = [](const Vec3& v) { return EK::Point_3(v.x(), v.y(), v.z()); };
+  for(const auto& p : src.face_points) triangles.push_back(EK::Triangle_3(pt(p[0]), pt(p[1]), pt(p[2])));
+  Tree tree(triangles.begin(), triangles.end());
+  tree.accelerate_distance_queries();
+  const std::size_t n = dst_fixed.size();
+  x_dst.resize(Eigen::Index(2 * n));
+  for(std::size_t e = 0; e < n; ++e)
+  {
+    if(dst_fixed[e]) { x_dst[2 * e] = dst_target[e].real(); x_dst[2 * e + 1] = dst_target[e].imag(); continue; }
+    const auto hit = tree.closest_point_and_primitive(pt(dst.midpoint[e]));
+    const std::size_t f = std::size_t(hit.second - triangles.begin());
+    const std::array<Vec3, 3>& p = src.face_points[f];
+    // the face frame (x along its first edge) and the barycentric coordinates of the closest point
+    Frame3 fr;
+    fr.x = (p[1] - p[0]).normalized();
+    fr.n = (p[1] - p[0]).cross(p[2] - p[0]).normalized();
+    fr.y = fr.n.cross(fr.x);
+    const Vec3 q = to_vec3(hit.first) - p[0], a = p[1] - p[0], b = p[2] - p[0];
+    const double aa = a.dot(a), ab = a.dot(b), bb = b.dot(b), qa = q.dot(a), qb = q.dot(b), det = aa * bb - ab * ab;
+    std::array<double, 3> w = {{ 1. / 3., 1. / 3., 1. / 3. }};
+    if(det > 0.)
+    {
+      w[1] = (qa * bb - qb * ab) / det;
+      w[2] = (qb * aa - qa * ab) / det;
+      w[0] = 1. - w[1] - w[2];
+    }
+    std::array<std::complex<double>, 3> U;
+    for(int k = 0; k < 3; ++k)
+    {
+      const std::size_t i = (*src.face_edges)[f][std::size_t(k)];
+      const std::complex<double> wi(x_src[2 * i], x_src[2 * i + 1]);
+      U[std::size_t(k)] = wi * std::polar(1., 4. * (fr.angle(src.edge_dir[i]) - (*src.edge_gauge_angle)[i]));
+    }
+    const std::complex<double> u = cr_interpolate(U, w);
+    const double theta = std::arg(u) / 4.;
+    const Vec3 v = std::cos(theta) * fr.x + std::sin(theta) * fr.y;
+    const Vec3& t = dst.edge_dir[e];
+    const Vec3 y = dst.normal[e].cross(t);
+    const double phi = std::atan2(v.dot(y), v.dot(t)) + (*dst.edge_gauge_angle)[e];
+    const std::complex<double> r = std::polar(std::abs(u), 4. * phi);
+    x_dst[2 * e] = r.real();
+    x_dst[2 * e + 1] = r.imag();
+  }
+}
+
+// A coarser copy of a curved surface for the first continuation stage: PMP::isotropic_remeshing() to a target edge
+// length, the aligned edges (border, sharp, constrained) kept as constrained polylines (split or collapsed along
+// themselves) with their corners fixed; the copy's own CR data, alignment and interpolation geometry.
+struct Surface_stage_mesh
+{
+  typedef CGAL::Exact_predicates_inexact_constructions_kernel EK;
+  typedef CGAL::Surface_mesh<EK::Point_3> Mesh;
+  Mesh mesh;
+  Cr_mesh_data d;
+  std::vector<char> fixed;
+  std::vector<double> penalty;
+  std::vector<std::complex<double> > fixed_value; // the aligned edges' values (u = 1 in their frames)
+  Field_source_geometry src_geometry;
+  Field_target_geometry dst_geometry;
+
+  // false when the copy cannot be made or remeshed (the stage then runs on the input mesh)
+  template <class TM, class VPM, class EdgeVector, class FaceVector>
+  bool build(const TM& tm, const VPM& vpm, const EdgeVector& edges_v, const FaceVector& faces_v,
+             const std::vector<char>& aligned, double target_edge, int iterations, double corner_angle, bool strong,
+             double beta)
+  {
+    typedef Mesh::Vertex_index Vertex;
+    auto vmap = get(CGAL::dynamic_vertex_property_t<Vertex>(), tm);
+    for(const auto v : vertices(tm))
+    {
+      const Vec3 p = to_vec3(get(vpm, v));
+      put(vmap, v, mesh.add_vertex(EK::Point_3(p.x(), p.y(), p.z())));
+    }
+    for(const auto f : faces_v)
+    {
+      const auto h = halfedge(f, tm);
+      if(mesh.add_face(get(vmap, source(h, tm)), get(vmap, target(h, tm)), get(vmap, target(next(h, tm), tm))) ==
+         Mesh::null_face())
+        return false;
+    }
+    auto ecm = mesh.add_property_map<Mesh::Edge_index, bool>("e:cfqm_aligned", false).first;
+    for(std::size_t i = 0; i < edges_v.size(); ++i)
+    {
+      if(!aligned[i]) continue;
+      const auto h = halfedge(edges_v[i], tm);
+      const Mesh::Halfedge_index hm = mesh.halfedge(get(vmap, source(h, tm)), get(vmap, target(h, tm)));
+      if(hm == Mesh::null_halfedge()) return false;
+      put(ecm, mesh.edge(hm), true);
+    }
+    // corners of the aligned polylines: an end or a branching, or a turn by more than corner_angle
+    auto vcm = mesh.add_property_map<Vertex, bool>("v:cfqm_corner", false).first;
+    const double cos_limit = std::cos(corner_angle * CGAL_PI / 180.);
+    for(const Vertex v : mesh.vertices())
+    {
+      std::vector<Vec3> dirs;
+      for(const auto h : CGAL::halfedges_around_target(mesh.halfedge(v), mesh))
+        if(get(ecm, mesh.edge(h)))
+          dirs.push_back((to_vec3(mesh.point(mesh.source(h))) - to_vec3(mesh.point(v))).normalized());
+      if(dirs.empty()) continue;
+      if(dirs.size() != 2 || -dirs[0].dot(dirs[1]) < cos_limit) put(vcm, v, true);
+    }
+    try
+    {
+      CGAL::Polygon_mesh_processing::isotropic_remeshing(
+        faces(mesh), target_edge, mesh,
+        CGAL::parameters::number_of_iterations(iterations).edge_is_constrained_map(ecm).vertex_is_constrained_map(vcm)
+          .protect_constraints(false));
+    }
+    catch(const std::exception&) { return false; }
+    mesh.collect_garbage();
+    if(num_faces(mesh) == 0 || !CGAL::is_triangle_mesh(mesh)) return false;
+    d = build_cr_mesh_data(mesh, mesh.points());
+    fixed.assign(d.n_edges, 0);
+    penalty.assign(d.n_edges, 0.);
+    fixed_value.assign(d.n_edges, 0.);
+    std::size_t i = 0;
+    for(const auto e : mesh.edges())
+    {
+      if(d.edge_on_border[i] || get(ecm, e))
+      {
+        fixed_value[i] = std::polar(1., 4. * d.edge_gauge_angle[i]);
+        if(strong) fixed[i] = 1;
+        else penalty[i] = beta * d.edge_length[i];
+      }
+      ++i;
+    }
+    const std::vector<Mesh::Edge_index> ev(mesh.edges().begin(), mesh.edges().end());
+    const std::vector<Mesh::Face_index> fv(mesh.faces().begin(), mesh.faces().end());
+    field_geometry(mesh, mesh.points(), ev, fv, d, &src_geometry, &dst_geometry);
+    return true;
+  }
+};
+
 } // namespace internal
 
 /*!
@@ -592,6 +827,11 @@ Cross_field_result compute_cross_field_impl(const TriangleMesh& tm, EdgeCrossMap
   typedef std::chrono::steady_clock Clock;
   const auto t_start = Clock::now();
   auto elapsed = [&t_start]() { return std::chrono::duration<double>(Clock::now() - t_start).count(); };
+  // the verbose log's times: wall clock since the start, and the process's CPU time (steadier on shared cores)
+  const std::clock_t c_start = std::clock();
+  auto when = [&]() {
+    return std::to_string(elapsed()) + " s (CPU " + std::to_string(double(std::clock() - c_start) / CLOCKS_PER_SEC) + " s)";
+  };
   const internal::Cr_mesh_data d = internal::build_cr_mesh_data(tm, vpm, edges_v, faces_v, eidx, fidx);
 
   const double eps = choose_parameter(get_parameter(np, internal_np::coherence_length), d.mean_edge_length);
@@ -643,7 +883,7 @@ Cross_field_result compute_cross_field_impl(const TriangleMesh& tm, EdgeCrossMap
       std::cerr << "[cross field] continuation stage eps = " << e << where << ": " << r.iterations << " Newton steps, "
                 << r.factorizations << " factorisations (" << r.factor_seconds << " s), " << r.cg_iterations
                 << " CG iterations (" << r.cg_seconds << " s), line search " << r.line_search_seconds << " s, done at "
-                << elapsed() << " s\n";
+                << when() << "\n";
   };
   // planar: the edge midpoints in the plane, from which the solver builds the singularities' translation modes
   // (and the coarse stages' field is interpolated)
@@ -654,7 +894,12 @@ Cross_field_result compute_cross_field_impl(const TriangleMesh& tm, EdgeCrossMap
   Sp_matrix A = d.planar ? cr_laplacian(d) : real_connection_laplacian(d);
   Ginzburg_landau_solver solver(A, d.edge_mass, fixed, penalty, target, eps, d.planar);
   if(d.planar) solver.set_planar_geometry(d.face_edges, midpoints);
-  if(verbose) std::cerr << "[cross field] setup done at " << elapsed() << " s\n";
+  {
+    Gl_general_options go = solver.general_options();
+    go.complex_start = copt.complex_start;
+    solver.set_general_options(go);
+  }
+  if(verbose) std::cerr << "[cross field] setup done at " << when() << "\n";
 
   // Large planar meshes: the first stages on coarser meshes (Planar_continuation_options), each a Mesh_2
   // triangulation of the border at a mean edge length edge_ratio eps_k, the field interpolated from each to the next
@@ -666,7 +911,7 @@ Cross_field_result compute_cross_field_impl(const TriangleMesh& tm, EdgeCrossMap
   std::size_t first_fine_stage = 0;
   Eigen::VectorXd x;
   if(!use_coarse || copt.fine_start) x = solver.initial_guess(verbose);
-  if(verbose) std::cerr << "[cross field] initial guess done at " << elapsed() << " s\n";
+  if(verbose) std::cerr << "[cross field] initial guess done at " << when() << "\n";
   bool transferred = false;
   if(use_coarse)
   {
@@ -714,6 +959,46 @@ Cross_field_result compute_cross_field_impl(const TriangleMesh& tm, EdgeCrossMap
       x = solver.initial_guess(verbose);
   }
 
+  // Large curved surfaces: the first stage (the settling one, see Planar_continuation_options) on a coarser copy made
+  // by isotropic remeshing at edge_ratio eps_0, the field interpolated to it after the input mesh's smoothing at eps_0
+  // and back after its solve; on any failure the stage runs on the input mesh.
+  if(!d.planar && max_iterations > 0 && copt.surface_coarse && !stages.empty() &&
+     faces_v.size() >= copt.surface_settle_min_faces &&
+     copt.edge_ratio * stages.front() >= copt.min_coarsening * d.mean_edge_length)
+  {
+    const double e = stages.front();
+    Surface_stage_mesh sm;
+    if(sm.build(tm, vpm, edges_v, faces_v, aligned, copt.edge_ratio * e, copt.surface_remesh_iterations,
+                copt.corner_angle, bc == Boundary_condition::STRONG, beta))
+    {
+      if(verbose)
+        std::cerr << "[cross field] coarse surface: " << sm.d.n_faces << " faces, mean edge " << sm.d.mean_edge_length
+                  << ", built at " << when() << "\n";
+      Field_source_geometry fine_source;
+      Field_target_geometry fine_destination;
+      field_geometry(tm, vpm, edges_v, faces_v, d, &fine_source, &fine_destination);
+      solver.set_epsilon(e);
+      solver.mbo_smoothing(x, 20, 10. * e * e);
+      Eigen::VectorXd xs;
+      transfer_surface_field(fine_source, x, sm.dst_geometry, sm.fixed, sm.fixed_value, xs);
+      Sp_matrix Ac = real_connection_laplacian(sm.d);
+      Ginzburg_landau_solver cs(Ac, sm.d.edge_mass, sm.fixed, sm.penalty, sm.fixed_value, e, false);
+      {
+        Gl_general_options go = cs.general_options();
+        go.complex_start = copt.complex_start;
+        cs.set_general_options(go);
+      }
+      const Gl_report r = cs.newton(xs, copt.surface_settle_budget, copt.surface_settle_tolerance, verbose);
+      stage_iterations += r.iterations;
+      log_stage(e, r, " (coarse surface)");
+      transfer_surface_field(sm.src_geometry, xs, fine_destination, fixed, target, x);
+      transferred = true;
+      first_fine_stage = 1;
+    }
+    else if(verbose)
+      std::cerr << "[cross field] coarse surface failed: the first stage on the input mesh\n";
+  }
+
   // the coarse correction of the planar preconditioner (the singularities' translation modes) only in the final
   // solve: in the loose stages its set-up costs more than its fewer CG iterations save (30k disk: stages 193 -> 129
   // CG iterations, 0.96 -> 1.70 s), and their different ends moved the 100k disk's final minimum (-3e-5 in energy)
@@ -726,7 +1011,10 @@ Cross_field_result compute_cross_field_impl(const TriangleMesh& tm, EdgeCrossMap
     const double e = stages[k];
     solver.set_epsilon(e);
     if(!(transferred && k == first_fine_stage) || copt.smooth_transferred) solver.mbo_smoothing(x, 20, 10. * e * e);
-    const Gl_report r = solver.newton(x, stage_budget, 1e-4, verbose);
+    // large curved surfaces: the first stage settles the singularities' arrangement (see Planar_continuation_options)
+    const bool settle = !d.planar && k == 0 && faces_v.size() >= copt.surface_settle_min_faces;
+    const Gl_report r = solver.newton(x, settle ? copt.surface_settle_budget : stage_budget,
+                                      settle ? copt.surface_settle_tolerance : 1e-4, verbose);
     stage_iterations += r.iterations;
     log_stage(e, r, "");
   }
@@ -744,7 +1032,7 @@ Cross_field_result compute_cross_field_impl(const TriangleMesh& tm, EdgeCrossMap
               << " by preconditioned CG, " << rep.cg_iterations << " CG iterations" << (rep.planar_path ? ", planar path" : "")
               << "), " << rep.factorizations << " factorisations, residual " << rep.residual << ", final stage: factorisations "
               << rep.factor_seconds << " s, CG " << rep.cg_seconds << " s, line search " << rep.line_search_seconds
-              << " s, done at " << elapsed() << " s\n";
+              << " s, done at " << when() << "\n";
 
   // back from the gauge frame to the edge frames
   for(std::size_t i = 0; i < d.n_edges; ++i)
@@ -809,7 +1097,8 @@ Cross_field_result compute_cross_field_impl(const TriangleMesh& tm, EdgeCrossMap
  * <b>Solver.</b> The start is the "naive" field (the minimiser of the Dirichlet energy under the
  * alignment constraints, or the smallest eigenvector of the connection Laplacian when nothing is
  * constrained), normalised, then smoothed by 20 steps of diffusion (time \f$ 10\varepsilon^2 \f$) and
- * normalisation that share one factorisation. On fine meshes (when \f$ 2\varepsilon \f$ is below
+ * normalisation that share one factorisation (on curved surfaces the factorisations of the start and the smoothing are of
+ * the complex n x n matrices themselves, not of their 2n x 2n real forms). On fine meshes (when \f$ 2\varepsilon \f$ is below
  * \f$ \sqrt{\text{area}}/20 \f$) the solve is preceded by a continuation: loose solves (relative residual
  * \f$ 10^{-4} \f$) at \f$ \varepsilon_k = 2^k\varepsilon \f$, from the largest such one down, because singularities travel
  * about one core size per Newton step (on the 118k-triangle disk: 42 steps instead of 170).
@@ -818,6 +1107,12 @@ Cross_field_result compute_cross_field_impl(const TriangleMesh& tm, EdgeCrossMap
  * length of \f$ \varepsilon_k/2 \f$; the field goes from each mesh to the next by Crouzeix–Raviart interpolation at the
  * next mesh's edge midpoints. The naive start and the first smoothing, the last stages and the final solve stay on the
  * input mesh (only border edges may then be aligned: with constrained interior edges every stage runs on the input mesh).
+ * On curved surfaces of at least 40000 faces, the first (largest) stage is solved to a relative residual of
+ * \f$ 10^{-6} \f$ (at most 80 Newton steps), so that the singularities settle into their arrangement with large
+ * cores, on a copy of the surface made by isotropic remeshing at a mean edge length of \f$ \varepsilon_k/2 \f$ (border, sharp
+ * and constrained edges kept as constrained polylines); the field goes to the copy and back by closest-point
+ * projection, Crouzeix–Raviart interpolation in the face found, and the cross re-expressed in each edge's frame.
+ * If the copy cannot be made, that stage runs on the input mesh.
  * Each solve uses Newton–Raphson iterations: the exact Hessian when it is
  * positive definite, otherwise the Hessian with \f$ (|u|^2-1) \f$ clamped at 0 (positive semi-definite);
  * an Armijo backtracking line search on \f$ E \f$ keeps the energy monotonically non-increasing.
