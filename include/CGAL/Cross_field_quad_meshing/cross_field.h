@@ -878,6 +878,9 @@ Cross_field_result compute_cross_field_impl(const TriangleMesh& tm, EdgeCrossMap
   // all the stage measurements above were made with (it was max_iterations / 8 under the old default of 50; it does
   // not grow with max_iterations: a longer stage only moves the start of the final solve)
   const int stage_budget = (std::max)(5, (std::min)(6, max_iterations / 8));
+  // the settling stage of large surfaces (Planar_continuation_options::surface_settle_budget) takes at most half of
+  // max_iterations
+  const int settle_budget = (std::min)(copt.surface_settle_budget, (std::max)(stage_budget, max_iterations / 2));
   auto log_stage = [&](double e, const Gl_report& r, const char* where) {
     if(verbose)
       std::cerr << "[cross field] continuation stage eps = " << e << where << ": " << r.iterations << " Newton steps, "
@@ -988,7 +991,7 @@ Cross_field_result compute_cross_field_impl(const TriangleMesh& tm, EdgeCrossMap
         go.complex_start = copt.complex_start;
         cs.set_general_options(go);
       }
-      const Gl_report r = cs.newton(xs, copt.surface_settle_budget, copt.surface_settle_tolerance, verbose);
+      const Gl_report r = cs.newton(xs, settle_budget, copt.surface_settle_tolerance, verbose);
       stage_iterations += r.iterations;
       log_stage(e, r, " (coarse surface)");
       transfer_surface_field(sm.src_geometry, xs, fine_destination, fixed, target, x);
@@ -1013,7 +1016,7 @@ Cross_field_result compute_cross_field_impl(const TriangleMesh& tm, EdgeCrossMap
     if(!(transferred && k == first_fine_stage) || copt.smooth_transferred) solver.mbo_smoothing(x, 20, 10. * e * e);
     // large curved surfaces: the first stage settles the singularities' arrangement (see Planar_continuation_options)
     const bool settle = !d.planar && k == 0 && faces_v.size() >= copt.surface_settle_min_faces;
-    const Gl_report r = solver.newton(x, settle ? copt.surface_settle_budget : stage_budget,
+    const Gl_report r = solver.newton(x, settle ? settle_budget : stage_budget,
                                       settle ? copt.surface_settle_tolerance : 1e-4, verbose);
     stage_iterations += r.iterations;
     log_stage(e, r, "");
@@ -1185,7 +1188,7 @@ Cross_field_result compute_cross_field_impl(const TriangleMesh& tm, EdgeCrossMap
  *     \cgalParamDescription{maximal number of Newton steps (0 returns the normalised naive start field,
  *                           without smoothing). Moving the singularities of the start to their places
  *                           takes about one step per core size \f$ \varepsilon \f$ travelled, so fine meshes may need more; the
- *                           bench sphere and torus need 69 and 65, the 47k-triangle sphere 159 (their singularities
+ *                           bench sphere and torus need 69 and 65, the 47k-triangle sphere 115 (their singularities
  *                           drift along nearly flat rotation modes). A solve that stops before the tolerance says so (`converged`).}
  *     \cgalParamType{int}
  *     \cgalParamDefault{200}
