@@ -167,8 +167,9 @@ struct Planar_continuation_options
   // the naive start and the first stage's smoothing on the input mesh, then interpolated to the first coarse mesh:
   // the singularities split where they do without coarse stages (the disk's four otherwise take another rotation)
   bool fine_start = true;
-  // curved surfaces: the naive start and the smoothing factorise the connection Laplacian (+ shifts) as a complex
-  // n x n matrix (Gl_general_options::complex_start); false: as its 2n x 2n real form, as before
+  // curved surfaces of at least surface_settle_min_faces faces: the naive start and the smoothing factorise the
+  // connection Laplacian (+ shifts) as a complex n x n matrix (Gl_general_options::complex_start); false, and on smaller
+  // surfaces: as its 2n x 2n real form, as before
   bool complex_start = true;
   // Curved surfaces of at least surface_settle_min_faces faces: the first (largest eps_k) continuation stage is solved
   // to surface_settle_tolerance (at most surface_settle_budget Newton steps) instead of the loose 1e-4 in 6 steps. On
@@ -898,8 +899,10 @@ Cross_field_result compute_cross_field_impl(const TriangleMesh& tm, EdgeCrossMap
   Ginzburg_landau_solver solver(A, d.edge_mass, fixed, penalty, target, eps, d.planar);
   if(d.planar) solver.set_planar_geometry(d.face_edges, midpoints);
   {
+    // only on large surfaces (as the settling stage): the complex factor's rounding differs from the real form's, and
+    // the separatrices of small surfaces are sensitive to it (test_blocks' cat_head decomposition)
     Gl_general_options go = solver.general_options();
-    go.complex_start = copt.complex_start;
+    go.complex_start = copt.complex_start && faces_v.size() >= copt.surface_settle_min_faces;
     solver.set_general_options(go);
   }
   if(verbose) std::cerr << "[cross field] setup done at " << when() << "\n";
@@ -1100,8 +1103,8 @@ Cross_field_result compute_cross_field_impl(const TriangleMesh& tm, EdgeCrossMap
  * <b>Solver.</b> The start is the "naive" field (the minimiser of the Dirichlet energy under the
  * alignment constraints, or the smallest eigenvector of the connection Laplacian when nothing is
  * constrained), normalised, then smoothed by 20 steps of diffusion (time \f$ 10\varepsilon^2 \f$) and
- * normalisation that share one factorisation (on curved surfaces the factorisations of the start and the smoothing are of
- * the complex n x n matrices themselves, not of their 2n x 2n real forms). On fine meshes (when \f$ 2\varepsilon \f$ is below
+ * normalisation that share one factorisation (on curved surfaces of 40000 faces or more the factorisations of the start
+ * and the smoothing are of the complex n x n matrices themselves, not of their 2n x 2n real forms). On fine meshes (when \f$ 2\varepsilon \f$ is below
  * \f$ \sqrt{\text{area}}/20 \f$) the solve is preceded by a continuation: loose solves (relative residual
  * \f$ 10^{-4} \f$) at \f$ \varepsilon_k = 2^k\varepsilon \f$, from the largest such one down, because singularities travel
  * about one core size per Newton step (on the 118k-triangle disk: 42 steps instead of 170).
