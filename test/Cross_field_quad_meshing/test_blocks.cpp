@@ -701,6 +701,28 @@ static void surface_loose_feature_ends()
 #endif
 }
 
+// The repair's ride-on (build_surface_block_decomposition()): the triangular-block repair removes curves that others
+// end on at T-junctions (motorcycle stops, cut limit cycles); each of those then hung free, a slit that left its
+// block a non-disk (pinched, a loose end of degree 1). Rebuilt with the loose curves riding on along the field to the
+// next curve, cat_head (geometry-central, read from the team folder when it is there) decomposes into disks only, no
+// curve ends loose and Euler's relation holds: 76 blocks, 4 of them invalid, before; 11 and 1 with the ride-on.
+static void surface_repair_ride_on()
+{
+#ifdef CFQM_SHARED_DIR
+  Mesh m;
+  if(!read_public_surface("geometry-central/cat_head.obj", "curves left loose by the repair ride on", m)) return;
+  CFQM::Separatrix_set<Mesh> seps;
+  const BD bd = surface_blocks(m, seps);
+  std::size_t non_disk = 0, invalid = 0, loose = 0;
+  for(const auto& b : bd.blocks) { if(!b.is_disk) ++non_disk; if(!b.is_valid()) ++invalid; }
+  for(const auto& n : bd.nodes) if(n.kind == CFQM::Block_node_kind::END) ++loose;
+  check(non_disk == 0 && loose == 0 && bd.euler_relation_holds(),
+        "cat_head: " + std::to_string(non_disk) + " blocks that are not disks, " + std::to_string(loose) +
+        " loose curve ends, Euler's relation " + (bd.euler_relation_holds() ? "holds" : "fails"));
+  check(invalid <= 1, "cat_head: " + std::to_string(invalid) + " invalid blocks of " + std::to_string(bd.blocks.size()) + " (4 of 76 before)");
+#endif
+}
+
 // The cut rule on a surface with sharp features (the team's Directional "Chassis upright" CAD part, closed, genus 2,
 // 2796 triangles, almost half its edges sharp; read from the team folder when it is there, no licence to ship it).
 // A block that is not a disk is cut by field lines started in the middle of pieces of its boundary; a start on a
@@ -948,6 +970,7 @@ int main()
   face_top_corner_merge();
   surface_cuts_start_on_features();
   surface_loose_feature_ends();
+  surface_repair_ride_on();
   surface_flat_border_corners();
   surface_two_cornered_slivers();
   surface_polygon_split();

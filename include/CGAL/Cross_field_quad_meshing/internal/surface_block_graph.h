@@ -1154,6 +1154,8 @@ void build_surface_block_decomposition(const TriangleMesh& tm, const VPM& vpm, S
   // the graph (a T-junction, inserted into that curve) or themselves; a block without boundary gets a field line
   // closed into a loop first. Following the field, the cuts meet the boundary and the curves at about 90 degrees,
   // so the pieces get four corners. Repeated (at most 4 rounds) while some block is not a disk and a cut was made.
+  bool extend_enabled = false; // see extend_loose() in run() and the end of this function
+  bool saw_non_disk = false;    // a round of the last run's repair had a block that is not a disk
   auto run = [&](Separatrix_set<TriangleMesh>& separatrices, BD& bd) {
   std::size_t cuts = 0;
   BD first; std::vector<std::vector<std::size_t> > first_tri;
@@ -1205,6 +1207,78 @@ void build_surface_block_decomposition(const TriangleMesh& tm, const VPM& vpm, S
     all.push_back(c);
     return true;
   };
+  // ---- Curves left loose by a removal. A curve that ends at a T-junction on another (a motorcycle stop, a cut limit
+  // cycle, a cut of the cut rule) hangs free when the triangular-block repair removes that other one: the piece
+  // from its last crossing to its end is a slit, and the block around it is not a disk (pinched, its loose end taken
+  // for a node of degree 1). Each such curve rides on instead, as its rider would have with the host gone: a field
+  // line from its end along its last direction to the next curve it crosses (a T-junction inserted into that curve,
+  // as for the cut rule), the boundary or a corner. A cut that starts on the removed curve is turned round first.
+  // It fails (the curve is left as it is) where the line reaches the length bound or a singularity's patch. Only in
+  // the ride-on build (extend_enabled, see the end of this function).
+  auto reverse_separatrix = [&](Sep& s) {
+    std::reverse(s.points.begin(), s.points.end());
+    std::reverse(s.faces.begin(), s.faces.end());
+    std::reverse(s.barycentric.begin(), s.barycentric.end());
+    std::reverse(s.segment_faces.begin(), s.segment_faces.end());
+    std::reverse(s.crossed_faces.begin(), s.crossed_faces.end());
+    std::swap(s.start_kind, s.end_kind);
+    std::swap(s.start_index, s.end_index);
+  };
+  auto hosts_loose_end = [&](std::size_t id) {
+    for(const Sep& o : separatrices.separatrices)
+      if(o.kept() && o.id != id &&
+         ((o.end_kind == Separatrix_end_kind::T_JUNCTION && o.end_index == id) ||
+          (o.cut && o.start_kind == Separatrix_end_kind::T_JUNCTION && o.start_index == id)))
+        return true;
+    return false;
+  };
+  auto extend_loose = [&](std::size_t victim) {
+    if(!extend_enabled || !separatrices.trace_cut) return;
+    std::vector<Sep>& all = separatrices.separatrices;
+    for(std::size_t i = 0; i < all.size(); ++i)
+    {
+      if(i == victim || !all[i].kept() || all[i].points.size() < 2 || all[i].segment_faces.size() + 1 != all[i].points.size()) continue;
+      const bool at_end = all[i].end_kind == Separatrix_end_kind::T_JUNCTION && all[i].end_index == victim;
+      const bool at_start = all[i].cut && all[i].start_kind == Separatrix_end_kind::T_JUNCTION && all[i].start_index == victim;
+      if(!at_end && !at_start) continue;
+      if(at_start && at_end) continue; // both ends on it: it goes with it (no curve to ride on)
+      Sep s = all[i];
+      if(at_start) reverse_separatrix(s);
+      const std::size_t f = tr.face_index(s.segment_faces.back());
+      const Vec3 a = to_vec3(s.points[s.points.size() - 2]), b = to_vec3(s.points.back());
+      if(!((b - a).norm() > 0.)) continue;
+      std::array<double, 3> w = tr.bary(f, tr.to_face(f, b));
+      Tracer::normalise(w);
+      std::vector<const Sep*> obstacles;
+      for(const Sep& o : all) if(o.kept() && o.id != victim && o.id != s.id) obstacles.push_back(&o);
+      Sep c;
+      long hit = -1; std::size_t hit_segment = 0;
+      const Vec3 d = (b - a).normalized();
+      const std::array<double, 3> dir = {{ d.x(), d.y(), d.z() }};
+      if(!separatrices.trace_cut(tr.face_of[f], w, dir, false, obstacles, c, hit, hit_segment) || c.points.size() < 2) continue;
+      for(std::size_t k = 1; k < c.points.size(); ++k)
+      {
+        s.points.push_back(c.points[k]); s.faces.push_back(c.faces[k]); s.barycentric.push_back(c.barycentric[k]);
+      }
+      for(const auto& g : c.segment_faces)
+      {
+        s.segment_faces.push_back(g);
+        if(s.crossed_faces.empty() || s.crossed_faces.back() != g) s.crossed_faces.push_back(g);
+      }
+      s.length += c.length;
+      s.end_kind = c.end_kind;
+      s.end_index = c.end_index;
+      if(hit >= 0)
+      {
+        Sep& o = all[obstacles[std::size_t(hit)]->id];
+        insert_point(o, hit_segment, tr.face_index(s.faces.back()), s.barycentric.back());
+        s.end_index = o.id;
+      }
+      else if(hit == -2) s.end_index = s.id;
+      if(at_start) reverse_separatrix(s);
+      all[i] = s;
+    }
+  };
   if(separatrices.trace_cut)
     for(int round = 0; round < 4; ++round)
     {
@@ -1254,6 +1328,7 @@ void build_surface_block_decomposition(const TriangleMesh& tm, const VPM& vpm, S
         best_seps = separatrices.separatrices; best_repaired = repaired; best_continued = continued_count; best_removed = removed_ids;
       }
     }
+    for(const auto& b : bd.blocks) if(!b.is_disk) saw_non_disk = true;
     if(!repair || triangular.empty() || round >= round_cap || round > separatrices.separatrices.size()) break;
     const std::size_t candidates = 2 * triangular.front().size();
     if(trials + candidates <= trial_budget)
@@ -1288,7 +1363,7 @@ void build_surface_block_decomposition(const TriangleMesh& tm, const VPM& vpm, S
         ++continued_count;
         continued_once.insert(victim);
       }
-      else { separatrices.separatrices[victim].removed = true; removed_ids.push_back(victim); }
+      else { separatrices.separatrices[victim].removed = true; removed_ids.push_back(victim); extend_loose(victim); }
       ++repaired;
       continue;
     }
@@ -1319,11 +1394,18 @@ void build_surface_block_decomposition(const TriangleMesh& tm, const VPM& vpm, S
         // remove the highest-id side that is not a cut: cuts come last (highest ids) but removing one would bring
         // back the non-disk block it split, and the cut rule does not run again after the repair
         std::size_t victim = tri.back();
-        for(auto it = tri.rbegin(); it != tri.rend(); ++it)
-          if(!separatrices.separatrices[*it].cut) { victim = *it; break; }
+        bool chosen = false;
+        // with the ride-on (extend_enabled): a side that no other kept curve ends on first, as its removal leaves
+        // no curve loose (a slit, or a field line that rides on across other blocks)
+        if(extend_enabled)
+          for(auto it = tri.rbegin(); it != tri.rend() && !chosen; ++it)
+            if(!separatrices.separatrices[*it].cut && !hosts_loose_end(*it)) { victim = *it; chosen = true; }
+        for(auto it = tri.rbegin(); it != tri.rend() && !chosen; ++it)
+          if(!separatrices.separatrices[*it].cut) { victim = *it; chosen = true; }
         separatrices.separatrices[victim].removed = true;
         removed_ids.push_back(victim);
         touched.insert(victim);
+        extend_loose(victim);
       }
       ++repaired;
     }
@@ -1348,28 +1430,74 @@ void build_surface_block_decomposition(const TriangleMesh& tm, const VPM& vpm, S
   // the first try: the separatrices as traced. If its decomposition is invalid, the motorcycle rule
   // (surface_motorcycle_rule()) stops the separatrices at their crossings and the whole build runs again; the
   // second result is kept if it is valid, or has fewer invalid blocks plus misplaced singularities.
-  Separatrix_set<TriangleMesh> original;
+  Separatrix_set<TriangleMesh> original, first_input;
   const bool may_retry = input.trace_cut != nullptr; // traced by trace_separatrices(), not a hand-made set
-  if(may_retry) original = input;
+  if(may_retry) { original = input; first_input = input; }
+  saw_non_disk = false;
   run(input, bd);
+  const bool first_non_disk = saw_non_disk;
   if(bd.valid || !may_retry) return;
-  Surface_motorcycle_stats ms;
-  surface_drop_duplicate_curves(tr, original.separatrices);
-  if(!surface_motorcycle_rule(tr, original.separatrices, ms)) return;
-  original.update_counts();
-  BD second;
-  run(original, second);
   auto defects = [](const BD& g) {
     std::size_t invalid = g.stats.singularities_misplaced;
     for(const auto& b : g.blocks) if(!b.is_valid()) ++invalid;
     return invalid;
   };
-  if(!(second.valid || defects(second) < defects(bd))) return;
+  auto invalid_blocks = [](const BD& g) {
+    std::size_t invalid = 0;
+    for(const auto& b : g.blocks) if(!b.is_valid()) ++invalid;
+    return invalid;
+  };
+  // The ride-on: a try (first or motorcycle) whose triangular-block repair made a block that is not a disk in some
+  // round (slits: the loose ends of curves whose host it removed) is built again from the same separatrices with
+  // extend_enabled: its loose curves ride on (extend_loose() in run()) and its removals prefer sides no kept curve
+  // ends on. That build is kept if it is valid, or has no more invalid blocks and fewer invalid blocks plus misplaced
+  // singularities than the chosen one. Not always on: the new field lines cross other curves, and on most surfaces
+  // the blocks they make are no better than the slits (2026-12-22: geometry-central's cat_head 76 blocks / 4 invalid
+  // -> 11 / 1; face, lion, rocker arm, camel head and beetle keep their tries, their ride-ons having as many or more
+  // invalid blocks). A valid first try, or one whose repair never made a non-disk block, is never built again.
+  Surface_motorcycle_stats ms;
+  auto ride_on = [&](const Separatrix_set<TriangleMesh>& base, Separatrix_set<TriangleMesh>& set, BD& cur, bool non_disk, bool motorcycle) {
+    if(!non_disk) return false;
+    Separatrix_set<TriangleMesh> again = base;
+    BD alt;
+    extend_enabled = true;
+    run(again, alt);
+    extend_enabled = false;
+    if(!(alt.valid || (invalid_blocks(alt) <= invalid_blocks(cur) && defects(alt) < defects(cur)))) return false;
+    if(motorcycle)
+    {
+      alt.stats.motorcycle_retry = true;
+      alt.stats.motorcycle_stops = ms.cuts;
+      alt.stats.motorcycle_same_family_stops = ms.same_family;
+    }
+    set = std::move(again);
+    cur = std::move(alt);
+    return true;
+  };
+  surface_drop_duplicate_curves(tr, original.separatrices);
+  if(!surface_motorcycle_rule(tr, original.separatrices, ms)) { ride_on(first_input, input, bd, first_non_disk, false); return; }
+  original.update_counts();
+  const Separatrix_set<TriangleMesh> stopped = original;
+  BD second;
+  saw_non_disk = false;
+  run(original, second);
+  const bool second_non_disk = saw_non_disk;
   second.stats.motorcycle_retry = true;
   second.stats.motorcycle_stops = ms.cuts;
   second.stats.motorcycle_same_family_stops = ms.same_family;
-  input = std::move(original);
-  bd = std::move(second);
+  // the ride-on of either try (each whose repair made a non-disk block) may beat the chosen one
+  if(second.valid || defects(second) < defects(bd))
+  {
+    input = std::move(original);
+    bd = std::move(second);
+    if(!bd.valid) ride_on(stopped, input, bd, second_non_disk, true);
+    if(!bd.valid) ride_on(first_input, input, bd, first_non_disk, false);
+  }
+  else
+  {
+    ride_on(first_input, input, bd, first_non_disk, false);
+    if(!bd.valid && ride_on(stopped, original, bd, second_non_disk, true)) input = std::move(original);
+  }
 }
 
 } // namespace internal
