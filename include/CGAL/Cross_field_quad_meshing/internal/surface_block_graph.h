@@ -24,6 +24,7 @@
 // faces across edges that are neither separatrix nor border edges.
 
 #include <CGAL/Cross_field_quad_meshing/internal/surface_streamline.h>
+#include <CGAL/Cross_field_quad_meshing/internal/polygon_block_split.h> // the ride-on's comparison after the split
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
@@ -1463,7 +1464,16 @@ void build_surface_block_decomposition(const TriangleMesh& tm, const VPM& vpm, S
     extend_enabled = true;
     run(again, alt);
     extend_enabled = false;
-    if(!(alt.valid || (invalid_blocks(alt) <= invalid_blocks(cur) && defects(alt) < defects(cur)))) return false;
+    // compared as build_block_decomposition() hands them on, after the polygon split rule (which makes 3- and 5- to
+    // 8-cornered disks four-sided: a try with such blocks may end valid), and never with more invalid blocks before it
+    BD alt_split = alt, cur_split = cur;
+    if(recorded)
+    {
+      split_polygonal_blocks(alt_split, s_interior, s_quarters);
+      split_polygonal_blocks(cur_split, s_interior, s_quarters);
+    }
+    if(cur_split.valid || invalid_blocks(alt) > invalid_blocks(cur)) return false;
+    if(!(alt_split.valid || (invalid_blocks(alt_split) <= invalid_blocks(cur_split) && defects(alt_split) < defects(cur_split)))) return false;
     if(motorcycle)
     {
       alt.stats.motorcycle_retry = true;
