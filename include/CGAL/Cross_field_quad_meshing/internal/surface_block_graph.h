@@ -1452,10 +1452,11 @@ void build_surface_block_decomposition(const TriangleMesh& tm, const VPM& vpm, S
   // round (slits: the loose ends of curves whose host it removed) is built again from the same separatrices with
   // extend_enabled: its loose curves ride on (extend_loose() in run()) and its removals prefer sides no kept curve
   // ends on. That build is kept if it is valid, or has no more invalid blocks and fewer invalid blocks plus misplaced
-  // singularities than the chosen one. Not always on: the new field lines cross other curves, and on most surfaces
-  // the blocks they make are no better than the slits (2026-12-22: geometry-central's cat_head 76 blocks / 4 invalid
-  // -> 11 / 1; face, lion, rocker arm, camel head and beetle keep their tries, their ride-ons having as many or more
-  // invalid blocks). A valid first try, or one whose repair never made a non-disk block, is never built again.
+  // singularities than the chosen one (compared after the polygon split, see below). Not always on: the new field
+  // lines cross other curves, and on most surfaces the blocks they make are no better than the slits (2026-12-22,
+  // after the split: face.off 210 blocks / 14 invalid -> 234 / 9, libigl's beetle 133 / 5 -> 139 / 3; lion, rocker
+  // arm, camel head, Chassis keep their tries). A valid first try, or one whose repair never made a non-disk block,
+  // is never built again.
   Surface_motorcycle_stats ms;
   auto ride_on = [&](const Separatrix_set<TriangleMesh>& base, Separatrix_set<TriangleMesh>& set, BD& cur, bool non_disk, bool motorcycle) {
     if(!non_disk) return false;
