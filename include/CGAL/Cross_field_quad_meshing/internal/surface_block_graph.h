@@ -25,6 +25,7 @@
 
 #include <CGAL/Cross_field_quad_meshing/internal/surface_streamline.h>
 #include <CGAL/Cross_field_quad_meshing/internal/polygon_block_split.h> // the ride-on's comparison after the split
+#include <CGAL/Cross_field_quad_meshing/internal/surface_block_checks.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
@@ -735,49 +736,15 @@ void build_surface_block_graph(const Tracer& tr, const std::vector<const Sep*>& 
     bd.valid = false;
     bd.message += std::to_string(defects) + " defects while inserting the separatrices into the mesh; ";
   }
-  std::size_t bad = 0;
-  for(std::size_t b = 0; b < bd.blocks.size(); ++b)
-    if(!bd.blocks[b].is_valid())
-    {
-      if(bad++ < 5)
-        bd.message += "block " + std::to_string(b) + (bd.blocks[b].is_disk ? "" : " is not a disk and") + " has " +
-                      std::to_string(bd.blocks[b].corners.size()) + " corners; ";
-      bd.valid = false;
-    }
+  check_surface_blocks(bd);
   for(std::size_t k = 0; k < spos.size(); ++k)
   {
     if(!s_interior[k]) continue;
     if(degree[std::size_t(sing_gid[k])] == 0)
     { bd.valid = false; ++bd.stats.singularities_misplaced; bd.message += "singularity " + std::to_string(k) + " is strictly inside a block; "; }
   }
-  for(std::size_t n = 0; n < bd.nodes.size(); ++n)
-  {
-    const int k = bd.nodes[n].singularity;
-    if(k < 0 || !s_interior[std::size_t(k)] || bd.nodes[n].degree == 0) continue;
-    std::size_t touching = 0;
-    bool on_side_ = false;
-    for(std::size_t b = 0; b < bd.blocks.size(); ++b)
-    {
-      const auto& B = bd.blocks[b];
-      const std::size_t occ = std::size_t(std::count(B.boundary_nodes.begin(), B.boundary_nodes.end(), n));
-      if(occ == 0) continue;
-      touching += occ;
-      if(std::size_t(std::count(B.corners.begin(), B.corners.end(), n)) != occ)
-      {
-        on_side_ = true;
-        bd.message += "singularity " + std::to_string(k) + " is on a side of block " + std::to_string(b) + ", not at a corner; ";
-      }
-    }
-    const int expected = 4 - s_quarters[std::size_t(k)];
-    if(on_side_ || (expected > 0 && int(touching) != expected)) { bd.valid = false; ++bd.stats.singularities_misplaced; }
-    if(expected > 0 && int(touching) != expected)
-      bd.message += "singularity " + std::to_string(k) + " of index " + std::to_string(s_quarters[std::size_t(k)]) + "/4 touches " +
-                    std::to_string(touching) + " blocks, expected " + std::to_string(expected) + "; ";
-  }
-  if(bd.blocks.empty()) { bd.valid = false; bd.message += "no block; "; }
-  if(seps.empty() && !bd.valid)
-    bd.message = "no separatrix cuts the surface (no singularity, no concave corner), so its one block is not a four-sided disk; " + bd.message;
-  if(!bd.euler_relation_holds()) { bd.valid = false; bd.message += "Euler's relation does not hold; "; }
+  check_surface_singular_nodes(bd, s_interior, s_quarters);
+  check_surface_graph(bd, seps.empty());
 }
 
 // ---- The motorcycle rule (beyond the paper; a retry of build_surface_block_decomposition() when the full traces
