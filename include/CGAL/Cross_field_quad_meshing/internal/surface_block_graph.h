@@ -1434,14 +1434,22 @@ void build_surface_block_decomposition(const TriangleMesh& tm, const VPM& vpm, S
     extend_enabled = false;
     // compared as build_block_decomposition() hands them on, after the polygon split rule (which makes 3- and 5- to
     // 8-cornered disks four-sided: a try with such blocks may end valid), and never with more invalid blocks before it
-    BD alt_split = alt, cur_split = cur;
+    // (the cheap test first: the copies and their splits only when it passes)
+    if(invalid_blocks(alt) > invalid_blocks(cur)) return false;
+    const BD* a = &alt;
+    const BD* c = &cur;
+    BD alt_split, cur_split;
     if(recorded)
     {
+      alt_split = alt;
+      cur_split = cur;
       split_polygonal_blocks(alt_split, s_interior, s_quarters);
       split_polygonal_blocks(cur_split, s_interior, s_quarters);
+      a = &alt_split;
+      c = &cur_split;
     }
-    if(cur_split.valid || invalid_blocks(alt) > invalid_blocks(cur)) return false;
-    if(!(alt_split.valid || (invalid_blocks(alt_split) <= invalid_blocks(cur_split) && defects(alt_split) < defects(cur_split)))) return false;
+    if(c->valid) return false;
+    if(!(a->valid || (invalid_blocks(*a) <= invalid_blocks(*c) && defects(*a) < defects(*c)))) return false;
     if(motorcycle)
     {
       alt.stats.motorcycle_retry = true;
